@@ -1,0 +1,4 @@
+//! Symbolic derivation of the arm–door dynamics and emission of
+//! branch-free Rust evaluators into `generated/`.
+
+pub mod params;

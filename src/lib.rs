@@ -1,0 +1,3 @@
+//! Optimal base placement and door motion for a two-link arm opening a door.
+
+pub mod dynamics;
