@@ -1,3 +1,4 @@
 //! Optimal base placement and door motion for a two-link arm opening a door.
 
 pub mod dynamics;
+pub mod handwritten;
