@@ -1,4 +1,5 @@
 //! Optimal base placement and door motion for a two-link arm opening a door.
 
 pub mod dynamics;
+pub mod energy;
 pub mod handwritten;
