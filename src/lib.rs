@@ -2,4 +2,5 @@
 
 pub mod dynamics;
 pub mod energy;
+pub mod force_limit;
 pub mod handwritten;
