@@ -7,7 +7,7 @@
 //! |s| ≤ √(F_max² − |F0|²): the constrained minimum is s* clamped to that
 //! interval, a closed form that needs nothing beyond the unconstrained sample.
 
-use crate::dynamics::{Base, DoorState, Partials, SampleGrad};
+use crate::dynamics::{DoorState, Partials, SampleGrad};
 
 /// A force-limited sample and how far the instant is from feasible.
 #[derive(Clone, Copy, Debug)]
@@ -26,14 +26,8 @@ pub struct LimitModel {
     pub hinge_inertia: f64,
 }
 
-/// Applies ‖F‖ ≤ `fmax` to an unconstrained sample `unc` taken at (s, base).
-pub fn limit(
-    model: &LimitModel,
-    s: &DoorState,
-    base: &Base,
-    unc: &SampleGrad,
-    fmax: f64,
-) -> Limited {
+/// Applies ‖F‖ ≤ `fmax` to an unconstrained sample `unc` taken at state `s`.
+pub fn limit(model: &LimitModel, s: &DoorState, unc: &SampleGrad, fmax: f64) -> Limited {
     let [l1, l2, l3] = model.lengths;
     let (sp, cp) = s[0].sin_cos();
     let n = [cp, sp];

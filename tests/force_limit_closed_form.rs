@@ -34,7 +34,7 @@ fn a_loose_limit_changes_nothing() {
     let (h, lm) = setup();
     for (s, b) in STATES {
         let g = h.sample_grad(&s, &b);
-        let l = limit(&lm, &s, &b, &g, 1e9);
+        let l = limit(&lm, &s, &g, 1e9);
         assert_eq!(l.grad, g);
     }
 }
@@ -47,7 +47,7 @@ fn a_tight_limit_holds_and_is_optimal_on_the_line() {
         let unc = norm(g.value.force);
         let f0 = lm.hinge_inertia * s[2].abs() / 0.5;
         let fmax = 0.5 * (unc + f0);
-        let l = limit(&lm, &s, &b, &g, fmax);
+        let l = limit(&lm, &s, &g, fmax);
         assert!(l.excess < 0.0);
         let f = l.grad.value.force;
         assert!(
@@ -91,7 +91,7 @@ fn limited_partials_match_finite_differences() {
     for (s, b) in STATES {
         let g = h.sample_grad(&s, &b);
         let fmax = 0.5 * (norm(g.value.force) + lm.hinge_inertia * s[2].abs() / 0.5);
-        let l = limit(&lm, &s, &b, &g, fmax);
+        let l = limit(&lm, &s, &g, fmax);
         let x = [s[0], s[1], s[2], b[0], b[1]];
         for j in 0..5 {
             let eps = 1e-6;
@@ -99,9 +99,7 @@ fn limited_partials_match_finite_differences() {
                 let mut y = x;
                 y[j] += d;
                 let (sy, by) = ([y[0], y[1], y[2]], [y[3], y[4]]);
-                limit(&lm, &sy, &by, &h.sample_grad(&sy, &by), fmax)
-                    .grad
-                    .value
+                limit(&lm, &sy, &h.sample_grad(&sy, &by), fmax).grad.value
             };
             let (p, m) = (at(eps), at(-eps));
             for i in 0..2 {

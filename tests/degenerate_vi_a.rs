@@ -1,0 +1,22 @@
+//! Sec. VI-A: on the degenerate path a bounded torque moves the knob only
+//! through its fourth derivative.
+
+use std::path::Path;
+
+use door::degenerate::degenerate_check;
+use door::handwritten::Handwritten;
+
+#[test]
+fn only_the_fourth_derivative_moves_along_the_arm() {
+    let m = codegen::params::load(Path::new("params/paper.toml"))
+        .unwrap()
+        .mechanism;
+    let d = Handwritten::new(m);
+    for theta1 in [0.0, 0.7, -2.0] {
+        let c = degenerate_check(&d, theta1, [0.5, -1.0]);
+        assert!(c.along_velocity.abs() < 1e-15);
+        assert!(c.along_acceleration.abs() < 1e-12);
+        assert!(c.along_fourth.abs() > 1e-3, "{c:?}");
+        assert!(c.theta_dd.iter().all(|v| v.is_finite()));
+    }
+}
