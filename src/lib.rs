@@ -1,5 +1,6 @@
 //! Optimal base placement and door motion for a two-link arm opening a door.
 
+pub mod atomic;
 pub mod degenerate;
 pub mod dynamics;
 pub mod energy;
