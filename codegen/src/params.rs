@@ -155,10 +155,12 @@ pub fn load(path: &Path) -> Result<ParamsFile, ParamsError> {
 /// Parses and validates params text; `path` only labels errors.
 pub fn parse(text: &str, path: &Path) -> Result<ParamsFile, ParamsError> {
     let p = || path.to_owned();
-    let root: toml::Table = text.parse().map_err(|e: toml::de::Error| ParamsError::Toml {
-        path: p(),
-        message: e.message().to_owned(),
-    })?;
+    let root: toml::Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| ParamsError::Toml {
+            path: p(),
+            message: e.message().to_owned(),
+        })?;
     let allowed_top = ["name", "arm", "door", "task", "codegen"];
     for key in root.keys() {
         if !allowed_top.contains(&key.as_str()) {
@@ -182,9 +184,19 @@ pub fn parse(text: &str, path: &Path) -> Result<ParamsFile, ParamsError> {
         ));
     }
 
-    let arm = section(&root, path, "arm", &["l1", "l2", "m1", "m2", "c1", "c2", "i1", "i2"])?;
+    let arm = section(
+        &root,
+        path,
+        "arm",
+        &["l1", "l2", "m1", "m2", "c1", "c2", "i1", "i2"],
+    )?;
     let door = section(&root, path, "door", &["l3", "mass", "com", "inertia"])?;
-    let task = section(&root, path, "task", &["duration", "final_angle", "segments"])?;
+    let task = section(
+        &root,
+        path,
+        "task",
+        &["duration", "final_angle", "segments"],
+    )?;
     let codegen = section(&root, path, "codegen", &["runtime"])?;
 
     let mut values = [0.0; 12];
@@ -240,7 +252,10 @@ pub fn parse(text: &str, path: &Path) -> Result<ParamsFile, ParamsError> {
                 let toml::Value::String(s) = item else {
                     return Err(wrong_type(path, "codegen.runtime", "an array of strings"));
                 };
-                if !MECHANISM_KEYS.iter().any(|(sec, key)| format!("{sec}.{key}") == *s) {
+                if !MECHANISM_KEYS
+                    .iter()
+                    .any(|(sec, key)| format!("{sec}.{key}") == *s)
+                {
                     return Err(value_err(
                         path,
                         "codegen.runtime",
@@ -300,7 +315,12 @@ fn positive(table: &toml::Table, path: &Path, sec: &str, key: &str) -> Result<f6
         Some(_) => return Err(wrong_type(path, &field, "a number")),
     };
     if !v.is_finite() {
-        return Err(value_err(path, &field, v.to_string(), "must be a finite number"));
+        return Err(value_err(
+            path,
+            &field,
+            v.to_string(),
+            "must be a finite number",
+        ));
     }
     if v <= 0.0 {
         return Err(value_err(path, &field, v.to_string(), "must be positive"));
@@ -362,10 +382,22 @@ mod tests {
             ("l1 = 0.5 ", "", "missing key `arm.l1`"),
             ("m2 = 1.55", "m2 = 1.55\nm3 = 1.0", "unknown key `arm.m3`"),
             ("l2 = 0.5 ", "l2 = 0.0 ", "`arm.l2` = 0: must be positive"),
-            ("mass = 32.1", "mass = -1.0", "`door.mass` = -1: must be positive"),
-            ("i1 = 0.129", "i1 = nan", "`arm.i1` = NaN: must be a finite number"),
+            (
+                "mass = 32.1",
+                "mass = -1.0",
+                "`door.mass` = -1: must be positive",
+            ),
+            (
+                "i1 = 0.129",
+                "i1 = nan",
+                "`arm.i1` = NaN: must be a finite number",
+            ),
             ("i2 = 0.0323", "i2 = \"x\"", "`arm.i2` has the wrong type"),
-            ("c1 = 0.25", "c1 = 0.7", "`arm.c1` = 0.7: the centre of mass lies outside"),
+            (
+                "c1 = 0.25",
+                "c1 = 0.7",
+                "`arm.c1` = 0.7: the centre of mass lies outside",
+            ),
             ("segments = 4", "segments = 0", "`task.segments` = 0"),
             ("duration = 2.0", "duration = -2.0", "`task.duration` = -2"),
         ];

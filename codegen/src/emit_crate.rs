@@ -1,0 +1,167 @@
+//! The crate-level files of `generated/`: `lib.rs` (module list and the
+//! `Model` dispatch enum) and `math.rs` (from `codegen/templates/math.rs`).
+
+use proc_macro2::TokenStream;
+use quote::{format_ident, quote};
+
+use crate::emit::{header, render};
+use crate::model::Model;
+use crate::params::MECHANISM_KEYS;
+
+/// The math helpers, copied with a header.
+pub fn math() -> String {
+    format!(
+        "{}{}",
+        header("codegen/templates/math.rs"),
+        include_str!("../templates/math.rs")
+    )
+}
+
+fn variant(module: &str) -> proc_macro2::Ident {
+    let camel: String = module
+        .split('_')
+        .map(|w| {
+            let mut c = w.chars();
+            c.next()
+                .map(|f| f.to_ascii_uppercase().to_string() + c.as_str())
+                .unwrap_or_default()
+        })
+        .collect();
+    format_ident!("{}", camel)
+}
+
+/// `lib.rs`: `folded` are the params-file models in order, then `generic`.
+pub fn lib(folded: &[&Model], generic: &Model) -> String {
+    let all: Vec<&Model> = folded.iter().copied().chain([generic]).collect();
+    let mods = all.iter().map(|m| {
+        let name = format_ident!("{}", m.name);
+        let doc = match &m.source {
+            Some(s) => format!(" Folded from `{s}`."),
+            None => " Every parameter at run time.".to_owned(),
+        };
+        quote!(#[doc = #doc] #[rustfmt::skip] pub mod #name;)
+    });
+    let variants = all.iter().map(|m| {
+        let v = variant(&m.name);
+        let module = format_ident!("{}", m.name);
+        let doc = format!(" [`{}`] with its runtime parameters.", m.name);
+        quote!(#[doc = #doc] #v(#module::Params),)
+    });
+    let names = all.iter().map(|m| {
+        let v = variant(&m.name);
+        let n = &m.name;
+        quote!(Model::#v(_) => #n,)
+    });
+    let selects = folded.iter().map(|m| {
+        let v = variant(&m.name);
+        let module = format_ident!("{}", m.name);
+        quote! {
+            if matches(#module::FOLDED, values) {
+                return Model::#v(#module::Params::from_fn(|k| value(values, k)));
+            }
+        }
+    });
+    let generic_variant = variant(&generic.name);
+    let keys = MECHANISM_KEYS.iter().map(|(s, k)| format!("{s}.{k}"));
+    let methods = generic.functions.iter().map(|f| method(f, &all));
+
+    let tokens = quote! {
+        //! Generated arm–door evaluators, one module per params file plus
+        //! `generic`. `no_std`, no dependencies; see `math` for the `std`
+        //! feature, and `OPCOUNTS.md` for the size of each function.
+        #![no_std]
+        #![cfg_attr(rustfmt, rustfmt::skip)]
+
+        #[cfg(feature = "std")]
+        extern crate std;
+
+        #[rustfmt::skip]
+        pub mod math;
+        #(#mods)*
+
+        /// Every mechanism parameter as "section.key", in the order of the
+        /// `values` arrays below.
+        pub const KEYS: [&str; 12] = [#(#keys),*];
+
+        /// A model with its runtime parameters: dispatch over the modules
+        /// without trait objects.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub enum Model {
+            #(#variants)*
+        }
+
+        fn value(values: &[f64; 12], key: &str) -> f64 {
+            KEYS.iter()
+                .zip(values)
+                .find(|(k, _)| **k == key)
+                .map_or(f64::NAN, |(_, v)| *v)
+        }
+
+        fn matches(folded: &[(&str, f64)], values: &[f64; 12]) -> bool {
+            folded.iter().all(|&(k, v)| value(values, k) == v)
+        }
+
+        impl Model {
+            /// The first folded model whose folded parameters all equal
+            /// `values` (in [`KEYS`] order) exactly, else `generic`.
+            pub fn select(values: &[f64; 12]) -> Model {
+                #(#selects)*
+                Model::generic(values)
+            }
+
+            /// The `generic` model with `values` (in [`KEYS`] order).
+            pub fn generic(values: &[f64; 12]) -> Model {
+                Model::#generic_variant(generic::Params::from_fn(|k| value(values, k)))
+            }
+
+            /// The module's name.
+            pub fn module(&self) -> &'static str {
+                match self {
+                    #(#names)*
+                }
+            }
+
+            /// Whether parameters are folded (any model but `generic`).
+            pub fn is_folded(&self) -> bool {
+                !matches!(self, Model::#generic_variant(_))
+            }
+
+            #(#methods)*
+        }
+    };
+    render(&header("params/*.toml"), tokens)
+}
+
+/// A `Model` method forwarding to each module's function of that name.
+fn method(f: &crate::model::Function, all: &[&Model]) -> TokenStream {
+    let name = format_ident!("{}", f.name);
+    let args: Vec<(proc_macro2::Ident, syn::Type)> = f
+        .args
+        .iter()
+        .filter(|a| a.name != "p")
+        .map(|a| {
+            (
+                format_ident!("{}", a.name),
+                syn::parse_str(a.ty).expect("valid type"),
+            )
+        })
+        .collect();
+    let params = args.iter().map(|(n, t)| quote!(#n: #t));
+    let names: Vec<_> = args.iter().map(|(n, _)| n.clone()).collect();
+    let arms = all.iter().map(|m| {
+        let v = variant(&m.name);
+        let module = format_ident!("{}", m.name);
+        quote!(Model::#v(p) => #module::#name(p, #(#names),*),)
+    });
+    let ret = crate::emit::return_type(&f.dims);
+    let doc = format!(" {}", f.doc);
+    quote! {
+        #[doc = #doc]
+        #[inline]
+        pub fn #name(&self, #(#params),*) -> #ret {
+            match self {
+                #(#arms)*
+            }
+        }
+    }
+}

@@ -1,0 +1,217 @@
+//! The pipeline, from params files to the text of every generated file:
+//! validate all inputs, then derive → fold → CSE → emit per model. Nothing
+//! here writes to disk, so a bad input can never leave a partial output.
+
+use std::collections::BTreeSet;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use thiserror::Error;
+
+use crate::cse::{OpCounts, Program};
+use crate::emit::{self, REGENERATE};
+use crate::emit_crate;
+use crate::model::{self, Folding, Model};
+use crate::params::{self, ParamsError, ParamsFile};
+
+/// Why generation was refused.
+#[derive(Debug, Error)]
+pub enum GenerateError {
+    #[error(transparent)]
+    Params(#[from] ParamsError),
+    #[error("{path}: `name` = {name:?}: {problem}")]
+    Name {
+        path: PathBuf,
+        name: String,
+        problem: String,
+    },
+    #[error("{dir}: cannot list params files: {source}")]
+    ListDir {
+        dir: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{dir}: no params files (*.toml)")]
+    NoParams { dir: PathBuf },
+}
+
+/// Module names that a params file may not take.
+const RESERVED: [&str; 4] = ["generic", "math", "lib", "opcounts"];
+
+/// One input: the path as written in headers, and its contents.
+pub struct Input {
+    pub label: String,
+    pub file: ParamsFile,
+}
+
+/// One row of the operation-count table.
+pub struct OpRow {
+    pub module: String,
+    pub function: String,
+    pub before: OpCounts,
+    pub after: OpCounts,
+}
+
+/// The generated crate's source files, by file name, plus the op counts.
+pub struct Output {
+    /// (file name inside `generated/src`, contents), sorted by name.
+    pub files: Vec<(String, String)>,
+    pub opcounts: Vec<OpRow>,
+}
+
+/// The workspace root (parent of this crate).
+pub fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("codegen lives inside the workspace")
+        .to_owned()
+}
+
+/// Every `params/*.toml` of the workspace, sorted by file name.
+pub fn default_params() -> Result<Vec<PathBuf>, GenerateError> {
+    let dir = workspace_root().join("params");
+    let entries = std::fs::read_dir(&dir).map_err(|source| GenerateError::ListDir {
+        dir: dir.clone(),
+        source,
+    })?;
+    let mut files: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        return Err(GenerateError::NoParams { dir });
+    }
+    Ok(files)
+}
+
+/// Loads and validates every file before anything is generated. Labels
+/// are paths relative to the workspace root when inside it.
+pub fn load_all(paths: &[PathBuf]) -> Result<Vec<Input>, GenerateError> {
+    let root = workspace_root();
+    let mut inputs: Vec<Input> = Vec::new();
+    let mut names = BTreeSet::new();
+    for path in paths {
+        let file = params::load(path)?;
+        let label = path
+            .canonicalize()
+            .ok()
+            .and_then(|p| {
+                p.strip_prefix(root.canonicalize().ok()?)
+                    .ok()
+                    .map(Path::to_owned)
+            })
+            .unwrap_or_else(|| path.clone())
+            .display()
+            .to_string();
+        let problem = if RESERVED.contains(&file.name.as_str()) {
+            Some("is reserved for a generated module".to_owned())
+        } else if !names.insert(file.name.clone()) {
+            Some("is already the name of another params file".to_owned())
+        } else {
+            None
+        };
+        if let Some(problem) = problem {
+            return Err(GenerateError::Name {
+                path: path.clone(),
+                name: file.name,
+                problem,
+            });
+        }
+        inputs.push(Input { label, file });
+    }
+    Ok(inputs)
+}
+
+/// Generates every file in memory.
+pub fn generate(inputs: &[Input]) -> Output {
+    let models: Vec<Model> = inputs
+        .iter()
+        .map(|i| {
+            model::build(
+                &i.file.name,
+                Some(&i.label),
+                Folding::File {
+                    mechanism: &i.file.mechanism,
+                    runtime: &i.file.runtime,
+                },
+            )
+        })
+        .collect();
+    let generic = model::build("generic", None, Folding::Generic);
+
+    let mut files = Vec::new();
+    let mut opcounts = Vec::new();
+    for m in models.iter().chain([&generic]) {
+        let source = m
+            .source
+            .clone()
+            .unwrap_or_else(|| "the mechanism description (no params file)".to_owned());
+        files.push((format!("{}.rs", m.name), emit::module(m, &source)));
+        for f in &m.functions {
+            let p = Program::new(&m.arena, &f.outputs);
+            opcounts.push(OpRow {
+                module: m.name.clone(),
+                function: f.name.to_owned(),
+                before: p.counts_before(&m.arena),
+                after: p.counts_after(&m.arena),
+            });
+        }
+    }
+    let folded: Vec<&Model> = models.iter().collect();
+    files.push(("lib.rs".to_owned(), emit_crate::lib(&folded, &generic)));
+    files.push(("math.rs".to_owned(), emit_crate::math()));
+    files.sort();
+    Output { files, opcounts }
+}
+
+/// The default run: every params file of the workspace.
+pub fn generate_default() -> Result<Output, GenerateError> {
+    let inputs = load_all(&default_params()?)?;
+    Ok(generate(&inputs))
+}
+
+fn count(x: f64) -> String {
+    if x < 1e15 {
+        format!("{x:.0}")
+    } else {
+        format!("{x:.2e}")
+    }
+}
+
+/// The op-count table as Markdown.
+pub fn opcounts_markdown(rows: &[OpRow]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "<!-- @generated by codegen; regenerate with: {REGENERATE} -->\n\
+         # Operation counts of the generated evaluators\n\n\
+         Per emitted function: additions (+, −), multiplications (integer powers \
+         counted as their multiplications), divisions and transcendental calls \
+         (sin, cos, sqrt, atan2, acos), before CSE (the outputs written out as \
+         trees) → after CSE (the emitted straight-line code). Negations and \
+         min/max/signum are not counted. Regenerate with `{REGENERATE}`.\n"
+    );
+    let mut module = "";
+    for r in rows {
+        if r.module != module {
+            module = &r.module;
+            let _ = writeln!(
+                s,
+                "\n## `generated::{module}`\n\n\
+                 | function | adds | muls | divs | transcendental |\n\
+                 |---|---:|---:|---:|---:|"
+            );
+        }
+        let cell = |b: f64, a: f64| format!("{} → {}", count(b), count(a));
+        let _ = writeln!(
+            s,
+            "| `{}` | {} | {} | {} | {} |",
+            r.function,
+            cell(r.before.adds, r.after.adds),
+            cell(r.before.muls, r.after.muls),
+            cell(r.before.divs, r.after.divs),
+            cell(r.before.transcendental, r.after.transcendental),
+        );
+    }
+    s
+}
