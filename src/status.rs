@@ -1,0 +1,60 @@
+//! Per-base-location outcome: `ok | unreachable | singular | failed`, each
+//! with a reason. Costs travel as `Option<f64>` beside the status, never as
+//! NaN or infinity.
+
+use std::fmt;
+
+/// What happened at one base location.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[serde(rename_all = "snake_case", tag = "status")]
+pub enum PointStatus {
+    /// Solved; the cost is the optimum over the motion.
+    Ok,
+    /// Part of the knob's arc is out of the arm's reach.
+    Unreachable { reason: String },
+    /// The arm is stretched or folded at some instant. Never a candidate
+    /// for the best point: a naive evaluation misses the impulse there.
+    /// `rest_cost` is the optimum with rest (φ̈ = φ⃛ = 0) enforced at the
+    /// singular end(s), where that is possible — information only.
+    Singular {
+        reason: String,
+        rest_cost: Option<f64>,
+    },
+    /// The solver did not converge (iteration limit, line-search failure...).
+    Failed { reason: String },
+}
+
+impl PointStatus {
+    /// "ok", "unreachable", "singular" or "failed".
+    pub fn label(&self) -> &'static str {
+        match self {
+            PointStatus::Ok => "ok",
+            PointStatus::Unreachable { .. } => "unreachable",
+            PointStatus::Singular { .. } => "singular",
+            PointStatus::Failed { .. } => "failed",
+        }
+    }
+
+    /// The reason, for every status but `ok`.
+    pub fn reason(&self) -> Option<&str> {
+        match self {
+            PointStatus::Ok => None,
+            PointStatus::Unreachable { reason }
+            | PointStatus::Singular { reason, .. }
+            | PointStatus::Failed { reason } => Some(reason),
+        }
+    }
+
+    pub fn is_ok(&self) -> bool {
+        matches!(self, PointStatus::Ok)
+    }
+}
+
+impl fmt::Display for PointStatus {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.reason() {
+            None => f.write_str(self.label()),
+            Some(r) => write!(f, "{}: {r}", self.label()),
+        }
+    }
+}
