@@ -5,6 +5,7 @@ pub mod degenerate;
 pub mod dynamics;
 pub mod energy;
 pub mod force_limit;
+pub mod generated_model;
 pub mod handwritten;
 pub mod cost;
 pub mod grid;
