@@ -15,3 +15,4 @@ pub mod reach;
 pub mod solver;
 pub mod spline;
 pub mod status;
+pub mod refine;
