@@ -7,6 +7,8 @@ pub mod energy;
 pub mod force_limit;
 pub mod generated_model;
 pub mod handwritten;
+pub mod history;
+pub mod model;
 pub mod cost;
 pub mod grid;
 pub mod optimizer;

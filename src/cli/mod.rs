@@ -1,0 +1,9 @@
+//! The commands of `door-opt`, one module each.
+
+pub mod args;
+pub mod common;
+pub mod grid;
+pub mod optimize;
+pub mod plot;
+pub mod reproduce;
+pub mod singular;

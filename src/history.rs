@@ -1,0 +1,94 @@
+//! Time histories of a solved motion: φ, φ̇, φ̈, τ and F on a uniform grid
+//! that includes t = 0 and t = T, and their peaks.
+
+use serde::Serialize;
+
+use crate::dynamics::{Base, Dynamics};
+use crate::spline::Trajectory;
+
+/// One instant. `None` where the dynamics have no finite value there.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct Instant {
+    pub t: f64,
+    /// [φ, φ̇, φ̈].
+    pub phi: [f64; 3],
+    pub tau: Option<[f64; 2]>,
+    pub force: Option<[f64; 2]>,
+}
+
+/// The histories at `samples` uniform instants (at least 2), ends included.
+pub fn history<D: Dynamics>(
+    d: &D,
+    traj: &Trajectory,
+    base: Base,
+    duration: f64,
+    samples: usize,
+) -> Vec<Instant> {
+    let samples = samples.max(2);
+    (0..samples)
+        .map(|k| {
+            let t = duration * k as f64 / (samples - 1) as f64;
+            let e = traj.eval(t);
+            let phi = [e[0], e[1], e[2]];
+            let s = d.sample(&phi, &base);
+            let finite = |v: [f64; 2]| v.iter().all(|x| x.is_finite()).then_some(v);
+            Instant {
+                t,
+                phi,
+                tau: finite(s.tau),
+                force: finite(s.force),
+            }
+        })
+        .collect()
+}
+
+/// Peaks over a history: max ‖F‖, max |τ_i|, and where.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct Peaks {
+    /// max ‖F‖ [N] and its time.
+    pub force: Option<(f64, f64)>,
+    /// max over i and t of |τ_i| [N m] and its time.
+    pub torque: Option<(f64, f64)>,
+}
+
+pub fn peaks(h: &[Instant]) -> Peaks {
+    let mut force: Option<(f64, f64)> = None;
+    let mut torque: Option<(f64, f64)> = None;
+    for i in h {
+        if let Some(f) = i.force {
+            let n = f[0].hypot(f[1]);
+            if force.is_none_or(|(m, _)| n > m) {
+                force = Some((n, i.t));
+            }
+        }
+        if let Some(t) = i.tau {
+            let n = t[0].abs().max(t[1].abs());
+            if torque.is_none_or(|(m, _)| n > m) {
+                torque = Some((n, i.t));
+            }
+        }
+    }
+    Peaks { force, torque }
+}
+
+/// CSV text: t, φ, φ̇, φ̈, τ1, τ2, F1, F2; an empty field where no finite
+/// value exists.
+pub fn to_csv(h: &[Instant]) -> String {
+    let mut out = String::from("t,phi,phi_d,phi_dd,tau1,tau2,F1,F2\n");
+    let pair = |v: Option<[f64; 2]>| match v {
+        Some([a, b]) => format!("{a:.12e},{b:.12e}"),
+        None => ",".to_owned(),
+    };
+    for i in h {
+        out.push_str(&format!(
+            "{:.12e},{:.12e},{:.12e},{:.12e},{},{}\n",
+            i.t,
+            i.phi[0],
+            i.phi[1],
+            i.phi[2],
+            pair(i.tau),
+            pair(i.force)
+        ));
+    }
+    out
+}
