@@ -1,0 +1,114 @@
+//! Plain, serialisable data behind every figure, so `door-opt plot` can
+//! redraw from JSON alone without recomputing anything.
+
+use serde::{Deserialize, Serialize};
+
+/// What happened at one grid cell of a cost map.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CellStatus {
+    /// The optimiser converged; the cell has a cost.
+    Ok,
+    /// Some point of the knob's arc is out of the arm's reach.
+    Unreachable,
+    /// The arm is stretched or folded at t = 0 or t = T.
+    Singular,
+    /// The optimiser did not return a usable cost.
+    Failed,
+    /// No motion satisfies the constraints (e.g. the joint-force limit).
+    Infeasible,
+}
+
+/// Optimal cost over a rectangular grid of base locations (Fig. 2, Fig. 3).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CostMap {
+    pub title: String,
+    /// Grid abscissae x_b [m], increasing.
+    pub x: Vec<f64>,
+    /// Grid ordinates y_b [m], increasing.
+    pub y: Vec<f64>,
+    /// `cost[iy][ix]` at (x[ix], y[iy]); `None` where the status is not ok.
+    pub cost: Vec<Vec<Option<f64>>>,
+    /// `status[iy][ix]`, same shape as `cost`.
+    pub status: Vec<Vec<CellStatus>>,
+    /// Best base location found, drawn and labelled "optimum".
+    pub optimum: [f64; 2],
+    /// The singular location S, drawn and labelled "S" when given.
+    pub singular_location: Option<[f64; 2]>,
+    /// Symbol of the cost in the colour-bar label, e.g. "J".
+    pub cost_label: String,
+    /// Unit of the cost, e.g. "N²·m²·s".
+    pub unit: String,
+}
+
+/// One curve of a time history.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Series {
+    /// Legend entry, e.g. "τ1" or "‖F‖ without limit".
+    pub name: String,
+    /// Quantity on the y axis, e.g. "τ". Series with equal `axis` and
+    /// `unit` share a panel; different ones are stacked in panels.
+    pub axis: String,
+    pub unit: String,
+    pub values: Vec<f64>,
+    /// Own sample times, when they differ from the history's `t`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub t: Option<Vec<f64>>,
+}
+
+/// A dashed horizontal reference line, e.g. F_max.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HLine {
+    pub label: String,
+    pub value: f64,
+    /// Panel it belongs to (a series' `axis`); the first panel if none matches.
+    pub axis: String,
+}
+
+/// Quantities against time t [s] (Fig. 4, 5, 8, 9).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TimeHistory {
+    pub title: String,
+    /// Sample times [s] shared by every series without its own `t`.
+    pub t: Vec<f64>,
+    pub series: Vec<Series>,
+    #[serde(default)]
+    pub hlines: Vec<HLine>,
+}
+
+/// The mechanism's pose at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Frame {
+    /// Time [s].
+    pub t: f64,
+    /// Joint angles [θ1, θ2] [rad], θ1 from +x, θ2 relative to link 1.
+    pub theta: [f64; 2],
+    /// Door angle φ [rad]; the knob is at (−l3 cos φ, −l3 sin φ).
+    pub phi: f64,
+}
+
+/// Arm and door drawn to scale (Fig. 6 and the motion strip).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Mechanism {
+    pub title: String,
+    /// Link lengths [l1, l2, l3] [m]; l3 is hinge to knob.
+    pub lengths: [f64; 3],
+    /// Robot base (Joint 1) [m]; the door hinge (Joint 4) is the origin.
+    pub base: [f64; 2],
+    /// Label of the base, e.g. "S" or "optimum".
+    pub base_label: String,
+    /// Poses in time order; the end-pose figure uses the first and last.
+    pub frames: Vec<Frame>,
+}
+
+/// Everything `draw_all` draws, each entry under its file stem.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct FigureSet {
+    pub maps: Vec<(String, CostMap)>,
+    pub histories: Vec<(String, TimeHistory)>,
+    /// Drawn as the end poses at t = 0 and t = T (Fig. 6).
+    pub mechanisms: Vec<(String, Mechanism)>,
+    /// Drawn as a strip of frames, plus `<stem>_anim.svg`, an animated SVG.
+    #[serde(default)]
+    pub motions: Vec<(String, Mechanism)>,
+}
