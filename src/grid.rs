@@ -50,7 +50,7 @@ impl GridSpec {
     }
 
     /// The number of points.
-    pub fn len(&self) -> Result<usize, GridError> {
+    pub fn count(&self) -> Result<usize, GridError> {
         self.shape().map(|(a, b)| a * b)
     }
 

@@ -202,7 +202,13 @@ impl<'a, D: Dynamics> Optimizer<'a, D> {
             start: at.iter().any(|(w, _)| *w == Where::Start),
             end: at.iter().any(|(w, _)| *w == Where::End),
         };
-        if interior || !self.opts.solve_singular || !rest.any() {
+        // Folded with l1 = l2 puts the knob on the base: θ1 is undefined there.
+        let through_base =
+            self.reach.folds_to_zero() && at.iter().any(|(_, l)| *l == Limit::Folded);
+        if through_base {
+            reason.push_str(" (the knob passes through the base, θ1 is undefined)");
+        }
+        if interior || through_base || !self.opts.solve_singular || !rest.any() {
             let status = PointStatus::Singular {
                 reason,
                 rest_cost: None,
@@ -247,8 +253,8 @@ impl<'a, D: Dynamics> Optimizer<'a, D> {
             None
         };
         reason.push_str(match rest_cost {
-            Some(_) => "; rest_cost is the optimum with φ̈ = φ⃛ = 0 at that end",
-            None => "; the solve with rest at that end did not converge",
+            Some(_) => "; rest_cost is the optimum with φ̈ = φ⃛ = 0 at the singular end(s)",
+            None => "; the solve with rest at the singular end(s) did not converge",
         });
         let status = PointStatus::Singular { reason, rest_cost };
         result(status, None, Some(rep), maps.len())

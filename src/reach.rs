@@ -73,6 +73,11 @@ impl Reachability {
         }
     }
 
+    /// Whether the folded reach |l1 − l2| is zero (equal links).
+    pub fn folds_to_zero(&self) -> bool {
+        self.r_min == 0.0
+    }
+
     /// The knob position at door angle φ (5).
     pub fn knob(&self, phi: f64) -> [f64; 2] {
         [-self.l3 * phi.cos(), -self.l3 * phi.sin()]

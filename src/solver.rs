@@ -211,9 +211,12 @@ struct Problem<'a, D: Dynamics> {
     x0: Vec<f64>,
     t: Vec<f64>,
     scratch: RefCell<Scratch>,
-    cache: RefCell<Option<(Vec<f64>, f64, Vec<f64>)>>,
+    cache: RefCell<Option<Evaluation>>,
     kernel_passes: &'a Cell<u64>,
 }
+
+/// (z, J/J₀, ∂/∂z) of the last evaluation.
+type Evaluation = (Vec<f64>, f64, Vec<f64>);
 
 struct Scratch {
     y: Vec<f64>,
@@ -324,9 +327,13 @@ pub fn solve<D: Dynamics>(
 
     // A warm start is used only if it is feasible and no worse than the cubic.
     let mut x0 = cold();
-    let mut j0 = cost.value(&y_of(&x0));
+    // A start needs a finite gradient too: the model's derivatives can
+    // overflow where its value does not (θ2 → 0 at a singular end).
+    let mut gscratch = vec![0.0; dim];
+    let mut feasible = |x: &[f64]| cost.value_grad(&y_of(x), &mut gscratch);
+    let mut j0 = feasible(&x0);
     if let Some(w) = start.filter(|w| w.len() == dim) {
-        if let Some(jw) = cost.value(&y_of(w)) {
+        if let Some(jw) = feasible(w) {
             if j0.is_none_or(|j| jw < j) {
                 x0 = w.to_vec();
                 j0 = Some(jw);
@@ -445,8 +452,11 @@ pub fn solve<D: Dynamics>(
             }
             report(x, Some(scaled * j0), stop, it, ce, ge, Some(gn))
         }
-        // Unreachable: the best point always had a finite cost.
-        None => report(x, Some(j), stop, it, ce, ge, None),
+        // The best point had a finite cost; only its gradient can fail.
+        None => {
+            let stop = StopReason::Failed("non-finite gradient at the solution".into());
+            report(x, Some(j), stop, it, ce, ge, None)
+        }
     }
 }
 

@@ -335,12 +335,12 @@ impl Subspace {
             for r in [2usize, 3] {
                 let mut row = vec![0.0; np];
                 let mut c = 0.0;
-                for k in 0..=DEGREE {
+                for (k, &bk) in b[r].iter().enumerate() {
                     let (lr, lc) = map.row(piece, k);
                     for (x, l) in row.iter_mut().zip(lr) {
-                        *x += b[r][k] * l;
+                        *x += bk * l;
                     }
-                    c += b[r][k] * lc;
+                    c += bk * lc;
                 }
                 cons.push((row, c));
             }
@@ -464,8 +464,8 @@ impl Subspace {
         y[..nk].copy_from_slice(&phi_hat[..nk]);
         // ef_p for these knots (w = 0); the null-space columns are orthonormal.
         let at_zero = self.phi_hat(&y);
-        for c in nk..self.dim {
-            y[c] = (nk..phi_hat.len())
+        for (c, yc) in y.iter_mut().enumerate().skip(nk) {
+            *yc = (nk..phi_hat.len())
                 .map(|r| self.p[r * self.dim + c] * (phi_hat[r] - at_zero[r]))
                 .sum();
         }

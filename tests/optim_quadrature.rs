@@ -1,0 +1,96 @@
+//! Convergence of the cost in the number of quadrature nodes, at the
+//! optimal motion of a regular base and of bases close to the singular
+//! location S, where the torque has a sharp boundary layer at t = 0 and T.
+//! Run with `--nocapture` to see the tables.
+
+use std::path::Path;
+
+use door::cost::{Cost, NodeMaps};
+use door::generated_model::GeneratedModel;
+use door::optimizer::{Optimizer, Options};
+use door::quadrature::{Grading, QuadOptions, Rule};
+use door::reach::Reach;
+use door::solver::Coordinates;
+use door::spline::{RestEnds, SplineKind, Subspace};
+
+#[test]
+fn cost_converges_to_1e_minus_9_regular_and_near_s() {
+    let p = codegen::params::load(Path::new("params/paper.toml")).unwrap();
+    let model = GeneratedModel::for_mechanism(&p.mechanism);
+    let opt = Optimizer::new(&model, &p.mechanism, &p.task, Options::default());
+    let map = opt.spline();
+    let sub = Subspace::new(map, SplineKind::Quintic, RestEnds::NONE).unwrap();
+    let s = opt.reachability().singular_location().unwrap();
+    let bases = [
+        ("regular", [-0.6, -0.7]),
+        ("coarse optimum", [-0.9, -0.9]),
+        ("fine optimum", [-0.911, -0.911]),
+        ("S + 1e-6", [s[0] + 1e-6, s[1] + 1e-6]),
+    ];
+    for (label, base) in bases {
+        let r = opt.solve_at(base, None);
+        let rep = r.report.as_ref().unwrap();
+        let Reach::Usable { margins, .. } = opt.reachability().check(&base) else {
+            panic!()
+        };
+        let coords = Coordinates {
+            n_knots: 3,
+            final_angle: map.final_angle(),
+        };
+        let mut y = vec![0.0; sub.dim()];
+        let mut sm = vec![0.0; 4];
+        coords.to_y(&rep.x, &mut y, &mut sm);
+        let window = opt.reachability().phi_window(&base);
+        let j = |rule: &Rule| {
+            let maps = NodeMaps::new(map, &sub, rule);
+            Cost {
+                dynamics: &model,
+                base,
+                maps: &maps,
+                window,
+            }
+            .value(&y)
+            .unwrap()
+        };
+        // Reference: far more levels and nodes than any default.
+        let g = |levels, ratio, nodes| {
+            Some(Grading {
+                levels,
+                ratio,
+                nodes,
+            })
+        };
+        let reference = j(&Rule::graded(2.0, 4, 30, g(60, 0.3, 20), g(60, 0.3, 20)));
+        println!(
+            "{label} {base:?}: margin {:.2e}, J_ref = {reference:.12}",
+            margins[0]
+        );
+        let mut errors = Vec::new();
+        for m in [4, 6, 8, 10, 12] {
+            let q = QuadOptions {
+                nodes_per_segment: m,
+                near_nodes_per_segment: m,
+                graded_nodes: m,
+                ..QuadOptions::default()
+            };
+            let rule = q.rule(2.0, 4, margins);
+            let e = (j(&rule) - reference).abs() / reference;
+            println!(
+                "  {m:2} nodes per (sub)interval: {:4} nodes, rel. error {e:.1e}",
+                rule.len()
+            );
+            errors.push(e);
+        }
+        let rule = QuadOptions::default().rule(2.0, 4, margins);
+        let e = (j(&rule) - reference).abs() / reference;
+        println!("  default rule: {} nodes, rel. error {e:.1e}", rule.len());
+        assert!(e < 1e-9, "{label}: {e:e}");
+        assert!(errors[4] < errors[0], "{label}: no convergence {errors:?}");
+        if label.starts_with('S') {
+            // Without grading the boundary layer is not resolved at all.
+            let u = (j(&Rule::uniform(2.0, 4, 12)) - reference).abs() / reference;
+            println!("  uniform 12 per piece: rel. error {u:.1e}");
+            assert!(u > 1e-6);
+        }
+    }
+}
