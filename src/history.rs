@@ -3,8 +3,12 @@
 
 use serde::Serialize;
 
-use crate::dynamics::{Base, Dynamics};
+use crate::dynamics::{Base, Dynamics, Sample};
+use crate::singular_limit::stretched_limit;
 use crate::spline::Trajectory;
+
+/// Relative stretch below which an end counts as singular for its limit.
+const STRETCH_TOL: f64 = 1e-9;
 
 /// One instant. `None` where the dynamics have no finite value there.
 #[derive(Clone, Copy, Debug, Serialize, PartialEq)]
@@ -14,6 +18,40 @@ pub struct Instant {
     pub phi: [f64; 3],
     pub tau: Option<[f64; 2]>,
     pub force: Option<[f64; 2]>,
+}
+
+/// φ⁽⁴⁾ at t = 0 (`end` false) or t = T (`end` true).
+pub fn fourth_derivative_at_end(traj: &Trajectory, duration: f64, end: bool) -> f64 {
+    let c = traj.coefficients();
+    let h = duration / c.len() as f64;
+    match (end, c.first(), c.last()) {
+        (false, Some(p), _) => 24.0 * p[4],
+        (true, _, Some(p)) => 24.0 * p[4] + 120.0 * p[5] * h,
+        _ => f64::NAN,
+    }
+}
+
+/// The sample at t, or at an end where the arm is stretched at rest, its
+/// one-sided limit (see [`crate::singular_limit`]).
+pub fn sample_at<D: Dynamics>(
+    d: &D,
+    traj: &Trajectory,
+    base: Base,
+    duration: f64,
+    t: f64,
+) -> Sample {
+    let e = traj.eval(t);
+    if t == 0.0 || t == duration {
+        // At a stretched end the regular formulas are 0/0 (or rounding noise).
+        let phi4 = fourth_derivative_at_end(traj, duration, t == duration);
+        let at_rest = e[1].abs() + e[2].abs() + e[3].abs() <= 1e-9 * (1.0 + phi4.abs());
+        if at_rest {
+            if let Some(s) = stretched_limit(d, &base, e[0], phi4, STRETCH_TOL) {
+                return s;
+            }
+        }
+    }
+    d.sample(&[e[0], e[1], e[2]], &base)
 }
 
 /// The histories at `samples` uniform instants (at least 2), ends included.
@@ -30,7 +68,7 @@ pub fn history<D: Dynamics>(
             let t = duration * k as f64 / (samples - 1) as f64;
             let e = traj.eval(t);
             let phi = [e[0], e[1], e[2]];
-            let s = d.sample(&phi, &base);
+            let s = sample_at(d, traj, base, duration, t);
             let finite = |v: [f64; 2]| v.iter().all(|x| x.is_finite()).then_some(v);
             Instant {
                 t,

@@ -15,6 +15,7 @@ pub mod grid;
 pub mod optimizer;
 pub mod quadrature;
 pub mod reach;
+pub mod singular_limit;
 pub mod singular_report;
 pub mod solver;
 pub mod spline;

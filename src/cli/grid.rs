@@ -24,7 +24,7 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
     let y = parse_range(&a.y, "y").map_err(|e| usage(anyhow!(e)))?;
     let _fmax = check_fmax(a.fmax)?;
     let spec = GridSpec { x, y, step: a.step };
-    let n = spec.len().map_err(usage)?;
+    let n = spec.count().map_err(usage)?;
     let setup = Setup::new(c)?;
     let file = &setup.source.file;
     door::with_evaluator!(&setup.evaluator, d => {

@@ -1,0 +1,66 @@
+//! At the singular location S itself (rest enforced at both ends) the time
+//! histories are finite, and their values at t = 0 and t = T, one-sided
+//! limits through (21), agree with the regular formulas just inside (0, T).
+
+use door::dynamics::Dynamics;
+use door::generated_model::GeneratedModel;
+use door::handwritten::Handwritten;
+use door::history::{history, sample_at};
+use door::model::ModelSource;
+use door::optimizer::{Optimizer, Options};
+use door::reach::Reachability;
+
+fn check<D: Dynamics>(d: &D) {
+    let f = ModelSource::paper().file;
+    let s = Reachability::new(&f.mechanism, &f.task)
+        .singular_location()
+        .unwrap();
+    let opt = Optimizer::new(d, &f.mechanism, &f.task, Options::default());
+    let r = opt.solve_at(s, None);
+    assert_eq!(r.status.label(), "singular");
+    let rep = r.report.expect("the rest-enforced solve at S");
+    let traj = opt.trajectory(&rep.phi);
+    let t_end = f.task.duration;
+
+    let h = history(d, &traj, s, t_end, 401);
+    for i in &h {
+        let (tau, force) = (i.tau.expect("finite τ"), i.force.expect("finite F"));
+        assert!(tau.iter().chain(&force).all(|v| v.is_finite()), "{i:?}");
+    }
+    for (end, inside) in [(0.0, [1e-2, 1e-3]), (t_end, [t_end - 1e-2, t_end - 1e-3])] {
+        let lim = sample_at(d, &traj, s, t_end, end);
+        let scale = lim.tau[0].hypot(lim.tau[1]);
+        assert!(
+            scale > 1e-6,
+            "a bounded, non-zero torque at the end: {lim:?}"
+        );
+        let err = |t: f64| {
+            let v = sample_at(d, &traj, s, t_end, t);
+            (v.tau[0] - lim.tau[0]).hypot(v.tau[1] - lim.tau[1]) / scale
+        };
+        let (far, near) = (err(inside[0]), err(inside[1]));
+        // The regular values approach the limit like O(t): ten times closer
+        // for a ten times shorter time. (Much closer than 1e-3 s the float
+        // rounding of S itself, θ2 ≈ 2e-8 at the end, takes over.)
+        assert!(
+            near < 3e-3,
+            "limit at t = {end}: relative error {near} just inside"
+        );
+        assert!(
+            (5.0..20.0).contains(&(far / near)),
+            "O(t) convergence: {far} then {near}"
+        );
+    }
+}
+
+#[test]
+fn generated_histories_at_s_are_finite_and_continuous() {
+    check(&GeneratedModel::for_mechanism(
+        &ModelSource::paper().file.mechanism,
+    ));
+}
+
+#[test]
+fn handwritten_histories_at_s_are_finite_and_continuous() {
+    check(&Handwritten::new(ModelSource::paper().file.mechanism));
+}
