@@ -80,9 +80,7 @@ impl<'a, D: Dynamics> Optimizer<'a, D> {
         let map = SplineMap::new(task);
         let free = Subspace::new(&map, opts.kind, RestEnds::NONE)
             .expect("no rest conditions: always feasible");
-        let rule = opts
-            .quad
-            .rule(map.duration(), map.segments(), [f64::INFINITY; 2]);
+        let rule = Rule::uniform(map.duration(), map.segments(), opts.quad.nodes_per_segment);
         let regular = NodeMaps::new(&map, &free, &rule);
         let rest = [(true, false), (false, true), (true, true)]
             .map(|(start, end)| Subspace::new(&map, opts.kind, RestEnds { start, end }));
@@ -116,15 +114,18 @@ impl<'a, D: Dynamics> Optimizer<'a, D> {
         self.map.trajectory(phi)
     }
 
-    /// The quadrature nodes for a usable base (shared table where no end is
-    /// near-singular).
-    fn node_maps(&self, margins: [f64; 2]) -> Option<NodeMaps> {
+    /// The quadrature nodes for a usable base: Ok(None) for the shared
+    /// regular table, Err(nodes per piece needed) where no rule within the
+    /// cap resolves the interior spike.
+    fn node_maps(&self, margins: [f64; 2], interior: f64) -> Result<Option<NodeMaps>, f64> {
         let q = &self.opts.quad;
-        if q.grading(margins[0]).is_none() && q.grading(margins[1]).is_none() {
-            return None;
+        if q.is_regular(margins, interior) {
+            return Ok(None);
         }
-        let rule = q.rule(self.map.duration(), self.map.segments(), margins);
-        Some(NodeMaps::new(&self.map, &self.free, &rule))
+        match q.rule(self.map.duration(), self.map.segments(), margins, interior) {
+            Some(rule) => Ok(Some(NodeMaps::new(&self.map, &self.free, &rule))),
+            None => Err((q.interior_factor / interior).ceil()),
+        }
     }
 
     /// Solves the motion at `base`, optionally warm-started from a
@@ -153,8 +154,22 @@ impl<'a, D: Dynamics> Optimizer<'a, D> {
                 result(PointStatus::Unreachable { reason }, None, None, 0)
             }
             Reach::Singular { at } => self.singular(base, &at, result),
-            Reach::Usable { margins, .. } => {
-                let own = self.node_maps(margins);
+            Reach::Usable {
+                margins, interior, ..
+            } => {
+                let own = match self.node_maps(margins, interior) {
+                    Ok(own) => own,
+                    Err(need) => {
+                        let reason = format!(
+                            "the knob passes within {:.2e} m of the arm's reach limit mid-motion: \
+                             resolving that torque spike needs ~{need} nodes per piece, above \
+                             the cap of {}",
+                            interior * self.reach.reach_max(),
+                            self.opts.quad.max_nodes_per_segment
+                        );
+                        return result(PointStatus::Failed { reason }, None, None, 0);
+                    }
+                };
                 let maps = own.as_ref().unwrap_or(&self.regular);
                 let setup = Setup {
                     map: &self.map,
@@ -264,13 +279,16 @@ impl<'a, D: Dynamics> Optimizer<'a, D> {
     /// with the rule the base itself would use. None where the base is not
     /// usable or the motion leaves the reachable window there.
     pub fn base_partials(&self, base: Base, report: &SolveReport) -> Option<(f64, [f64; 2])> {
-        let Reach::Usable { margins, .. } = self.reach.check(&base) else {
+        let Reach::Usable {
+            margins, interior, ..
+        } = self.reach.check(&base)
+        else {
             return None;
         };
         if report.x.len() != self.free.dim() {
             return None;
         }
-        let own = self.node_maps(margins);
+        let own = self.node_maps(margins, interior).ok()?;
         let maps = own.as_ref().unwrap_or(&self.regular);
         let cost = Cost {
             dynamics: self.dynamics,

@@ -78,19 +78,29 @@ pub struct QuadOptions {
     /// wide: the layer's time scale grows like √margin (its width in φ is
     /// ∝ margin and φ − φ_end ∝ t² at rest).
     pub inner_factor: f64,
+    /// Where the knob passes close to the reach limits mid-motion (a base
+    /// next to the arc), the torque has a spike whose time and place depend
+    /// on the motion, so no grading can be placed in advance: every piece
+    /// gets ⌈interior_factor / margin⌉ nodes instead ...
+    pub interior_factor: f64,
+    /// ... up to this many; beyond it the base is reported as unresolved.
+    pub max_nodes_per_segment: usize,
 }
 
 impl Default for QuadOptions {
     fn default() -> Self {
-        // Chosen from the convergence study in tests/optim_quadrature.rs:
-        // ≤ 3e−10 relative error from regular bases to 1e−8 from S.
+        // Chosen from convergence studies at the optimal motions of the
+        // whole Sec. V coarse grid and of bases down to 1e−8 from S (see
+        // tests/optim_quadrature.rs): ≤ 2e−9 relative everywhere.
         QuadOptions {
-            nodes_per_segment: 10,
+            nodes_per_segment: 16,
             near_nodes_per_segment: 12,
             graded_nodes: 12,
             ratio: 0.3,
             grade_below: 0.05,
             inner_factor: 0.03,
+            interior_factor: 3.0,
+            max_nodes_per_segment: 160,
         }
     }
 }
@@ -110,16 +120,49 @@ impl QuadOptions {
         })
     }
 
+    /// Nodes per piece demanded by an interior margin, None past the cap.
+    pub fn interior_nodes(&self, interior: f64) -> Option<usize> {
+        let m = (self.interior_factor / interior.max(1e-300)).ceil();
+        (m <= self.max_nodes_per_segment as f64).then_some(m as usize)
+    }
+
     /// The rule for a base whose relative margins at t = 0 and t = T are
-    /// `margins`.
-    pub fn rule(&self, duration: f64, segments: usize, margins: [f64; 2]) -> Rule {
+    /// `margins` and whose smallest interior margin is `interior`
+    /// (see [`crate::reach::Reach::Usable`]); None where the interior
+    /// margin would need more than `max_nodes_per_segment`.
+    pub fn rule(
+        &self,
+        duration: f64,
+        segments: usize,
+        margins: [f64; 2],
+        interior: f64,
+    ) -> Option<Rule> {
         let (g0, g1) = (self.grading(margins[0]), self.grading(margins[1]));
         let m = if g0.is_some() || g1.is_some() {
             self.near_nodes_per_segment
         } else {
             self.nodes_per_segment
         };
-        Rule::graded(duration, segments, m, g0, g1)
+        // Ungraded ends count like interior extremes: a base fairly close
+        // to a limit still bends the integrand more than a uniform rule of
+        // `nodes_per_segment` resolves to 1e−9.
+        let mut worst = interior;
+        for (g, m_end) in [(g0, margins[0]), (g1, margins[1])] {
+            if g.is_none() {
+                worst = worst.min(m_end);
+            }
+        }
+        let m = m.max(self.interior_nodes(worst)?);
+        Some(Rule::graded(duration, segments, m, g0, g1))
+    }
+
+    /// Whether a base gets the shared regular rule.
+    pub fn is_regular(&self, margins: [f64; 2], interior: f64) -> bool {
+        self.grading(margins[0]).is_none()
+            && self.grading(margins[1]).is_none()
+            && self
+                .interior_nodes(interior)
+                .is_some_and(|m| m <= self.nodes_per_segment)
     }
 }
 

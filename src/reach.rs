@@ -42,9 +42,15 @@ pub enum Reach {
     },
     /// Reachable, but the arm is at a limit (within the tolerance) there.
     Singular { at: Vec<(Where, Limit)> },
-    /// Reachable and strictly inside: relative margins at t = 0 and t = T
-    /// and the smallest along the whole arc, each over l1 + l2.
-    Usable { margins: [f64; 2], min_margin: f64 },
+    /// Reachable and strictly inside: relative margins at t = 0 and t = T,
+    /// the smallest along the whole arc, and the smallest at an interior
+    /// extreme of the distance (∞ when both extremes are at the ends), each
+    /// over l1 + l2.
+    Usable {
+        margins: [f64; 2],
+        min_margin: f64,
+        interior: f64,
+    },
 }
 
 /// Reachability for one mechanism and task.
@@ -71,6 +77,11 @@ impl Reachability {
             final_angle: task.final_angle,
             singular_tol: SINGULAR_TOL,
         }
+    }
+
+    /// l1 + l2.
+    pub fn reach_max(&self) -> f64 {
+        self.r_max
     }
 
     /// Whether the folded reach |l1 − l2| is zero (equal links).
@@ -143,10 +154,16 @@ impl Reachability {
         let m0 = self.margin(self.distance(b, 0.0));
         let m1 = self.margin(self.distance(b, self.final_angle));
         let min_margin = self.margin(dn).min(self.margin(df));
+        let interior = [(dn, phin), (df, phif)]
+            .iter()
+            .filter(|(_, phi)| *phi > 0.0 && *phi < self.final_angle)
+            .map(|(d, _)| self.margin(*d))
+            .fold(f64::INFINITY, f64::min);
         if min_margin > self.singular_tol {
             return Reach::Usable {
                 margins: [m0, m1],
                 min_margin,
+                interior,
             };
         }
         let mut at = Vec::new();
@@ -315,11 +332,14 @@ mod tests {
         let Reach::Usable {
             margins,
             min_margin,
+            interior,
         } = r.check(&b)
         else {
             panic!()
         };
         assert!(min_margin > 0.01 && margins[0] >= min_margin && margins[1] >= min_margin);
+        // The nearest knob point is mid-arc, at |ρ − l3|.
+        assert!((interior - (0.6f64.hypot(0.7) - 0.5)).abs() < 1e-12);
         let (lo, hi) = r.phi_window(&b);
         assert!(lo < 0.0 && hi > std::f64::consts::FRAC_PI_2);
         // At the window's edges the knob is exactly at the reach limit.

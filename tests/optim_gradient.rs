@@ -23,10 +23,15 @@ fn check<D: Dynamics>(d: &D, base: [f64; 2], kind: SplineKind, rest: RestEnds) {
     let map = SplineMap::new(&p.task);
     let sub = Subspace::new(&map, kind, rest).unwrap();
     let reach = Reachability::new(&p.mechanism, &p.task);
-    let Reach::Usable { margins, .. } = reach.check(&base) else {
+    let Reach::Usable {
+        margins, interior, ..
+    } = reach.check(&base)
+    else {
         panic!("{base:?} not usable")
     };
-    let rule = QuadOptions::default().rule(map.duration(), map.segments(), margins);
+    let rule = QuadOptions::default()
+        .rule(map.duration(), map.segments(), margins, interior)
+        .unwrap();
     let maps = NodeMaps::new(&map, &sub, &rule);
     let window = reach.phi_window(&base);
     let y0 = sub.project(&map.scale(&map.initial_phi()));

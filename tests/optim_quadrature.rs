@@ -30,7 +30,10 @@ fn cost_converges_to_1e_minus_9_regular_and_near_s() {
     for (label, base) in bases {
         let r = opt.solve_at(base, None);
         let rep = r.report.as_ref().unwrap();
-        let Reach::Usable { margins, .. } = opt.reachability().check(&base) else {
+        let Reach::Usable {
+            margins, interior, ..
+        } = opt.reachability().check(&base)
+        else {
             panic!()
         };
         let coords = Coordinates {
@@ -71,9 +74,12 @@ fn cost_converges_to_1e_minus_9_regular_and_near_s() {
                 nodes_per_segment: m,
                 near_nodes_per_segment: m,
                 graded_nodes: m,
+                // The sweep shows the end grading alone; the interior rule
+                // would raise small m.
+                interior_factor: 0.0,
                 ..QuadOptions::default()
             };
-            let rule = q.rule(2.0, 4, margins);
+            let rule = q.rule(2.0, 4, margins, interior).unwrap();
             let e = (j(&rule) - reference).abs() / reference;
             println!(
                 "  {m:2} nodes per (sub)interval: {:4} nodes, rel. error {e:.1e}",
@@ -81,7 +87,9 @@ fn cost_converges_to_1e_minus_9_regular_and_near_s() {
             );
             errors.push(e);
         }
-        let rule = QuadOptions::default().rule(2.0, 4, margins);
+        let rule = QuadOptions::default()
+            .rule(2.0, 4, margins, interior)
+            .unwrap();
         let e = (j(&rule) - reference).abs() / reference;
         println!("  default rule: {} nodes, rel. error {e:.1e}", rule.len());
         assert!(e < 1e-9, "{label}: {e:e}");
