@@ -1,0 +1,42 @@
+//! `GeneratedModel::for_mechanism` picks the folded model whose folded
+//! values equal the mechanism's exactly, else `generic`, and both agree.
+
+use std::path::Path;
+
+use codegen::params;
+use door::dynamics::Dynamics;
+use door::generated_model::GeneratedModel;
+
+fn mechanism(file: &str) -> params::Mechanism {
+    params::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("params").join(file))
+        .unwrap()
+        .mechanism
+}
+
+#[test]
+fn each_params_file_selects_its_folded_model() {
+    for (file, name) in [("paper.toml", "paper"), ("light-door.toml", "light_door")] {
+        let g = GeneratedModel::for_mechanism(&mechanism(file));
+        assert_eq!(g.name(), format!("generated::{name} (folded)"));
+    }
+}
+
+#[test]
+fn a_changed_value_falls_back_to_generic_and_agrees() {
+    let mut m = mechanism("paper.toml");
+    let folded = GeneratedModel::for_mechanism(&m);
+    let generic = GeneratedModel::generic(&m);
+    assert_eq!(generic.name(), "generated::generic (runtime parameters)");
+    let x = [0.6, 0.4, -1.0, -0.9, -0.9];
+    let (a, b) = (folded.kernel_grad(&x), generic.kernel_grad(&x));
+    for i in 0..30 {
+        assert!((a[i] - b[i]).abs() <= 1e-12 * a[i].abs().max(1.0), "{i}: {} vs {}", a[i], b[i]);
+    }
+
+    // The smallest possible change still misses the folded model.
+    m.m2 = f64::from_bits(m.m2.to_bits() + 1);
+    let g = GeneratedModel::for_mechanism(&m);
+    assert_eq!(g.name(), "generated::generic (runtime parameters)");
+    assert_eq!(g.lengths(), [m.l1, m.l2, m.l3]);
+    assert!((g.hinge_inertia() - m.hinge_inertia()).abs() <= 1e-15 * m.hinge_inertia());
+}
