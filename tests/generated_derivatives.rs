@@ -29,7 +29,10 @@ fn central<const N: usize, const M: usize>(
 fn assert_close(what: &str, exact: f64, fd: f64, scale: f64) {
     // Extrapolated differences with h = 1e−4 are good to about 1e−9 relative.
     let tol = 1e-7 * scale.max(exact.abs()).max(1e-3);
-    assert!((exact - fd).abs() <= tol, "{what}: exact {exact} vs fd {fd} (tol {tol:e})");
+    assert!(
+        (exact - fd).abs() <= tol,
+        "{what}: exact {exact} vs fd {fd} (tol {tol:e})"
+    );
 }
 
 /// A reachable kernel input for the paper's arm, from θ and φ.

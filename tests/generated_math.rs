@@ -41,12 +41,28 @@ proptest! {
 
 #[test]
 fn special_values_match_std() {
-    let specials = [0.0, -0.0, 1.0, -1.0, f64::INFINITY, f64::NEG_INFINITY, 1e-300, 1e300];
+    let specials = [
+        0.0,
+        -0.0,
+        1.0,
+        -1.0,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        1e-300,
+        1e300,
+    ];
     for &y in &specials {
         for &x in &specials {
             let (a, b) = (portable::atan2(y, x), y.atan2(x));
-            assert!(a == b || (a - b).abs() <= 1e-15 * b.abs(), "atan2({y}, {x}): {a} vs {b}");
-            assert_eq!(a.is_sign_negative(), b.is_sign_negative(), "sign of atan2({y}, {x})");
+            assert!(
+                a == b || (a - b).abs() <= 1e-15 * b.abs(),
+                "atan2({y}, {x}): {a} vs {b}"
+            );
+            assert_eq!(
+                a.is_sign_negative(),
+                b.is_sign_negative(),
+                "sign of atan2({y}, {x})"
+            );
         }
     }
     assert!(portable::sqrt(-1.0).is_nan() && portable::sqrt(f64::NAN).is_nan());

@@ -8,9 +8,13 @@ use door::dynamics::Dynamics;
 use door::generated_model::GeneratedModel;
 
 fn mechanism(file: &str) -> params::Mechanism {
-    params::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("params").join(file))
-        .unwrap()
-        .mechanism
+    params::load(
+        &Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("params")
+            .join(file),
+    )
+    .unwrap()
+    .mechanism
 }
 
 #[test]
@@ -30,7 +34,12 @@ fn a_changed_value_falls_back_to_generic_and_agrees() {
     let x = [0.6, 0.4, -1.0, -0.9, -0.9];
     let (a, b) = (folded.kernel_grad(&x), generic.kernel_grad(&x));
     for i in 0..30 {
-        assert!((a[i] - b[i]).abs() <= 1e-12 * a[i].abs().max(1.0), "{i}: {} vs {}", a[i], b[i]);
+        assert!(
+            (a[i] - b[i]).abs() <= 1e-12 * a[i].abs().max(1.0),
+            "{i}: {} vs {}",
+            a[i],
+            b[i]
+        );
     }
 
     // The smallest possible change still misses the folded model.

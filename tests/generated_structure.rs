@@ -17,12 +17,18 @@ fn assert_null(theta: [f64; 2], phi: f64) {
     let e = paper::constraint_matrix(&P, &theta, phi);
     let scale = g.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     for v in g_dot_e(g, e) {
-        assert!(v.abs() <= 1e-15 * scale.max(1.0), "gᵀE = {v} at θ = {theta:?}, φ = {phi}");
+        assert!(
+            v.abs() <= 1e-15 * scale.max(1.0),
+            "gᵀE = {v} at θ = {theta:?}, φ = {phi}"
+        );
     }
     // E has rank 2, so g ≠ 0, unless every column of Eᵀ is parallel: with
     // the arm stretched or folded, when the arm lies along the door.
     let aligned = theta[1].sin().abs() < 1e-12 && (theta[0] - phi).sin().abs() < 1e-9;
-    assert!(aligned || scale > 1e-12, "g = {g:?} at θ = {theta:?}, φ = {phi}");
+    assert!(
+        aligned || scale > 1e-12,
+        "g = {g:?} at θ = {theta:?}, φ = {phi}"
+    );
     // g3 = det J.
     let j = paper::jacobian(&P, &theta);
     let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];

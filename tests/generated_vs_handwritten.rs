@@ -49,7 +49,10 @@ fn norm(v: &[f64]) -> f64 {
 /// result smaller than the terms it is computed from (`scale`) is judged
 /// against those terms, as rounding in them is all either side can do.
 fn check(what: &str, a: &[f64], b: &[f64], scale: f64, ctx: &str) {
-    let err = a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    let err = a
+        .iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
     let bound = TOL * norm(b).max(scale);
     assert!(
         err <= bound,
@@ -66,7 +69,10 @@ fn compare(m: &Mechanism, gen: &GeneratedModel, s: [f64; 3], theta: [f64; 2]) {
     for i in 0..2 {
         let d = angle_diff(g.value.theta[i], h.value.theta[i]);
         assert!(d.abs() <= TOL * std::f64::consts::PI, "θ{i}: {d:e} ({ctx})");
-        assert!(angle_diff(g.value.theta[i], theta[i]).abs() < 1e-9, "branch ({ctx})");
+        assert!(
+            angle_diff(g.value.theta[i], theta[i]).abs() < 1e-9,
+            "branch ({ctx})"
+        );
     }
 
     // Natural scales: the magnitudes of the terms each result is made of.
@@ -110,9 +116,21 @@ fn compare(m: &Mechanism, gen: &GeneratedModel, s: [f64; 3], theta: [f64; 2]) {
     check("F", &g.value.force, &v.force, s_force, &ctx);
     for i in 0..2 {
         let row = &h.d_tau[i];
-        check(&format!("∂τ{}", i + 1), &g.d_tau[i], row, kappa_tau * norm(row), &ctx);
+        check(
+            &format!("∂τ{}", i + 1),
+            &g.d_tau[i],
+            row,
+            kappa_tau * norm(row),
+            &ctx,
+        );
         let row = &h.d_force[i];
-        check(&format!("∂F{}", i + 1), &g.d_force[i], row, kappa_force * norm(row), &ctx);
+        check(
+            &format!("∂F{}", i + 1),
+            &g.d_force[i],
+            row,
+            kappa_force * norm(row),
+            &ctx,
+        );
     }
     // The value-only path agrees with the gradient path exactly.
     assert_eq!(gen.sample(&s, &base), g.value, "{ctx}");
@@ -133,7 +151,13 @@ fn compare(m: &Mechanism, gen: &GeneratedModel, s: [f64; 3], theta: [f64; 2]) {
     for kk in 0..3 {
         check(&format!("(21) term {kk}"), &a[kk], &b[kk], s21, &ctx);
     }
-    check("I_hinge", &[gen.hinge_inertia()], &[hand.hinge_inertia()], 0.0, &ctx);
+    check(
+        "I_hinge",
+        &[gen.hinge_inertia()],
+        &[hand.hinge_inertia()],
+        0.0,
+        &ctx,
+    );
     assert_eq!(gen.lengths(), hand.lengths());
 }
 

@@ -23,8 +23,8 @@ impl Arena {
         let zero = self.constant(0.0);
         // d[i] for live nodes below the first root that could matter.
         let mut d: BTreeMap<Id, Id> = BTreeMap::new();
-        for i in 0..live.len() {
-            if !live[i] {
+        for (i, &is_live) in live.iter().enumerate() {
+            if !is_live {
                 continue;
             }
             let id = Id(i as u32);
@@ -144,8 +144,8 @@ impl Arena {
     pub fn substitute(&mut self, roots: &[Id], map: &BTreeMap<u32, Id>) -> Vec<Id> {
         let live = self.cone(roots);
         let mut new: BTreeMap<Id, Id> = BTreeMap::new();
-        for i in 0..live.len() {
-            if !live[i] {
+        for (i, &is_live) in live.iter().enumerate() {
+            if !is_live {
                 continue;
             }
             let id = Id(i as u32);

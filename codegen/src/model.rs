@@ -305,7 +305,7 @@ fn functions(
     let grad = |n: usize| -> Vec<Id> {
         let mut ids = values.to_vec();
         for i in 0..4 {
-            ids.extend((0..n).map(|j| partials[j][i]));
+            ids.extend(partials.iter().take(n).map(|by_input| by_input[i]));
         }
         ids
     };

@@ -1,0 +1,81 @@
+//! Snapshots of the emitted code for tiny expressions: straight-line
+//! `let`s in arena order, shared nodes computed once, constants inlined.
+
+use codegen::emit;
+use codegen::expr::Arena;
+use codegen::model::{Arg, Function};
+
+fn emit_one(text: &[&str], dims: Vec<usize>) -> String {
+    let mut a = Arena::new();
+    let outputs = text.iter().map(|t| a.parse(t).unwrap()).collect();
+    let x = a.var("x");
+    let y = a.var("y");
+    let f = Function {
+        name: "f",
+        doc: "Doc.".to_owned(),
+        args: vec![Arg {
+            name: "v",
+            ty: "&[f64; 2]",
+            vars: vec![(x, "v[0]".to_owned()), (y, "v[1]".to_owned())],
+        }],
+        dims,
+        outputs,
+    };
+    emit::render("", emit::function(&a, &f))
+}
+
+#[test]
+fn shared_subexpression_is_computed_once() {
+    let got = emit_one(&["(+ (sin (* x y)) (powi (sin (* x y)) 3))"], vec![]);
+    let want = "\
+/// Doc.
+#[inline]
+pub fn f(v: &[f64; 2]) -> f64 {
+    let v0 = v[0] * v[1];
+    let v1 = math::sin(v0);
+    let v2 = v1 * v1 * v1;
+    v1 + v2
+}
+";
+    assert_eq!(got, want);
+}
+
+#[test]
+fn constants_fold_and_arrays_nest() {
+    let got = emit_one(
+        &["(* 2 (* 3 x))", "(- (/ y 4) 1)", "(+ 1 2)", "(neg y)"],
+        vec![2, 2],
+    );
+    let want = "\
+/// Doc.
+#[inline]
+pub fn f(v: &[f64; 2]) -> [[f64; 2]; 2] {
+    let v0 = 6.0 * v[0];
+    let v1 = 0.25 * v[1];
+    let v2 = v1 - 1.0;
+    let v3 = -v[1];
+    [[v0, v2], [3.0, v3]]
+}
+";
+    assert_eq!(got, want);
+}
+
+#[test]
+fn unused_arguments_are_marked_and_clamps_are_branch_free() {
+    let got = emit_one(&["(min (max 7 -1) 1)"], vec![1]);
+    assert!(
+        got.contains("pub fn f(_v: &[f64; 2]) -> [f64; 1] {\n    [1.0]\n}"),
+        "{got}"
+    );
+    let got = emit_one(&["(sqrt (min (max x -1) 1))"], vec![]);
+    let want = "\
+/// Doc.
+#[inline]
+pub fn f(v: &[f64; 2]) -> f64 {
+    let v0 = f64::max(-1.0, v[0]);
+    let v1 = f64::min(1.0, v0);
+    math::sqrt(v1)
+}
+";
+    assert_eq!(got, want);
+}
