@@ -89,6 +89,10 @@ pub struct SolveReport {
     /// Cost and gradient calls made by argmin.
     pub cost_evals: u64,
     pub grad_evals: u64,
+    /// Passes of the model over all nodes behind those calls (one pass
+    /// gives cost and gradient, cached for the paired call); the start,
+    /// preconditioner and final checks add a few more.
+    pub evaluations: u64,
     /// ‖∇(J/J₀)‖ in solver coordinates at the end.
     pub grad_norm: Option<f64>,
     pub stop: StopReason,
@@ -340,6 +344,7 @@ pub fn solve<D: Dynamics>(
             }
         }
     }
+    let passes = Cell::new(0u64);
     let report = |x: Vec<f64>, cost: Option<f64>, stop, it, ce, ge, gn| SolveReport {
         cost,
         phi: phi_of(&x),
@@ -347,6 +352,7 @@ pub fn solve<D: Dynamics>(
         iterations: it,
         cost_evals: ce,
         grad_evals: ge,
+        evaluations: passes.get(),
         grad_norm: gn,
         stop,
     };
@@ -367,7 +373,6 @@ pub fn solve<D: Dynamics>(
 
     // L-BFGS restarts from its best point (with fresh memory) after a
     // line-search failure, as long as that failure followed progress.
-    let passes = Cell::new(0u64);
     let (mut x, mut j, mut it, mut ce, mut ge) = (x0, j0, 0u64, 1u64, 0u64);
     let mut stop;
     let mut restarts = 0;
