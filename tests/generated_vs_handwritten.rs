@@ -1,7 +1,9 @@
 //! Generated evaluators against the hand-written nalgebra baseline on
 //! thousands of random reachable states (proptest), relative error
 //! ≤ 1e−12 where the quantities are well conditioned: sin θ2 ≥ 0.2, so
-//! that the baseline's acos-based inverse kinematics loses no accuracy.
+//! that the baseline's acos-based inverse kinematics loses no accuracy,
+//! and a result that cancels (τ = k g with gᵀK ≪ |g||K|, or the baseline's
+//! Rθ̇ = p⁽⁴⁾ − …) is judged against the size of the terms it cancels.
 
 use std::path::Path;
 
@@ -66,11 +68,11 @@ fn compare(m: &Mechanism, gen: &GeneratedModel, s: [f64; 3], theta: [f64; 2]) {
     let g: SampleGrad = gen.sample_grad(&s, &base);
     let h: SampleGrad = hand.sample_grad(&s, &base);
     let ctx = format!("{} at s = {s:?}, θ = {theta:?}", gen.name());
-    for i in 0..2 {
+    for (i, &want) in theta.iter().enumerate() {
         let d = angle_diff(g.value.theta[i], h.value.theta[i]);
         assert!(d.abs() <= TOL * std::f64::consts::PI, "θ{i}: {d:e} ({ctx})");
         assert!(
-            angle_diff(g.value.theta[i], theta[i]).abs() < 1e-9,
+            angle_diff(g.value.theta[i], want).abs() < 1e-9,
             "branch ({ctx})"
         );
     }
