@@ -185,7 +185,24 @@ fn nest(flat: &[TokenStream], dims: &[usize]) -> TokenStream {
 pub fn render(header: &str, tokens: TokenStream) -> String {
     let file: syn::File =
         syn::parse2(tokens).unwrap_or_else(|e| panic!("emitted invalid Rust: {e}"));
-    format!("{header}{}", prettyplease::unparse(&file))
+    format!("{header}{}", separate_items(&prettyplease::unparse(&file)))
+}
+
+/// prettyplease puts top-level items on consecutive lines; a blank line
+/// after each item that ends at column 0 makes the files readable.
+fn separate_items(text: &str) -> String {
+    let mut out = String::with_capacity(text.len() + text.len() / 20);
+    let mut prev_ended_item = false;
+    for line in text.lines() {
+        let starts_item = !line.is_empty() && !line.starts_with([' ', '}', ')', ']']);
+        if prev_ended_item && starts_item {
+            out.push('\n');
+        }
+        out.push_str(line);
+        out.push('\n');
+        prev_ended_item = !line.starts_with(' ') && (line == "}" || line.ends_with(';'));
+    }
+    out
 }
 
 /// One model module.

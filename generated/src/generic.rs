@@ -6,11 +6,14 @@
 //! All functions are branch-free straight-line code (see `OPCOUNTS.md`).
 #![cfg_attr(rustfmt, rustfmt::skip)]
 use crate::math;
+
 /// The params file this module was generated from (empty for `generic`).
 pub const SOURCE: &str = "";
+
 /// Folded parameters as ("section.key", value): a mechanism matches
 /// this module when all of them are equal.
 pub const FOLDED: &[(&str, f64)] = &[];
+
 /// Runtime parameters, as "section.key", in field order.
 pub const RUNTIME: &[&str] = &[
     "arm.l1",
@@ -26,6 +29,7 @@ pub const RUNTIME: &[&str] = &[
     "door.com",
     "door.inertia",
 ];
+
 /// The parameters kept as runtime inputs (SI units).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {
@@ -54,6 +58,7 @@ pub struct Params {
     /// `door.inertia`: door inertia about its centre of mass [kg m²]
     pub door_inertia: f64,
 }
+
 impl Params {
     /// Reads each field from `get("section.key")`.
     pub fn from_fn(mut get: impl FnMut(&str) -> f64) -> Params {
@@ -73,11 +78,13 @@ impl Params {
         }
     }
 }
+
 /// Link lengths [l1, l2, l3] [m].
 #[inline]
 pub fn lengths(p: &Params) -> [f64; 3] {
     [p.arm_l1, p.arm_l2, p.door_l3]
 }
+
 /// Door inertia about the hinge, I_door + m_door·c_door² [kg m²].
 #[inline]
 pub fn hinge_inertia(p: &Params) -> f64 {
@@ -85,6 +92,7 @@ pub fn hinge_inertia(p: &Params) -> f64 {
     let v1 = p.door_mass * v0;
     p.door_inertia + v1
 }
+
 /// Knob position f1(φ) (5).
 #[inline]
 pub fn knob(p: &Params, phi: f64) -> [f64; 2] {
@@ -96,6 +104,7 @@ pub fn knob(p: &Params, phi: f64) -> [f64; 2] {
     let v5 = -v4;
     [v3, v5]
 }
+
 /// Hand position f2(θ) (6).
 #[inline]
 pub fn forward_kinematics(p: &Params, theta: &[f64; 2], base: &[f64; 2]) -> [f64; 2] {
@@ -121,6 +130,7 @@ pub fn forward_kinematics(p: &Params, theta: &[f64; 2], base: &[f64; 2]) -> [f64
     let v19 = base[1] + v18;
     [v14, v19]
 }
+
 /// Ψ(θ, φ) = f2(θ) − f1(φ) (7).
 #[inline]
 pub fn constraint(p: &Params, theta: &[f64; 2], phi: f64, base: &[f64; 2]) -> [f64; 2] {
@@ -152,6 +162,7 @@ pub fn constraint(p: &Params, theta: &[f64; 2], phi: f64, base: &[f64; 2]) -> [f
     let v25 = base[1] + v24;
     [v23, v25]
 }
+
 /// J = ∂f2/∂θ (10), `[row][column]`.
 #[inline]
 pub fn jacobian(p: &Params, theta: &[f64; 2]) -> [[f64; 2]; 2] {
@@ -179,6 +190,7 @@ pub fn jacobian(p: &Params, theta: &[f64; 2]) -> [[f64; 2]; 2] {
     let v21 = v12 - v10;
     [[v18, v20], [v13, v21]]
 }
+
 /// `[k][i][j]` = ∂J_ij/∂θ_k (22–23).
 #[inline]
 pub fn jacobian_partials(p: &Params, theta: &[f64; 2]) -> [[[f64; 2]; 2]; 2] {
@@ -206,6 +218,7 @@ pub fn jacobian_partials(p: &Params, theta: &[f64; 2]) -> [[[f64; 2]; 2]; 2] {
     let v21 = v10 - v11;
     [[[v20, v21], [v16, v18]], [[v21, v21], [v18, v18]]]
 }
+
 /// J̇θ̇.
 #[inline]
 pub fn jacobian_dot_theta_dot(
@@ -271,6 +284,7 @@ pub fn jacobian_dot_theta_dot(
     let v55 = -v54;
     [v32, v55]
 }
+
 /// Arm mass matrix M(θ) = ∂²E_a/∂θ̇².
 #[inline]
 pub fn mass_matrix(p: &Params, theta: &[f64; 2]) -> [[f64; 2]; 2] {
@@ -295,6 +309,7 @@ pub fn mass_matrix(p: &Params, theta: &[f64; 2]) -> [[f64; 2]; 2] {
     let v18 = v2 + v17;
     [[v16, v18], [v18, v2]]
 }
+
 /// Arm bias h(θ, θ̇) = Ṁθ̇ − ∂E_a/∂θ.
 #[inline]
 pub fn bias(p: &Params, theta: &[f64; 2], theta_d: &[f64; 2]) -> [f64; 2] {
@@ -315,6 +330,7 @@ pub fn bias(p: &Params, theta: &[f64; 2], theta_d: &[f64; 2]) -> [f64; 2] {
     let v14 = v4 * v8;
     [v13, v14]
 }
+
 /// E (12), 3×2, with Eᵀ = [J, ∂Ψ/∂φ].
 #[inline]
 pub fn constraint_matrix(p: &Params, theta: &[f64; 2], phi: f64) -> [[f64; 2]; 3] {
@@ -347,6 +363,7 @@ pub fn constraint_matrix(p: &Params, theta: &[f64; 2], phi: f64) -> [[f64; 2]; 3
     let v26 = v17 - v15;
     [[v23, v18], [v25, v26], [v4, v2]]
 }
+
 /// g = (row 1 of Eᵀ) × (row 2 of Eᵀ): gᵀE = 0 and g3 = det J, valid where det J = 0.
 #[inline]
 pub fn null_vector(p: &Params, theta: &[f64; 2], phi: f64) -> [f64; 3] {
@@ -385,6 +402,7 @@ pub fn null_vector(p: &Params, theta: &[f64; 2], phi: f64) -> [f64; 3] {
     let v32 = v2 * v7;
     [v23, v31, v32]
 }
+
 /// The terms of (21) from `theta[k]` = θ⁽ᵏ⁾, k = 0..=4: [Jθ⁽⁴⁾, 3(∂J/∂θ1 θ̈1 + ∂J/∂θ2 θ̈2)θ̈, Rθ̇].
 #[inline]
 pub fn fourth_derivative_terms(p: &Params, theta: &[[f64; 2]; 5]) -> [[f64; 2]; 3] {
@@ -740,6 +758,7 @@ pub fn fourth_derivative_terms(p: &Params, theta: &[[f64; 2]; 5]) -> [[f64; 2]; 
     let v349 = v345 + v348;
     [[v52, v216], [v77, v239], [v202, v349]]
 }
+
 /// From x = [φ, φ̇, φ̈, x_b, y_b]: [θ1, θ2, θ̇1, θ̇2, θ̈1, θ̈2, τ1, τ2, F1, F2].
 #[inline]
 pub fn kernel(p: &Params, x: &[f64; 5]) -> [f64; 10] {
@@ -985,6 +1004,7 @@ pub fn kernel(p: &Params, x: &[f64; 5]) -> [f64; 10] {
     let v239 = v231 * v237;
     [v66, v67, v92, v93, v152, v153, v201, v202, v238, v239]
 }
+
 /// The 10 kernel values, then ∂τ1, ∂τ2, ∂F1, ∂F2, each w.r.t. [φ, φ̇, φ̈]: index 10 + 3i + j.
 #[inline]
 pub fn kernel_grad_state(p: &Params, x: &[f64; 5]) -> [f64; 22] {
@@ -1750,6 +1770,7 @@ pub fn kernel_grad_state(p: &Params, x: &[f64; 5]) -> [f64; 22] {
         v736,
     ]
 }
+
 /// The 10 kernel values, then ∂τ1, ∂τ2, ∂F1, ∂F2, each w.r.t. [φ, φ̇, φ̈, x_b, y_b]: index 10 + 5i + j.
 #[inline]
 pub fn kernel_grad(p: &Params, x: &[f64; 5]) -> [f64; 30] {

@@ -8,17 +8,22 @@
 #![cfg_attr(rustfmt, rustfmt::skip)]
 #[cfg(feature = "std")]
 extern crate std;
+
 #[rustfmt::skip]
 pub mod math;
+
 /// Folded from `params/light-door.toml`.
 #[rustfmt::skip]
 pub mod light_door;
+
 /// Folded from `params/paper.toml`.
 #[rustfmt::skip]
 pub mod paper;
+
 /// Every parameter at run time.
 #[rustfmt::skip]
 pub mod generic;
+
 /// Every mechanism parameter as "section.key", in the order of the
 /// `values` arrays below.
 pub const KEYS: [&str; 12] = [
@@ -35,6 +40,7 @@ pub const KEYS: [&str; 12] = [
     "door.com",
     "door.inertia",
 ];
+
 /// A model with its runtime parameters: dispatch over the modules
 /// without trait objects.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -46,12 +52,15 @@ pub enum Model {
     /// [`generic`] with its runtime parameters.
     Generic(generic::Params),
 }
+
 fn value(values: &[f64; 12], key: &str) -> f64 {
     KEYS.iter().zip(values).find(|(k, _)| **k == key).map_or(f64::NAN, |(_, v)| *v)
 }
+
 fn matches(folded: &[(&str, f64)], values: &[f64; 12]) -> bool {
     folded.iter().all(|&(k, v)| value(values, k) == v)
 }
+
 impl Model {
     /// The first folded model whose folded parameters all equal
     /// `values` (in [`KEYS`] order) exactly, else `generic`.

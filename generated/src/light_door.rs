@@ -6,8 +6,10 @@
 //! All functions are branch-free straight-line code (see `OPCOUNTS.md`).
 #![cfg_attr(rustfmt, rustfmt::skip)]
 use crate::math;
+
 /// The params file this module was generated from (empty for `generic`).
 pub const SOURCE: &str = "params/light-door.toml";
+
 /// Folded parameters as ("section.key", value): a mechanism matches
 /// this module when all of them are equal.
 pub const FOLDED: &[(&str, f64)] = &[
@@ -24,8 +26,10 @@ pub const FOLDED: &[(&str, f64)] = &[
     ("door.com", 0.25),
     ("door.inertia", 0.00030260747663551403),
 ];
+
 /// Runtime parameters, as "section.key", in field order.
 pub const RUNTIME: &[&str] = &[];
+
 /// The parameters kept as runtime inputs (SI units).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {}
@@ -35,16 +39,19 @@ impl Params {
         Params {}
     }
 }
+
 /// Link lengths [l1, l2, l3] [m].
 #[inline]
 pub fn lengths(_p: &Params) -> [f64; 3] {
     [0.5, 0.5, 0.5]
 }
+
 /// Door inertia about the hinge, I_door + m_door·c_door² [kg m²].
 #[inline]
 pub fn hinge_inertia(_p: &Params) -> f64 {
     0.000544482476635514
 }
+
 /// Knob position f1(φ) (5).
 #[inline]
 pub fn knob(_p: &Params, phi: f64) -> [f64; 2] {
@@ -56,6 +63,7 @@ pub fn knob(_p: &Params, phi: f64) -> [f64; 2] {
     let v5 = -v4;
     [v3, v5]
 }
+
 /// Hand position f2(θ) (6).
 #[inline]
 pub fn forward_kinematics(_p: &Params, theta: &[f64; 2], base: &[f64; 2]) -> [f64; 2] {
@@ -81,6 +89,7 @@ pub fn forward_kinematics(_p: &Params, theta: &[f64; 2], base: &[f64; 2]) -> [f6
     let v19 = base[1] + v18;
     [v14, v19]
 }
+
 /// Ψ(θ, φ) = f2(θ) − f1(φ) (7).
 #[inline]
 pub fn constraint(_p: &Params, theta: &[f64; 2], phi: f64, base: &[f64; 2]) -> [f64; 2] {
@@ -112,6 +121,7 @@ pub fn constraint(_p: &Params, theta: &[f64; 2], phi: f64, base: &[f64; 2]) -> [
     let v25 = base[1] + v24;
     [v23, v25]
 }
+
 /// J = ∂f2/∂θ (10), `[row][column]`.
 #[inline]
 pub fn jacobian(_p: &Params, theta: &[f64; 2]) -> [[f64; 2]; 2] {
@@ -139,6 +149,7 @@ pub fn jacobian(_p: &Params, theta: &[f64; 2]) -> [[f64; 2]; 2] {
     let v21 = v12 - v10;
     [[v18, v20], [v13, v21]]
 }
+
 /// `[k][i][j]` = ∂J_ij/∂θ_k (22–23).
 #[inline]
 pub fn jacobian_partials(_p: &Params, theta: &[f64; 2]) -> [[[f64; 2]; 2]; 2] {
@@ -166,6 +177,7 @@ pub fn jacobian_partials(_p: &Params, theta: &[f64; 2]) -> [[[f64; 2]; 2]; 2] {
     let v21 = v10 - v11;
     [[[v20, v21], [v16, v18]], [[v21, v21], [v18, v18]]]
 }
+
 /// J̇θ̇.
 #[inline]
 pub fn jacobian_dot_theta_dot(
@@ -226,6 +238,7 @@ pub fn jacobian_dot_theta_dot(
     let v50 = -v49;
     [v29, v50]
 }
+
 /// Arm mass matrix M(θ) = ∂²E_a/∂θ̇².
 #[inline]
 pub fn mass_matrix(_p: &Params, theta: &[f64; 2]) -> [[f64; 2]; 2] {
@@ -236,6 +249,7 @@ pub fn mass_matrix(_p: &Params, theta: &[f64; 2]) -> [[f64; 2]; 2] {
     let v4 = 0.129175 + v3;
     [[v2, v4], [v4, 0.129175]]
 }
+
 /// Arm bias h(θ, θ̇) = Ṁθ̇ − ∂E_a/∂θ.
 #[inline]
 pub fn bias(_p: &Params, theta: &[f64; 2], theta_d: &[f64; 2]) -> [f64; 2] {
@@ -253,6 +267,7 @@ pub fn bias(_p: &Params, theta: &[f64; 2], theta_d: &[f64; 2]) -> [f64; 2] {
     let v11 = 0.19375 * v5;
     [v10, v11]
 }
+
 /// E (12), 3×2, with Eᵀ = [J, ∂Ψ/∂φ].
 #[inline]
 pub fn constraint_matrix(_p: &Params, theta: &[f64; 2], phi: f64) -> [[f64; 2]; 3] {
@@ -285,6 +300,7 @@ pub fn constraint_matrix(_p: &Params, theta: &[f64; 2], phi: f64) -> [[f64; 2]; 
     let v26 = v17 - v15;
     [[v23, v18], [v25, v26], [v8, v6]]
 }
+
 /// g = (row 1 of Eᵀ) × (row 2 of Eᵀ): gᵀE = 0 and g3 = det J, valid where det J = 0.
 #[inline]
 pub fn null_vector(_p: &Params, theta: &[f64; 2], phi: f64) -> [f64; 3] {
@@ -320,6 +336,7 @@ pub fn null_vector(_p: &Params, theta: &[f64; 2], phi: f64) -> [f64; 3] {
     let v29 = 0.25 * v4;
     [v20, v28, v29]
 }
+
 /// The terms of (21) from `theta[k]` = θ⁽ᵏ⁾, k = 0..=4: [Jθ⁽⁴⁾, 3(∂J/∂θ1 θ̈1 + ∂J/∂θ2 θ̈2)θ̈, Rθ̇].
 #[inline]
 pub fn fourth_derivative_terms(_p: &Params, theta: &[[f64; 2]; 5]) -> [[f64; 2]; 3] {
@@ -668,6 +685,7 @@ pub fn fourth_derivative_terms(_p: &Params, theta: &[[f64; 2]; 5]) -> [[f64; 2];
     let v342 = v338 + v341;
     [[v45, v209], [v70, v232], [v195, v342]]
 }
+
 /// From x = [φ, φ̇, φ̈, x_b, y_b]: [θ1, θ2, θ̇1, θ̇2, θ̈1, θ̈2, τ1, τ2, F1, F2].
 #[inline]
 pub fn kernel(_p: &Params, x: &[f64; 5]) -> [f64; 10] {
@@ -885,6 +903,7 @@ pub fn kernel(_p: &Params, x: &[f64; 5]) -> [f64; 10] {
     let v211 = v203 * v209;
     [v42, v43, v68, v69, v124, v125, v173, v174, v210, v211]
 }
+
 /// The 10 kernel values, then ∂τ1, ∂τ2, ∂F1, ∂F2, each w.r.t. [φ, φ̇, φ̈]: index 10 + 3i + j.
 #[inline]
 pub fn kernel_grad_state(_p: &Params, x: &[f64; 5]) -> [f64; 22] {
@@ -1607,6 +1626,7 @@ pub fn kernel_grad_state(_p: &Params, x: &[f64; 5]) -> [f64; 22] {
         v693,
     ]
 }
+
 /// The 10 kernel values, then ∂τ1, ∂τ2, ∂F1, ∂F2, each w.r.t. [φ, φ̇, φ̈, x_b, y_b]: index 10 + 5i + j.
 #[inline]
 pub fn kernel_grad(_p: &Params, x: &[f64; 5]) -> [f64; 30] {
