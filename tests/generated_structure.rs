@@ -191,3 +191,14 @@ fn paper_values() -> [f64; 12] {
 fn value(values: &[f64; 12], key: &str) -> f64 {
     values[generated::KEYS.iter().position(|k| *k == key).unwrap()]
 }
+
+#[test]
+fn off_the_reachable_set_the_kernel_is_not_finite() {
+    // Bases more than l1 + l2 = 1 m from the knob: the clamp keeps the
+    // inverse kinematics free of NaN, then det J = 0 makes τ and F
+    // non-finite, which is what callers screen for.
+    for x in [[0.0, 0.0, 0.0, 0.7, 0.0], [0.3, 0.5, 0.1, 0.8, 0.2]] {
+        let k = paper::kernel_grad(&P, &x);
+        assert!(k[6..].iter().any(|v| !v.is_finite()), "{x:?}: {k:?}");
+    }
+}
