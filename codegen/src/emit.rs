@@ -206,7 +206,7 @@ fn separate_items(text: &str) -> String {
 }
 
 /// One model module.
-pub fn module(m: &Model, regenerate_source: &str) -> String {
+pub fn module(m: &Model, source_label: &str) -> String {
     let source = m.source.clone().unwrap_or_default();
     let module_doc = match &m.source {
         Some(s) => format!(
@@ -276,7 +276,7 @@ pub fn module(m: &Model, regenerate_source: &str) -> String {
 
         #(#functions)*
     };
-    render(&header(regenerate_source), tokens)
+    render(&header(source_label), tokens)
 }
 
 /// A one-line description of a mechanism parameter.
