@@ -94,7 +94,29 @@ fn null_vector<T: RealField + Copy>(e: &Matrix3x2<T>) -> Vector3<T> {
     e.column(0).cross(&e.column(1))
 }
 
-fn solve<T: RealField + Copy>(m: &Mechanism, s: [T; 3], base: [T; 2]) -> Solved<T> {
+/// atan2 whose derivative stays finite where x = 0: num-dual's divides by x.
+trait Angle: RealField + Copy {
+    fn angle(y: Self, x: Self) -> Self;
+}
+
+impl Angle for f64 {
+    fn angle(y: f64, x: f64) -> f64 {
+        y.atan2(x)
+    }
+}
+
+impl Angle for D5 {
+    fn angle(y: D5, x: D5) -> D5 {
+        let r2 = x.re * x.re + y.re * y.re;
+        let eps = match (&x.eps.0, &y.eps.0) {
+            (Some(dx), Some(dy)) => Derivative::some((dy * x.re - dx * y.re) / r2),
+            _ => Derivative::none(),
+        };
+        DualVec::new(y.re.atan2(x.re), eps)
+    }
+}
+
+fn solve<T: Angle>(m: &Mechanism, s: [T; 3], base: [T; 2]) -> Solved<T> {
     let (l1, l2, l3) = (c::<T>(m.l1), c::<T>(m.l2), c::<T>(m.l3));
     let (phi, phid, phidd) = (s[0], s[1], s[2]);
     let (sp, cp) = phi.sin_cos();
@@ -114,7 +136,7 @@ fn solve<T: RealField + Copy>(m: &Mechanism, s: [T; 3], base: [T; 2]) -> Solved<
         cos2 = -T::one();
     }
     let th2 = cos2.acos();
-    let th1 = d[1].atan2(d[0]) - (l2 * th2.sin()).atan2(l1 + l2 * th2.cos());
+    let th1 = T::angle(d[1], d[0]) - T::angle(l2 * th2.sin(), l1 + l2 * th2.cos());
     let theta = Vector2::new(th1, th2);
 
     let jac = jacobian(m, &theta);
@@ -143,6 +165,13 @@ fn solve<T: RealField + Copy>(m: &Mechanism, s: [T; 3], base: [T; 2]) -> Solved<
         tau,
         force,
     }
+}
+
+/// 2×2 inverse by the adjugate: nalgebra's general inverse pivots, which
+/// loses the dual part at an exact zero entry.
+fn inverse2<T: RealField + Copy>(m: &Matrix2<T>) -> Matrix2<T> {
+    let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
+    Matrix2::new(m[(1, 1)], -m[(0, 1)], -m[(1, 0)], m[(0, 0)]) / det
 }
 
 type D5 = DualSVec64<5>;

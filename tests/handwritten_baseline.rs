@@ -10,7 +10,9 @@ fn paper() -> Handwritten {
     Handwritten::new(p.mechanism)
 }
 
-const STATES: [([f64; 3], [f64; 2]); 3] = [
+const STATES: [([f64; 3], [f64; 2]); 4] = [
+    // The knob straight above the base: atan2 at x = 0 (a num-dual NaN once).
+    ([1.72e-9, 9.0e-5, 2.356], [-0.5, -0.15]),
     ([0.3, 0.7, -1.1], [-0.9, -0.6]),
     ([1.2, -0.4, 2.0], [-0.5, -0.8]),
     ([0.05, 0.1, 0.3], [-0.7, -0.2]),
