@@ -167,13 +167,6 @@ fn solve<T: Angle>(m: &Mechanism, s: [T; 3], base: [T; 2]) -> Solved<T> {
     }
 }
 
-/// 2×2 inverse by the adjugate: nalgebra's general inverse pivots, which
-/// loses the dual part at an exact zero entry.
-fn inverse2<T: RealField + Copy>(m: &Matrix2<T>) -> Matrix2<T> {
-    let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
-    Matrix2::new(m[(1, 1)], -m[(0, 1)], -m[(1, 0)], m[(0, 0)]) / det
-}
-
 type D5 = DualSVec64<5>;
 
 fn seed(x: f64, i: usize) -> D5 {

@@ -21,3 +21,4 @@ pub mod solver;
 pub mod spline;
 pub mod status;
 pub mod refine;
+pub mod reproduce;

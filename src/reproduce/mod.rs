@@ -1,0 +1,443 @@
+//! `door-opt reproduce`: every experiment of the paper, with the rows of
+//! the summary and the data of every figure.
+
+pub mod figure_data;
+pub mod summary;
+
+use std::time::Instant as Clock;
+
+use serde::Serialize;
+
+use crate::dynamics::{Base, Dynamics};
+use crate::figures::FigureSet;
+use crate::grid::{fine_spec, solve_grid, GridOptions, GridResult, GridSpec};
+use crate::history::{history, peaks, Instant};
+use crate::model::{Evaluator, EvaluatorKind, ModelSource};
+use crate::optimizer::{BaseResult, Optimizer, Options};
+use crate::reach::Reachability;
+use crate::refine::{refine, RefineOptions, Refined};
+use crate::singular_report::{singular_report, SingularReport};
+use crate::spline::SplineKind;
+
+use figure_data::{cost_map, door_angle, forces, poses, torques};
+use summary::{Row, Summary};
+
+/// The coarse grid of Sec. V (MODEL.md): [−1, 0]² at Δ = 0.05.
+pub const COARSE: GridSpec = GridSpec {
+    x: (-1.0, 0.0),
+    y: (-1.0, 0.0),
+    step: 0.05,
+};
+/// The fine grid: Δ = 0.001 over ± half a coarse step around the coarse optimum.
+pub const FINE_STEP: f64 = 0.001;
+pub const FINE_HALF_WIDTH: f64 = 0.025;
+/// Sec. VII.
+pub const FMAX: f64 = 20.0;
+/// Samples of the time histories.
+const SAMPLES: usize = 401;
+/// Distances from S along the diagonal for the Remark 4 table [m].
+pub const APPROACH: [f64; 8] = [0.05, 0.02, 0.01, 0.005, 0.002, 0.001, 5e-4, 2e-4];
+
+/// Coarse grid, fine grid around its optimum, refinement from the fine one.
+#[derive(Serialize)]
+pub struct Search {
+    pub coarse: GridResult,
+    pub fine: Option<GridResult>,
+    pub refined: Option<Refined>,
+}
+
+impl Search {
+    pub fn best(&self) -> Option<&BaseResult> {
+        self.fine
+            .as_ref()
+            .and_then(|f| f.best())
+            .or(self.coarse.best())
+    }
+}
+
+fn search<D: Dynamics>(opt: &Optimizer<'_, D>, with_refine: bool) -> Search {
+    let go = GridOptions::default();
+    let coarse = solve_grid(opt, &COARSE, &go, None).expect("valid coarse grid");
+    let fine = coarse.best().map(|b| {
+        solve_grid(
+            opt,
+            &fine_spec(b.base(), FINE_HALF_WIDTH, FINE_STEP),
+            &go,
+            None,
+        )
+        .expect("valid fine grid")
+    });
+    let refined = match (with_refine, fine.as_ref().and_then(|f| f.best())) {
+        (true, Some(b)) => refine(opt, b, &RefineOptions::default()).ok(),
+        _ => None,
+    };
+    Search {
+        coarse,
+        fine,
+        refined,
+    }
+}
+
+/// Costs of the quintic and cubic optima as the base approaches S.
+#[derive(Serialize)]
+pub struct Approach {
+    pub distance: f64,
+    pub base: Base,
+    pub quintic: Option<f64>,
+    pub cubic: Option<f64>,
+}
+
+/// Everything a reproduction computed.
+#[derive(Serialize)]
+pub struct Reproduction {
+    pub summary: Summary,
+    pub paper: Search,
+    pub cubic: Search,
+    pub light_door: Search,
+    pub approach: Vec<Approach>,
+    pub singular: SingularReport,
+    #[serde(skip)]
+    pub figures: FigureSet,
+}
+
+fn fmt_point(p: Base) -> String {
+    format!("({:.4}, {:.4})", p[0], p[1])
+}
+
+fn fine_command(prefix: &str, b: &BaseResult) -> String {
+    let s = fine_spec(b.base(), FINE_HALF_WIDTH, FINE_STEP);
+    format!(
+        "door-opt {prefix}grid --x={:.3}:{:.3} --y={:.3}:{:.3} --step {}",
+        s.x.0, s.x.1, s.y.0, s.y.1, FINE_STEP
+    )
+}
+
+const COARSE_CMD: &str = "grid --x=-1:0 --y=-1:0 --step 0.05";
+
+/// Rows for one search: coarse optimum, fine optimum and cost.
+fn search_rows(rows: &mut Vec<Row>, sec: &str, prefix: &str, s: &Search, paper: [Option<&str>; 3]) {
+    if let Some(b) = s.coarse.best() {
+        rows.push(Row::new(
+            sec,
+            "coarse-grid optimum (x_b, y_b) [m]",
+            paper[0],
+            fmt_point(b.base()),
+            format!("door-opt {prefix}{COARSE_CMD}"),
+        ));
+    }
+    if let Some(f) = s.fine.as_ref().and_then(|f| f.best()) {
+        rows.push(Row::new(
+            sec,
+            "fine-grid optimum (x_b, y_b) [m]",
+            paper[1],
+            fmt_point(f.base()),
+            fine_command(prefix, f),
+        ));
+        if let Some(c) = f.cost {
+            let mut row = Row::new(
+                sec,
+                "J at the fine-grid optimum [N²m²s]",
+                paper[2],
+                format!("{c:.4}"),
+                fine_command(prefix, f),
+            );
+            if let Some(p) = paper[2].and_then(|p| p.parse::<f64>().ok()) {
+                row = row.compared(c, p);
+            }
+            rows.push(row);
+        }
+    }
+}
+
+/// Solved motion histories at a grid optimum.
+fn histories_at<D: Dynamics>(
+    opt: &Optimizer<'_, D>,
+    b: &BaseResult,
+    duration: f64,
+) -> Option<(crate::spline::Trajectory, Vec<Instant>)> {
+    let rep = b.report.as_ref()?;
+    let traj = opt.trajectory(&rep.phi);
+    let h = history(opt.dynamics(), &traj, b.base(), duration, SAMPLES);
+    Some((traj, h))
+}
+
+fn run<D: Dynamics, L: Dynamics>(
+    paper_d: &D,
+    light_d: &L,
+    src: &ModelSource,
+    base_opts: Options,
+) -> Reproduction {
+    let clock = Clock::now();
+    let f = &src.file;
+    let light = ModelSource::light_door();
+    let prefix = if src.origin.starts_with("built-in") {
+        String::new()
+    } else {
+        format!("--params {} ", src.origin)
+    };
+    let quintic = Optimizer::new(
+        paper_d,
+        &f.mechanism,
+        &f.task,
+        Options {
+            kind: SplineKind::Quintic,
+            ..base_opts
+        },
+    );
+    let cubic = Optimizer::new(
+        paper_d,
+        &f.mechanism,
+        &f.task,
+        Options {
+            kind: SplineKind::Cubic,
+            ..base_opts
+        },
+    );
+    let light_opt = Optimizer::new(
+        light_d,
+        &light.file.mechanism,
+        &light.file.task,
+        Options {
+            kind: SplineKind::Quintic,
+            ..base_opts
+        },
+    );
+    let s_loc = Reachability::new(&f.mechanism, &f.task).singular_location();
+
+    let paper = search(&quintic, true);
+    let cubic_s = search(&cubic, false);
+    let light_s = search(&light_opt, false);
+    let singular = singular_report(paper_d, &f.mechanism, &f.task);
+
+    let mut rows = Vec::new();
+    search_rows(
+        &mut rows,
+        "Sec. V",
+        &prefix,
+        &paper,
+        [Some("(-0.9, -0.9)"), Some("(-0.911, -0.911)"), Some("6.58")],
+    );
+    if let Some(r) = &paper.refined {
+        rows.push(Row::new(
+            "Sec. V",
+            "refined optimum (x_b, y_b) [m], J [N²m²s]",
+            None,
+            format!("({:.6}, {:.6}), J = {:.4}", r.x, r.y, r.cost),
+            format!("{} --refine", fine_command(&prefix, &r.result)),
+        ));
+    }
+    if let Some(s) = s_loc {
+        rows.push(
+            Row::new(
+                "Sec. V / Fig. 6",
+                "singular location S [m]",
+                Some("(-0.9114, -0.9114)"),
+                format!("({:.6}, {:.6})", s[0], s[1]),
+                format!("door-opt {prefix}singular"),
+            )
+            .compared(s[0], -0.9114),
+        );
+    }
+
+    let mut figures = FigureSet::default();
+    let duration = f.task.duration;
+    let opt_hist = paper
+        .best()
+        .and_then(|b| histories_at(&quintic, b, duration).map(|(t, h)| (b.clone(), t, h)));
+    if let Some((b, traj, h)) = &opt_hist {
+        let pk = peaks(h);
+        if let Some((fpk, t)) = pk.force {
+            rows.push(Row::new(
+                "Sec. VII",
+                "peak ‖F‖ without the limit, at the Sec. V optimum [N]",
+                None,
+                format!("{fpk:.3} at t = {t:.3} s"),
+                format!("door-opt {prefix}optimize --base={:.3},{:.3}", b.x, b.y),
+            ));
+        }
+        figures.histories.push((
+            "fig4_door_angle".into(),
+            door_angle("Door motion at the optimum (Fig. 4)", h, None, ""),
+        ));
+        figures.histories.push((
+            "fig5_torque".into(),
+            torques("Joint torques at the optimum (Fig. 5)", h),
+        ));
+        figures.histories.push((
+            "fig9_force".into(),
+            forces("Hand force at the optimum (Fig. 9)", h, None),
+        ));
+        figures.motions.push((
+            "motion_at_optimum".into(),
+            poses(
+                paper_d,
+                &format!("Arm motion at the optimum {}", fmt_point(b.base())),
+                "optimum",
+                traj,
+                b.base(),
+                duration,
+                8,
+            ),
+        ));
+    }
+
+    search_rows(
+        &mut rows,
+        "Remark 4 (cubic)",
+        &format!("{prefix}--spline cubic "),
+        &cubic_s,
+        [None, None, None],
+    );
+    let approach: Vec<Approach> = s_loc
+        .map(|s| {
+            APPROACH
+                .iter()
+                .map(|&dist| {
+                    let base = [s[0] + dist / 2f64.sqrt(), s[1] + dist / 2f64.sqrt()];
+                    Approach {
+                        distance: dist,
+                        base,
+                        quintic: quintic.solve_at(base, None).cost,
+                        cubic: cubic.solve_at(base, None).cost,
+                    }
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    if let (Some(first), Some(last)) = (approach.first(), approach.last()) {
+        let show = |v: Option<f64>| v.map_or("none".to_owned(), |c| format!("{c:.3}"));
+        rows.push(Row::new(
+            "Remark 4 (cubic)",
+            "J cubic / quintic as the base nears S (distance d from S)",
+            None,
+            format!(
+                "d = {}: {} / {}; d = {}: {} / {}",
+                first.distance,
+                show(first.cubic),
+                show(first.quintic),
+                last.distance,
+                show(last.cubic),
+                show(last.quintic)
+            ),
+            format!(
+                "door-opt {prefix}--spline cubic optimize --base={:.6},{:.6}",
+                last.base[0], last.base[1]
+            ),
+        ));
+    }
+    search_rows(
+        &mut rows,
+        "Remark 5 (light door)",
+        "--params params/light-door.toml ",
+        &light_s,
+        [None, None, None],
+    );
+    if let (Some(s), Some(b)) = (s_loc, light_s.best()) {
+        let dist = (b.x - s[0]).hypot(b.y - s[1]);
+        rows.push(Row::new(
+            "Remark 5 (light door)",
+            "distance of the light-door optimum from S [m]",
+            None,
+            format!("{dist:.4}"),
+            fine_command("--params params/light-door.toml ", b),
+        ));
+    }
+
+    let v = &singular.vi_a;
+    rows.push(Row::new(
+        "Sec. VI-A",
+        "e_θ1ᵀ(ṗ_e, p̈_e, p_e⁽⁴⁾) at θ2 = 0, θ̇ = 0, bounded τ",
+        Some("(0, 0, ≠ 0)"),
+        format!(
+            "({:.1e}, {:.1e}, {:.4})",
+            v.along_velocity, v.along_acceleration, v.along_fourth
+        ),
+        format!("door-opt {prefix}singular"),
+    ));
+    if let (Some(a), Some(z)) = (singular.energy.first(), singular.energy.last()) {
+        rows.push(Row::new(
+            "Sec. VI-B",
+            "W_J2/W_J1 for m̂3 from small to large",
+            Some("grows with m̂3"),
+            format!(
+                "{:.3} at {} kg … {:.1} at {} kg",
+                a.ratio, a.hand_mass, z.ratio, z.hand_mass
+            ),
+            format!("door-opt {prefix}singular"),
+        ));
+    }
+
+    // Figures of the grids and of the mechanism at S.
+    if let Some(m) = cost_map(
+        "Optimal cost J over the base location (Fig. 2)",
+        &paper.coarse,
+        s_loc,
+    ) {
+        figures.maps.push(("fig2_cost_coarse".into(), m));
+    }
+    if let Some(m) = paper
+        .fine
+        .as_ref()
+        .and_then(|g| cost_map("Optimal cost J near S (Fig. 3)", g, s_loc))
+    {
+        figures.maps.push(("fig3_cost_fine".into(), m));
+    }
+    if let Some(m) = cost_map(
+        "Light door (Remark 5): J over the base location",
+        &light_s.coarse,
+        s_loc,
+    ) {
+        figures.maps.push(("light_door_map".into(), m));
+    }
+    if let Some(m) = cubic_s
+        .fine
+        .as_ref()
+        .and_then(|g| cost_map("Cubic splines (Remark 4): J near S", g, s_loc))
+    {
+        figures.maps.push(("cubic_map_fine".into(), m));
+    }
+    if let Some(s) = s_loc {
+        let r = quintic.solve_at(s, None);
+        if let Some(rep) = &r.report {
+            let traj = quintic.trajectory(&rep.phi);
+            figures.mechanisms.push((
+                "fig6_mechanism_at_s".into(),
+                poses(
+                    paper_d,
+                    "The arm at S, stretched at t = 0 and t = T (Fig. 6)",
+                    "S",
+                    &traj,
+                    s,
+                    duration,
+                    2,
+                ),
+            ));
+        }
+    }
+
+    let summary = Summary {
+        params: src.origin.clone(),
+        evaluator: paper_d.name(),
+        rows,
+        elapsed_s: clock.elapsed().as_secs_f64(),
+    };
+    Reproduction {
+        summary,
+        paper,
+        cubic: cubic_s,
+        light_door: light_s,
+        approach,
+        singular,
+        figures,
+    }
+}
+
+/// Runs every experiment with the chosen evaluator.
+pub fn reproduce(kind: EvaluatorKind, src: &ModelSource, opts: Options) -> Reproduction {
+    let main = Evaluator::new(kind, src);
+    let light = Evaluator::new(kind, &ModelSource::light_door());
+    crate::with_evaluator!(&main, d => match &light {
+        Evaluator::Generated(l) => run(d, l, src, opts),
+        Evaluator::Handwritten(l) => run(d, l, src, opts),
+    })
+}
