@@ -58,10 +58,12 @@ pub const MAX_SEGMENTS: usize = 64;
 /// Why a params file was refused. Every variant names the field.
 #[derive(Debug, Error)]
 pub enum ParamsError {
-    #[error("{path}: cannot read: {source}")]
+    // Not named `source`: the message already carries it, and a source
+    // would print twice in an error chain.
+    #[error("{path}: cannot read: {reason}")]
     Read {
         path: PathBuf,
-        source: std::io::Error,
+        reason: std::io::Error,
     },
     #[error("{path}: not valid TOML: {message}")]
     Toml { path: PathBuf, message: String },
@@ -145,9 +147,9 @@ impl Mechanism {
 
 /// Loads and validates a params file.
 pub fn load(path: &Path) -> Result<ParamsFile, ParamsError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ParamsError::Read {
+    let text = std::fs::read_to_string(path).map_err(|reason| ParamsError::Read {
         path: path.to_owned(),
-        source,
+        reason,
     })?;
     parse(&text, path)
 }
