@@ -1,0 +1,211 @@
+//! Bad input through the real `door-opt` binary: a clear message naming
+//! what is wrong, exit code 2, and no output file left behind.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const PAPER: &str = include_str!("../params/paper.toml");
+
+fn door_opt(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_door-opt"))
+        .args(args)
+        .output()
+        .expect("run door-opt")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("door-opt-cli-errors-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Runs `optimize --csv` with a params file and checks the refusal.
+fn refuses_params(name: &str, text: &str, want: &[&str]) {
+    let dir = scratch(name);
+    let file = dir.join("bad.toml");
+    std::fs::write(&file, text).unwrap();
+    let csv = dir.join("out.csv");
+    let o = door_opt(&[
+        "--params",
+        file.to_str().unwrap(),
+        "optimize",
+        "--base=-0.9,-0.9",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{name}: {err}");
+    assert!(
+        err.contains("bad.toml"),
+        "{name}: the message names the file: {err}"
+    );
+    for w in want {
+        assert!(err.contains(w), "{name}: expected {w:?} in {err:?}");
+    }
+    assert!(!csv.exists(), "{name}: no output on bad input");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn edit(from: &str, to: &str) -> String {
+    assert!(PAPER.contains(from), "{from}");
+    PAPER.replacen(from, to, 1)
+}
+
+#[test]
+fn bad_params_files_are_refused_naming_the_field() {
+    let cases: Vec<(&str, String, Vec<&str>)> = vec![
+        ("not-toml", "name = [".into(), vec!["not valid TOML"]),
+        (
+            "missing-key",
+            edit("l1 = 0.5 ", ""),
+            vec!["missing key", "arm.l1"],
+        ),
+        (
+            "unknown-key",
+            edit("m2 = 1.55", "m2 = 1.55\nm3 = 2.0"),
+            vec!["unknown key", "arm.m3"],
+        ),
+        (
+            "wrong-type",
+            edit("m1 = 6.19", "m1 = \"heavy\""),
+            vec!["arm.m1", "wrong type"],
+        ),
+        (
+            "zero-length",
+            edit("l2 = 0.5 ", "l2 = 0.0 "),
+            vec!["arm.l2", "positive"],
+        ),
+        (
+            "negative-mass",
+            edit("mass = 32.1", "mass = -32.1"),
+            vec!["door.mass", "positive"],
+        ),
+        (
+            "nan-inertia",
+            edit("i1 = 0.129", "i1 = nan"),
+            vec!["arm.i1", "finite"],
+        ),
+        (
+            "zero-inertia",
+            edit("inertia = 2.51", "inertia = 0.0"),
+            vec!["door.inertia", "positive"],
+        ),
+        (
+            "com-outside",
+            edit("c2 = 0.25", "c2 = 0.75"),
+            vec!["arm.c2", "outside its link"],
+        ),
+        (
+            "door-com-outside",
+            edit("com = 0.25", "com = 0.6"),
+            vec!["door.com", "outside"],
+        ),
+        (
+            "zero-duration",
+            edit("duration = 2.0", "duration = 0.0"),
+            vec!["task.duration", "positive"],
+        ),
+        (
+            "negative-angle",
+            edit("final_angle = 1.5707963267948966", "final_angle = -1.0"),
+            vec!["task.final_angle"],
+        ),
+        (
+            "angle-too-large",
+            edit("final_angle = 1.5707963267948966", "final_angle = 3.5"),
+            vec!["task.final_angle", "pi"],
+        ),
+        (
+            "zero-segments",
+            edit("segments = 4", "segments = 0"),
+            vec!["task.segments"],
+        ),
+        (
+            "huge-segments",
+            edit("segments = 4", "segments = 100000"),
+            vec!["task.segments", "between 1 and"],
+        ),
+    ];
+    for (name, text, want) in cases {
+        refuses_params(name, &text, &want);
+    }
+}
+
+#[test]
+fn a_missing_params_file_is_named() {
+    let o = door_opt(&["--params", "/nonexistent/arm.toml", "singular"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(
+        err.contains("/nonexistent/arm.toml") && err.contains("cannot read"),
+        "{err}"
+    );
+}
+
+#[test]
+fn bad_grids_are_refused() {
+    let cases: [(&[&str], &str); 5] = [
+        (&["grid", "--x=-1:0", "--y=-1:0", "--step", "0"], "step"),
+        (&["grid", "--x=-1:0", "--y=-1:0", "--step=-0.1"], "step"),
+        (
+            &["grid", "--x", "0:-1", "--y=-1:0", "--step", "0.1"],
+            "greater than MAX",
+        ),
+        (
+            &["grid", "--x", "a:b", "--y=-1:0", "--step", "0.1"],
+            "not a finite number",
+        ),
+        (
+            &["grid", "--x=-1:0", "--y=-1:0", "--step", "0.0001"],
+            "--yes",
+        ),
+    ];
+    for (args, want) in cases {
+        let o = door_opt(args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: expected {want:?} in {err:?}");
+    }
+}
+
+#[test]
+fn a_huge_grid_says_how_long_it_would_take() {
+    let o = door_opt(&["grid", "--x=-1:0", "--y=-1:0", "--step", "0.0001", "--json"]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        err.contains("would take about") && (err.contains("hours") || err.contains("minutes")),
+        "{err}"
+    );
+    assert!(o.stdout.is_empty(), "nothing on stdout when refused");
+}
+
+#[test]
+fn bad_usage_exits_2() {
+    for args in [
+        &["optimize", "--base", "abc"][..],
+        &["optimize", "--base=-0.9,-0.9", "--fmax=-1"][..],
+        &["optimize", "--base=-0.9,-0.9", "--fmax", "nan"][..],
+        &["optimize"][..],
+        &["no-such-command"][..],
+    ] {
+        let o = door_opt(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(!stderr(&o).is_empty());
+    }
+}
+
+#[test]
+fn plot_without_a_reproduction_is_a_clear_error() {
+    let dir = scratch("plot");
+    let o = door_opt(&["plot", "--out", dir.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("figures.json"), "{}", stderr(&o));
+    assert!(!Path::new(&dir.join("figures")).exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
