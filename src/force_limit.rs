@@ -6,8 +6,9 @@
 //! free minimum s* is the unconstrained minimum-norm solution. The limit keeps
 //! |s| ≤ √(F_max² − |F0|²): the constrained minimum is s* clamped to that
 //! interval, a closed form that needs nothing beyond the unconstrained sample.
+//! [`ForceLimited`] wraps a model so every sample it gives is limited.
 
-use crate::dynamics::{DoorState, Partials, SampleGrad};
+use crate::dynamics::{Base, DoorState, Dynamics, Joints, Partials, Sample, SampleGrad};
 
 /// A force-limited sample and how far the instant is from feasible.
 #[derive(Clone, Copy, Debug)]
@@ -133,5 +134,112 @@ pub fn limit(model: &LimitModel, s: &DoorState, unc: &SampleGrad, fmax: f64) -> 
         grad: out,
         excess,
         d_excess,
+    }
+}
+
+impl LimitModel {
+    /// The numbers of a model.
+    pub fn of<D: Dynamics + ?Sized>(d: &D) -> Self {
+        LimitModel {
+            lengths: d.lengths(),
+            hinge_inertia: d.hinge_inertia(),
+        }
+    }
+
+    /// A = F_max l3 / I_h: the largest |φ̈| any force within `fmax` can
+    /// drive, so a motion is feasible iff |φ̈(t)| ≤ A for all t.
+    pub fn max_accel(&self, fmax: f64) -> f64 {
+        fmax * self.lengths[2] / self.hinge_inertia
+    }
+
+    /// The inverse of [`LimitModel::max_accel`]: the F_max that |φ̈| = `accel` needs.
+    pub fn force_for(&self, accel: f64) -> f64 {
+        self.hinge_inertia * accel / self.lengths[2]
+    }
+}
+
+/// [`limit`] for a sample without partials: (limited sample, excess). Needs
+/// no J⁻¹, so it also holds at a stretched end's one-sided limit.
+pub fn limit_value(model: &LimitModel, s: &DoorState, unc: &Sample, fmax: f64) -> (Sample, f64) {
+    let [l1, l2, l3] = model.lengths;
+    let (sp, cp) = s[0].sin_cos();
+    let n = [cp, sp];
+    let f = unc.force;
+    let s_star = f[0] * n[0] + f[1] * n[1];
+    let f0 = model.hinge_inertia * s[2].abs() / l3;
+    let half = (fmax * fmax - f0 * f0).max(0.0).sqrt();
+    let shift = s_star.clamp(-half, half) - s_star;
+    let th = unc.theta;
+    let (s1, c1) = th[0].sin_cos();
+    let (s12, c12) = (th[0] + th[1]).sin_cos();
+    // u = Jᵀn.
+    let u = [
+        (-l1 * s1 - l2 * s12) * n[0] + (l1 * c1 + l2 * c12) * n[1],
+        -l2 * s12 * n[0] + l2 * c12 * n[1],
+    ];
+    let mut out = *unc;
+    out.tau = [unc.tau[0] + shift * u[0], unc.tau[1] + shift * u[1]];
+    out.force = [f[0] + shift * n[0], f[1] + shift * n[1]];
+    (out, f0 - fmax)
+}
+
+/// A model with ‖F‖ ≤ F_max applied to every sample: the optimiser's cost,
+/// preconditioner and base partials then use the limited τ unchanged.
+/// Where an instant is infeasible (|F0| > F_max) τ and F are NaN, which
+/// the cost treats like a state off the reachable set.
+pub struct ForceLimited<'a, D: Dynamics> {
+    pub inner: &'a D,
+    pub model: LimitModel,
+    pub fmax: f64,
+}
+
+impl<'a, D: Dynamics> ForceLimited<'a, D> {
+    pub fn new(inner: &'a D, fmax: f64) -> Self {
+        ForceLimited {
+            inner,
+            model: LimitModel::of(inner),
+            fmax,
+        }
+    }
+}
+
+impl<D: Dynamics> Dynamics for ForceLimited<'_, D> {
+    fn name(&self) -> String {
+        format!("{} with ‖F‖ ≤ {} N", self.inner.name(), self.fmax)
+    }
+    fn lengths(&self) -> [f64; 3] {
+        self.inner.lengths()
+    }
+    fn sample(&self, s: &DoorState, base: &Base) -> Sample {
+        let (mut out, excess) = limit_value(&self.model, s, &self.inner.sample(s, base), self.fmax);
+        if excess > 0.0 {
+            out.tau = [f64::NAN; 2];
+            out.force = [f64::NAN; 2];
+        }
+        out
+    }
+    fn sample_grad(&self, s: &DoorState, base: &Base) -> SampleGrad {
+        let l = limit(&self.model, s, &self.inner.sample_grad(s, base), self.fmax);
+        let mut out = l.grad;
+        if l.excess > 0.0 {
+            out.value.tau = [f64::NAN; 2];
+            out.value.force = [f64::NAN; 2];
+        }
+        out
+    }
+    fn mass_matrix(&self, theta: &Joints) -> [[f64; 2]; 2] {
+        self.inner.mass_matrix(theta)
+    }
+    fn bias(&self, theta: &Joints, theta_d: &Joints) -> [f64; 2] {
+        self.inner.bias(theta, theta_d)
+    }
+    fn hinge_inertia(&self) -> f64 {
+        self.inner.hinge_inertia()
+    }
+    fn null_vector(&self, theta: &Joints, phi: f64) -> [f64; 3] {
+        self.inner.null_vector(theta, phi)
+    }
+    fn fourth_derivative_terms(&self, theta: &[Joints; 5]) -> [[f64; 2]; 3] {
+        self.inner.fourth_derivative_terms(theta)
     }
 }

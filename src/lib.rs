@@ -4,6 +4,7 @@ pub mod atomic;
 pub mod degenerate;
 pub mod dynamics;
 pub mod energy;
+pub mod feasible;
 pub mod figures;
 pub mod force_limit;
 pub mod generated_model;
