@@ -1,0 +1,168 @@
+//! Sec. V through the real binary: the coarse and fine grids, the
+//! refinement, the JSON contract, and the two evaluators agreeing.
+
+use std::process::Command;
+
+use serde_json::Value;
+
+fn door_opt_json(args: &[&str]) -> Value {
+    let o = Command::new(env!("CARGO_BIN_EXE_door-opt"))
+        .args(args)
+        .output()
+        .expect("run door-opt");
+    assert!(
+        o.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    serde_json::from_slice(&o.stdout).expect("stdout is exactly one JSON object")
+}
+
+fn num(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+/// Every point has a known status and a finite cost exactly when ok.
+fn check_points(g: &Value) {
+    for p in g["points"].as_array().unwrap() {
+        let status = p["status"].as_str().unwrap();
+        assert!(
+            ["ok", "unreachable", "singular", "failed", "infeasible"].contains(&status),
+            "{p}"
+        );
+        assert_eq!(p["cost"].is_number(), status == "ok", "{p}");
+        if status != "ok" {
+            assert!(
+                p["reason"].is_string(),
+                "a reason for every non-ok point: {p}"
+            );
+        }
+    }
+}
+
+#[test]
+fn coarse_grid_best_is_minus_0_90_both_axis_forms() {
+    let a = door_opt_json(&[
+        "grid", "--x", "-1:0", "--y", "-1:0", "--step", "0.05", "--json",
+    ]);
+    let b = door_opt_json(&["grid", "--x=-1:0", "--y=-1:0", "--step=0.05", "--json"]);
+    assert_eq!(a["points"], b["points"]);
+    assert_eq!(a["points"].as_array().unwrap().len(), 441);
+    check_points(&a);
+    assert!(
+        (num(&a["best"]["x"]) + 0.90).abs() < 1e-9 && (num(&a["best"]["y"]) + 0.90).abs() < 1e-9,
+        "{}",
+        a["best"]
+    );
+    assert!(a["refined"].is_null());
+    let singular: Vec<_> = a["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| p["status"] == "singular")
+        .collect();
+    assert!(
+        !singular.is_empty(),
+        "the grid holds singular points, e.g. (−0.5, −1.0)"
+    );
+}
+
+#[test]
+fn fine_grid_best_is_minus_0_911_with_the_papers_cost() {
+    // A ±0.01 window around the coarse optimum keeps the test quick; the
+    // README's ±0.025 window gives the same best point.
+    let g = door_opt_json(&[
+        "grid",
+        "--x=-0.92:-0.90",
+        "--y=-0.92:-0.90",
+        "--step",
+        "0.001",
+        "--refine",
+        "--json",
+    ]);
+    check_points(&g);
+    let best = &g["best"];
+    assert!(
+        (num(&best["x"]) + 0.911).abs() < 1e-9 && (num(&best["y"]) + 0.911).abs() < 1e-9,
+        "{best}"
+    );
+    let j = num(&best["cost"]);
+    assert!((j - 6.58).abs() / 6.58 < 0.01, "J = {j}, paper 6.58");
+    let r = &g["refined"];
+    assert!(
+        num(&r["cost"]) <= j + 1e-12,
+        "refinement never worsens the grid optimum: {r}"
+    );
+    let (rx, ry) = (num(&r["x"]), num(&r["y"]));
+    assert!(
+        (rx + 0.911).abs() < 1e-3 && (ry + 0.911).abs() < 1e-3,
+        "{r}"
+    );
+}
+
+#[test]
+fn the_two_evaluators_agree_to_1e_9() {
+    for base in [
+        "--base=-0.911,-0.911",
+        "--base=-0.7,-0.6",
+        "--base=-0.85,-0.3",
+    ] {
+        let g = door_opt_json(&["optimize", base, "--json"]);
+        let h = door_opt_json(&["--evaluator", "handwritten", "optimize", base, "--json"]);
+        assert_eq!(g["status"], "ok");
+        let (a, b) = (num(&g["cost"]), num(&h["cost"]));
+        assert!((a - b).abs() <= 1e-9 * a, "{base}: {a} vs {b}");
+        assert!(g["evaluator"]
+            .as_str()
+            .unwrap()
+            .starts_with("generated::paper"));
+        assert!(h["evaluator"].as_str().unwrap().starts_with("handwritten"));
+    }
+}
+
+#[test]
+fn optimize_reports_what_an_engineer_needs() {
+    let dir = std::env::temp_dir().join(format!("door-opt-cli-grid-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("h.csv");
+    let v = door_opt_json(&[
+        "optimize",
+        "--base=-0.911,-0.911",
+        "--json",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    for key in [
+        "cost",
+        "peak_force",
+        "peak_torque",
+        "iterations",
+        "cost_evals",
+        "grad_evals",
+    ] {
+        assert!(v[key].is_number(), "{key}: {v}");
+    }
+    assert_eq!(
+        v["phi"].as_array().unwrap().len(),
+        11,
+        "3n − 1 parameters for n = 4"
+    );
+    assert!(v["stop"].is_object());
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "t,phi,phi_d,phi_dd,tau1,tau2,F1,F2");
+    assert_eq!(lines.len(), 202);
+    let t: Vec<f64> = lines[1..]
+        .iter()
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(t[0], 0.0);
+    assert_eq!(*t.last().unwrap(), 2.0);
+    for l in &lines[1..] {
+        for field in l.split(',') {
+            let x: f64 = field.parse().expect("every field is a number");
+            assert!(x.is_finite());
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
