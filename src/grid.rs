@@ -54,12 +54,11 @@ impl GridSpec {
         self.shape().map(|(a, b)| a * b)
     }
 
-    /// Point (i, j) = (x_min + iΔ, y_min + jΔ).
+    /// Point (i, j) = (x_min + iΔ, y_min + jΔ), rounded to 1e−12 m so that
+    /// reports read −0.1, not −0.09999999999999998.
     pub fn point(&self, i: usize, j: usize) -> Base {
-        [
-            self.x.0 + i as f64 * self.step,
-            self.y.0 + j as f64 * self.step,
-        ]
+        let at = |lo: f64, k: usize| ((lo + k as f64 * self.step) * 1e12).round() / 1e12;
+        [at(self.x.0, i), at(self.y.0, j)]
     }
 
     /// All points, row by row (y outer, x inner).
