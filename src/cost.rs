@@ -3,7 +3,7 @@
 //! ∂τ/∂(φ, φ̇, φ̈) and the affine spline map), and its partials with respect
 //! to the base location at fixed motion.
 
-use crate::dynamics::{Base, DoorState, Dynamics};
+use crate::dynamics::{Base, DoorState, Dynamics, TorqueGrad, LANES};
 use crate::quadrature::Rule;
 use crate::spline::{basis, dot, SplineMap, Subspace, DEGREE};
 
@@ -125,6 +125,33 @@ impl<D: Dynamics> Cost<'_, D> {
         s[0] > self.window.0 && s[0] < self.window.1
     }
 
+    /// Calls `f(q, τ and ∂τ/∂state at node q)` for every node in order,
+    /// evaluating [`LANES`] nodes per model call (a short last batch is
+    /// padded with its own last state); None as soon as a node leaves the
+    /// reachable window.
+    #[inline]
+    fn for_each_torque_grad(&self, y: &[f64], mut f: impl FnMut(usize, &TorqueGrad)) -> Option<()> {
+        let n = self.maps.len();
+        let mut start = 0;
+        while start < n {
+            let count = LANES.min(n - start);
+            let mut states = [[0.0; 3]; LANES];
+            for (l, slot) in states.iter_mut().enumerate() {
+                let s = self.maps.state(start + l.min(count - 1), y);
+                if !self.admissible(&s) {
+                    return None;
+                }
+                *slot = s;
+            }
+            let grads = self.dynamics.torque_grad_states(&states, &self.base);
+            for (l, g) in grads.iter().take(count).enumerate() {
+                f(start + l, g);
+            }
+            start += count;
+        }
+        Some(())
+    }
+
     /// J(y), or None where the motion leaves the reachable window or the
     /// model gives a non-finite torque.
     pub fn value(&self, y: &[f64]) -> Option<f64> {
@@ -145,13 +172,8 @@ impl<D: Dynamics> Cost<'_, D> {
         let d = self.maps.dim;
         grad.iter_mut().for_each(|g| *g = 0.0);
         let mut j = 0.0;
-        for q in 0..self.maps.len() {
-            let s = self.maps.state(q, y);
-            if !self.admissible(&s) {
-                return None;
-            }
-            let sg = self.dynamics.sample_grad(&s, &self.base);
-            let tau = sg.value.tau;
+        self.for_each_torque_grad(y, |q, sg| {
+            let tau = sg.tau;
             let w = self.maps.w[q];
             j += w * (tau[0] * tau[0] + tau[1] * tau[1]);
             let base = q * 3 * d;
@@ -162,7 +184,7 @@ impl<D: Dynamics> Cost<'_, D> {
                     *g += c * l;
                 }
             }
-        }
+        })?;
         (j.is_finite() && grad.iter().all(|g| g.is_finite())).then_some(j)
     }
 
@@ -195,12 +217,7 @@ impl<D: Dynamics> Cost<'_, D> {
         let d = self.maps.dim;
         let mut h = vec![0.0; d * d];
         let mut jt = vec![0.0; 2 * d];
-        for q in 0..self.maps.len() {
-            let s = self.maps.state(q, y);
-            if !self.admissible(&s) {
-                return None;
-            }
-            let sg = self.dynamics.sample_grad(&s, &self.base);
+        self.for_each_torque_grad(y, |q, sg| {
             let base = q * 3 * d;
             jt.iter_mut().for_each(|v| *v = 0.0);
             for r in 0..3 {
@@ -217,7 +234,7 @@ impl<D: Dynamics> Cost<'_, D> {
                     h[a * d + b] += w2 * (ja * jt[b] + jb * jt[d + b]);
                 }
             }
-        }
+        })?;
         h.iter().all(|v| v.is_finite()).then_some(h)
     }
 }

@@ -46,6 +46,18 @@ pub struct SampleGrad {
     pub d_force: [Partials; 2],
 }
 
+/// States per call of [`Dynamics::torque_grad_states`].
+pub const LANES: usize = generated::math::LANES;
+
+/// τ with its partials w.r.t. the door state only.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TorqueGrad {
+    /// Minimum-norm joint torque [N m].
+    pub tau: [f64; 2],
+    /// `d_tau[i][j]` = ∂τ_i / ∂s_j, s = [φ, φ̇, φ̈].
+    pub d_tau: [[f64; 3]; 2],
+}
+
 /// The arm–door model at fixed parameters.
 ///
 /// Implementations never panic; off the reachable set or where g1 = g2 = 0
@@ -60,6 +72,20 @@ pub trait Dynamics: Sync + Send {
     fn sample(&self, s: &DoorState, base: &Base) -> Sample;
     /// One sample with ∂τ and ∂F with respect to [φ, φ̇, φ̈, x_b, y_b].
     fn sample_grad(&self, s: &DoorState, base: &Base) -> SampleGrad;
+    /// τ and ∂τ/∂[φ, φ̇, φ̈] at [`LANES`] states at once: all that the cost
+    /// gradient and its Gauss–Newton matrix need, so an implementation can
+    /// skip θ, F and the base partials and evaluate the states as one
+    /// vector. The default takes them from [`Dynamics::sample_grad`].
+    fn torque_grad_states(&self, s: &[DoorState; LANES], base: &Base) -> [TorqueGrad; LANES] {
+        s.map(|s| {
+            let g = self.sample_grad(&s, base);
+            let row = |i: usize| [g.d_tau[i][0], g.d_tau[i][1], g.d_tau[i][2]];
+            TorqueGrad {
+                tau: g.value.tau,
+                d_tau: [row(0), row(1)],
+            }
+        })
+    }
     /// Arm mass matrix M(θ).
     fn mass_matrix(&self, theta: &Joints) -> [[f64; 2]; 2];
     /// Arm bias h(θ, θ̇) = Ṁθ̇ − ∂E_a/∂θ.

@@ -6,7 +6,11 @@
 use codegen::params::Mechanism;
 use generated::Model;
 
-use crate::dynamics::{Base, DoorState, Dynamics, Joints, Partials, Sample, SampleGrad};
+use generated::math::Lanes;
+
+use crate::dynamics::{
+    Base, DoorState, Dynamics, Joints, Partials, Sample, SampleGrad, TorqueGrad, LANES,
+};
 
 /// The generated evaluators for one mechanism.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -49,11 +53,52 @@ impl GeneratedModel {
         self.model.kernel_grad_state(x)
     }
 
+    /// [τ1, τ2, F1, F2] only: the kernel without θ, so without atan2.
+    #[inline]
+    pub fn torque_force(&self, x: &[f64; 5]) -> [f64; 4] {
+        self.model.torque_force(x)
+    }
+
+    /// [τ1, τ2], then ∂τ_i/∂[φ, φ̇, φ̈] at index 2 + 3i + j.
+    #[inline]
+    pub fn torque_grad_state(&self, x: &[f64; 5]) -> [f64; 8] {
+        self.model.torque_grad_state(x)
+    }
+
     /// The raw kernel with all partials at index 10 + 5i + j.
     #[inline]
     pub fn kernel_grad(&self, x: &[f64; 5]) -> [f64; 30] {
         self.model.kernel_grad(x)
     }
+}
+
+/// The batched τ-gradient kernel, with AVX-512 or AVX2 where the CPU has
+/// it: the generated code is inlined into a function compiled for that
+/// extension, so each `Lanes` operation is one or two wide instructions
+/// instead of four SSE2 ones.
+/// Plain IEEE operations either way (no FMA contraction), so the results
+/// are the same bits on every x86-64 CPU.
+fn torque_grad_state_lanes(m: &Model, x: &[Lanes; 5]) -> [Lanes; 8] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        #[target_feature(enable = "avx2")]
+        fn avx2(m: &Model, x: &[Lanes; 5]) -> [Lanes; 8] {
+            m.torque_grad_state_lanes(x)
+        }
+        #[target_feature(enable = "avx512f")]
+        fn avx512(m: &Model, x: &[Lanes; 5]) -> [Lanes; 8] {
+            m.torque_grad_state_lanes(x)
+        }
+        if std::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU supports AVX-512F (checked just above).
+            return unsafe { avx512(m, x) };
+        }
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU supports AVX2 (checked just above).
+            return unsafe { avx2(m, x) };
+        }
+    }
+    m.torque_grad_state_lanes(x)
 }
 
 fn input(s: &DoorState, base: &Base) -> [f64; 5] {
@@ -96,6 +141,25 @@ impl Dynamics for GeneratedModel {
             d_tau: [row(0), row(1)],
             d_force: [row(2), row(3)],
         }
+    }
+
+    fn torque_grad_states(&self, s: &[DoorState; LANES], base: &Base) -> [TorqueGrad; LANES] {
+        let lanes = |j: usize| Lanes(std::array::from_fn(|l| s[l][j]));
+        let x = [
+            lanes(0),
+            lanes(1),
+            lanes(2),
+            Lanes::splat(base[0]),
+            Lanes::splat(base[1]),
+        ];
+        let k = torque_grad_state_lanes(&self.model, &x);
+        std::array::from_fn(|l| TorqueGrad {
+            tau: [k[0].0[l], k[1].0[l]],
+            d_tau: [
+                [k[2].0[l], k[3].0[l], k[4].0[l]],
+                [k[5].0[l], k[6].0[l], k[7].0[l]],
+            ],
+        })
     }
 
     fn mass_matrix(&self, theta: &Joints) -> [[f64; 2]; 2] {

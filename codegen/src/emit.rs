@@ -60,19 +60,47 @@ pub fn function(a: &Arena, f: &Function) -> TokenStream {
         params.push(quote!(#name: #ty));
     }
 
+    // In a batched function, constants and parameters are shared by all
+    // lanes: they are splatted where used (LLVM hoists the broadcasts).
+    let shared: BTreeMap<Id, ()> = f
+        .args
+        .iter()
+        .filter(|arg| f.batched && arg.name == "p")
+        .flat_map(|arg| arg.vars.iter().map(|(id, _)| (*id, ())))
+        .collect();
+    let splat = |t: TokenStream| -> TokenStream {
+        if f.batched {
+            quote!(math::Lanes::splat(#t))
+        } else {
+            t
+        }
+    };
     let mut names: BTreeMap<Id, TokenStream> = BTreeMap::new();
     let operand = |names: &BTreeMap<Id, TokenStream>, id: Id| -> TokenStream {
         match a.node(id) {
-            Node::Const(bits) => literal(f64::from_bits(bits)),
-            Node::Var(v) => access
-                .get(&id)
-                .unwrap_or_else(|| {
-                    panic!("{}: variable {} is not an argument", f.name, a.var_name(v))
-                })
-                .clone(),
+            Node::Const(bits) => splat(literal(f64::from_bits(bits))),
+            Node::Var(v) => {
+                let t = access
+                    .get(&id)
+                    .unwrap_or_else(|| {
+                        panic!("{}: variable {} is not an argument", f.name, a.var_name(v))
+                    })
+                    .clone();
+                if shared.contains_key(&id) {
+                    splat(t)
+                } else {
+                    t
+                }
+            }
             _ => names[&id].clone(),
         }
     };
+    let scalar = if f.batched {
+        quote!(math::Lanes)
+    } else {
+        quote!(f64)
+    };
+    let one = splat(quote!(1.0));
     let mut lets = Vec::new();
     for (n, &id) in program.steps.iter().enumerate() {
         let o = |c: Id| operand(&names, c);
@@ -107,25 +135,25 @@ pub fn function(a: &Arena, f: &Function) -> TokenStream {
                 if k > 0 {
                     prod
                 } else {
-                    quote!(1.0 / (#prod))
+                    quote!(#one / (#prod))
                 }
             }
-            Node::Sin(x) => call("sin", &[o(x)]),
-            Node::Cos(x) => call("cos", &[o(x)]),
-            Node::Sqrt(x) => call("sqrt", &[o(x)]),
-            Node::Acos(x) => call("acos", &[o(x)]),
-            Node::Atan2(y, x) => call("atan2", &[o(y), o(x)]),
+            Node::Sin(x) => call(f.batched, "sin", &[o(x)]),
+            Node::Cos(x) => call(f.batched, "cos", &[o(x)]),
+            Node::Sqrt(x) => call(f.batched, "sqrt", &[o(x)]),
+            Node::Acos(x) => call(f.batched, "acos", &[o(x)]),
+            Node::Atan2(y, x) => call(f.batched, "atan2", &[o(y), o(x)]),
             Node::Min(x, y) => {
                 let (x, y) = (o(x), o(y));
-                quote!(f64::min(#x, #y))
+                quote!(#scalar::min(#x, #y))
             }
             Node::Max(x, y) => {
                 let (x, y) = (o(x), o(y));
-                quote!(f64::max(#x, #y))
+                quote!(#scalar::max(#x, #y))
             }
             Node::Sign(x) => {
                 let x = o(x);
-                quote!(f64::signum(#x))
+                quote!(#scalar::signum(#x))
             }
         };
         // A scalar result computed last is the tail expression itself
@@ -140,12 +168,19 @@ pub fn function(a: &Arena, f: &Function) -> TokenStream {
     }
     let outputs: Vec<TokenStream> = f.outputs.iter().map(|&id| operand(&names, id)).collect();
     let body = nest(&outputs, &f.dims);
-    let ret = return_type(&f.dims);
+    let ret = return_type(&f.dims, f.batched);
     let name = format_ident!("{}", f.name);
     let doc = format!(" {}", f.doc);
+    // A batched function is only worth it inlined into its caller, which
+    // may be compiled with wider vectors (see `math::Lanes`).
+    let inline = if f.batched {
+        quote!(#[inline(always)])
+    } else {
+        quote!(#[inline])
+    };
     quote! {
         #[doc = #doc]
-        #[inline]
+        #inline
         pub fn #name(#(#params),*) -> #ret {
             #(#lets)*
             #body
@@ -153,13 +188,23 @@ pub fn function(a: &Arena, f: &Function) -> TokenStream {
     }
 }
 
-fn call(name: &str, args: &[TokenStream]) -> TokenStream {
+/// A call of `math::name`, or of its lane-wise `math::Lanes::name`.
+fn call(batched: bool, name: &str, args: &[TokenStream]) -> TokenStream {
     let f = format_ident!("{}", name);
-    quote!(math::#f(#(#args),*))
+    if batched {
+        quote!(math::Lanes::#f(#(#args),*))
+    } else {
+        quote!(math::#f(#(#args),*))
+    }
 }
 
-pub fn return_type(dims: &[usize]) -> TokenStream {
-    let mut t = quote!(f64);
+/// The output type: nested arrays of `f64`, or of `math::Lanes` when batched.
+pub fn return_type(dims: &[usize], batched: bool) -> TokenStream {
+    let mut t = if batched {
+        quote!(math::Lanes)
+    } else {
+        quote!(f64)
+    };
     for &n in dims.iter().rev() {
         let n = proc_macro2::Literal::usize_unsuffixed(n);
         t = quote!([#t; #n]);

@@ -153,11 +153,16 @@ fn method(f: &crate::model::Function, all: &[&Model]) -> TokenStream {
         let module = format_ident!("{}", m.name);
         quote!(Model::#v(p) => #module::#name(p, #(#names),*),)
     });
-    let ret = crate::emit::return_type(&f.dims);
+    let ret = crate::emit::return_type(&f.dims, f.batched);
     let doc = format!(" {}", f.doc);
+    let inline = if f.batched {
+        quote!(#[inline(always)])
+    } else {
+        quote!(#[inline])
+    };
     quote! {
         #[doc = #doc]
-        #[inline]
+        #inline
         pub fn #name(&self, #(#params),*) -> #ret {
             match self {
                 #(#arms)*

@@ -29,6 +29,9 @@ pub struct Function {
     pub dims: Vec<usize>,
     /// Outputs, flattened row-major.
     pub outputs: Vec<Id>,
+    /// Evaluated on `math::LANES` samples at once: every input and output
+    /// is a `math::Lanes` (one value per sample), parameters are shared.
+    pub batched: bool,
 }
 
 /// A runtime parameter: a field of the generated `Params`.
@@ -174,14 +177,17 @@ fn functions(
     };
 
     let mut out = Vec::new();
-    let mut add = |a: &mut Arena, name, doc: &str, args, dims, ids: Vec<Id>| {
+    let mut add = |a: &mut Arena, name, doc: &str, args: Vec<Arg>, dims, ids: Vec<Id>| {
         let outputs = a.substitute(&ids, &angle_map);
+        // A function of `Lanes` inputs is evaluated lane-wise.
+        let batched = args.iter().any(|arg| arg.ty.contains("Lanes"));
         out.push(Function {
             name,
             doc: doc.to_owned(),
             args,
             dims,
             outputs,
+            batched,
         });
     };
     let l = [s.param("arm.l1"), s.param("arm.l2"), s.param("door.l3")];
@@ -311,6 +317,46 @@ fn functions(
     };
     let state = grad(3);
     let full = grad(5);
+    // The narrow functions of the hot loops: without θ the kernel needs no
+    // atan2 (θ enters only through its sine and cosine), and the cost's
+    // gradient needs only ∂τ w.r.t. the door state, so dead-code
+    // elimination drops F, θ and the base partials from these.
+    add(
+        a,
+        "torque_force",
+        "From x = [φ, φ̇, φ̈, x_b, y_b]: [τ1, τ2, F1, F2] (the kernel without θ, θ̇, θ̈).",
+        vec![p(), x()],
+        vec![4],
+        values[6..10].to_vec(),
+    );
+    let mut torque_state = values[6..8].to_vec();
+    for i in 0..2 {
+        torque_state.extend(partials.iter().take(3).map(|by_input| by_input[i]));
+    }
+    add(
+        a,
+        "torque_grad_state",
+        "[τ1, τ2], then ∂τ1, ∂τ2, each w.r.t. [φ, φ̇, φ̈]: index 2 + 3i + j.",
+        vec![p(), x()],
+        vec![8],
+        torque_state.clone(),
+    );
+    // The same for `LANES` samples at once, one sample per lane: the
+    // branch-free code becomes vector arithmetic (bit-identical per lane).
+    let x_lanes = Arg {
+        name: "x",
+        ty: "&[math::Lanes; 5]",
+        ..x()
+    };
+    add(
+        a,
+        "torque_grad_state_lanes",
+        "`torque_grad_state` for `math::LANES` samples at once (lane l of each input and \
+         output is sample l), bit-identical to it lane by lane.",
+        vec![p(), x_lanes],
+        vec![8],
+        torque_state,
+    );
     add(
         a,
         "kernel_grad_state",

@@ -78,6 +78,107 @@ pub fn acos(x: f64) -> f64 {
     }
 }
 
+/// Samples per batched evaluation: 8 f64 fill one AVX-512 register (two
+/// AVX2 or four SSE2 registers). Measured at the paper's optimum (see
+/// BENCHMARKS.md): 8 lanes beat 4 by about 10 % in the cost gradient.
+pub const LANES: usize = 8;
+
+/// One value per sample of a batch, for the `*_lanes` evaluators: every
+/// operation acts lane by lane with the same IEEE operation as the scalar
+/// code (no fused multiply-add), so lane l is bit-identical to the scalar
+/// evaluator on sample l. The loops are fixed-length, so LLVM turns them
+/// into vector instructions.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C, align(64))]
+pub struct Lanes(pub [f64; LANES]);
+
+impl Lanes {
+    /// All lanes equal to `v`.
+    #[inline(always)]
+    pub fn splat(v: f64) -> Lanes {
+        Lanes([v; LANES])
+    }
+
+    #[inline(always)]
+    fn map(self, f: impl Fn(f64) -> f64) -> Lanes {
+        Lanes(self.0.map(f))
+    }
+
+    #[inline(always)]
+    fn zip(self, o: Lanes, f: impl Fn(f64, f64) -> f64) -> Lanes {
+        let mut out = [0.0; LANES];
+        for (l, v) in out.iter_mut().enumerate() {
+            *v = f(self.0[l], o.0[l]);
+        }
+        Lanes(out)
+    }
+
+    /// Lane-wise [`sqrt`].
+    #[inline(always)]
+    pub fn sqrt(self) -> Lanes {
+        self.map(sqrt)
+    }
+    /// Lane-wise [`sin`].
+    #[inline(always)]
+    pub fn sin(self) -> Lanes {
+        self.map(sin)
+    }
+    /// Lane-wise [`cos`].
+    #[inline(always)]
+    pub fn cos(self) -> Lanes {
+        self.map(cos)
+    }
+    /// Lane-wise [`acos`].
+    #[inline(always)]
+    pub fn acos(self) -> Lanes {
+        self.map(acos)
+    }
+    /// Lane-wise [`atan2`].
+    #[inline(always)]
+    pub fn atan2(self, x: Lanes) -> Lanes {
+        self.zip(x, atan2)
+    }
+    /// Lane-wise `f64::min`.
+    #[inline(always)]
+    pub fn min(self, o: Lanes) -> Lanes {
+        self.zip(o, f64::min)
+    }
+    /// Lane-wise `f64::max`.
+    #[inline(always)]
+    pub fn max(self, o: Lanes) -> Lanes {
+        self.zip(o, f64::max)
+    }
+    /// Lane-wise `f64::signum`.
+    #[inline(always)]
+    pub fn signum(self) -> Lanes {
+        self.map(f64::signum)
+    }
+}
+
+macro_rules! lane_op {
+    ($trait:ident, $method:ident, $op:tt) => {
+        impl core::ops::$trait for Lanes {
+            type Output = Lanes;
+            #[inline(always)]
+            fn $method(self, o: Lanes) -> Lanes {
+                self.zip(o, |a, b| a $op b)
+            }
+        }
+    };
+}
+lane_op!(Add, add, +);
+lane_op!(Sub, sub, -);
+lane_op!(Mul, mul, *);
+lane_op!(Div, div, /);
+
+impl core::ops::Neg for Lanes {
+    type Output = Lanes;
+    #[inline(always)]
+    fn neg(self) -> Lanes {
+        self.map(|a| -a)
+    }
+}
+
 /// The same functions in `core` arithmetic only; always compiled, so that
 /// tests can compare them with std.
 pub mod portable {

@@ -6,6 +6,11 @@ use codegen::expr::Arena;
 use codegen::model::{Arg, Function};
 
 fn emit_one(text: &[&str], dims: Vec<usize>) -> String {
+    emit_with(text, dims, "&[f64; 2]")
+}
+
+/// `ty` "&[math::Lanes; 2]" makes the function batched.
+fn emit_with(text: &[&str], dims: Vec<usize>, ty: &'static str) -> String {
     let mut a = Arena::new();
     let outputs = text.iter().map(|t| a.parse(t).unwrap()).collect();
     let x = a.var("x");
@@ -15,11 +20,12 @@ fn emit_one(text: &[&str], dims: Vec<usize>) -> String {
         doc: "Doc.".to_owned(),
         args: vec![Arg {
             name: "v",
-            ty: "&[f64; 2]",
+            ty,
             vars: vec![(x, "v[0]".to_owned()), (y, "v[1]".to_owned())],
         }],
         dims,
         outputs,
+        batched: ty.contains("Lanes"),
     };
     emit::render("", emit::function(&a, &f))
 }
@@ -35,6 +41,27 @@ pub fn f(v: &[f64; 2]) -> f64 {
     let v1 = math::sin(v0);
     let v2 = v1 * v1 * v1;
     v1 + v2
+}
+";
+    assert_eq!(got, want);
+}
+
+#[test]
+fn batched_functions_work_lane_wise_with_splatted_constants() {
+    let got = emit_with(
+        &["(* 2 (sin x))", "(/ 1 (powi y 2))"],
+        vec![2],
+        "&[math::Lanes; 2]",
+    );
+    let want = "\
+/// Doc.
+#[inline(always)]
+pub fn f(v: &[math::Lanes; 2]) -> [math::Lanes; 2] {
+    let v0 = math::Lanes::sin(v[0]);
+    let v1 = math::Lanes::splat(2.0) * v0;
+    let v2 = v[1] * v[1];
+    let v3 = math::Lanes::splat(1.0) / v2;
+    [v1, v3]
 }
 ";
     assert_eq!(got, want);

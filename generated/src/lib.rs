@@ -219,6 +219,33 @@ impl Model {
             Model::Generic(p) => generic::kernel(p, x),
         }
     }
+    /// From x = [φ, φ̇, φ̈, x_b, y_b]: [τ1, τ2, F1, F2] (the kernel without θ, θ̇, θ̈).
+    #[inline]
+    pub fn torque_force(&self, x: &[f64; 5]) -> [f64; 4] {
+        match self {
+            Model::LightDoor(p) => light_door::torque_force(p, x),
+            Model::Paper(p) => paper::torque_force(p, x),
+            Model::Generic(p) => generic::torque_force(p, x),
+        }
+    }
+    /// [τ1, τ2], then ∂τ1, ∂τ2, each w.r.t. [φ, φ̇, φ̈]: index 2 + 3i + j.
+    #[inline]
+    pub fn torque_grad_state(&self, x: &[f64; 5]) -> [f64; 8] {
+        match self {
+            Model::LightDoor(p) => light_door::torque_grad_state(p, x),
+            Model::Paper(p) => paper::torque_grad_state(p, x),
+            Model::Generic(p) => generic::torque_grad_state(p, x),
+        }
+    }
+    /// `torque_grad_state` for `math::LANES` samples at once (lane l of each input and output is sample l), bit-identical to it lane by lane.
+    #[inline(always)]
+    pub fn torque_grad_state_lanes(&self, x: &[math::Lanes; 5]) -> [math::Lanes; 8] {
+        match self {
+            Model::LightDoor(p) => light_door::torque_grad_state_lanes(p, x),
+            Model::Paper(p) => paper::torque_grad_state_lanes(p, x),
+            Model::Generic(p) => generic::torque_grad_state_lanes(p, x),
+        }
+    }
     /// The 10 kernel values, then ∂τ1, ∂τ2, ∂F1, ∂F2, each w.r.t. [φ, φ̇, φ̈]: index 10 + 3i + j.
     #[inline]
     pub fn kernel_grad_state(&self, x: &[f64; 5]) -> [f64; 22] {
