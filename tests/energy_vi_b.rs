@@ -55,7 +55,7 @@ fn closed_form_34_is_the_exact_work_at_the_stretched_arm() {
             },
         );
         let c = [0.5, -1.0];
-        let cn = (c[0] * c[0] + c[1] * c[1]) as f64;
+        let cn: f64 = c[0] * c[0] + c[1] * c[1];
         let along_c = [c[0] / cn.sqrt(), c[1] / cn.sqrt()];
         let exact_c = stretched_closed_form(&d, mh, along_c, set.dt);
         assert!((exact_c - rows[0].stretched_exact).abs() < 1e-12 * exact_c);
