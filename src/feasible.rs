@@ -2,8 +2,11 @@
 //! admits a force within ‖F‖ ≤ F_max iff |F0| = I_h|φ̈|/l3 ≤ F_max, so a
 //! motion is feasible iff |φ̈(t)| ≤ A = F_max l3/I_h on all of [0, T],
 //! whatever the base. φ̈ is a cubic on each piece, affine in y: this module
-//! gives its exact per-piece maxima, their log barrier, and the min–max
-//! motion (the smallest A, hence F_max, the spline family allows).
+//! gives its exact per-piece maxima, a log barrier at chosen instants, and
+//! the min–max motion (the smallest A, hence F_max, the spline family allows).
+
+// Negated comparisons are deliberate: NaN must fail them.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use nalgebra::{DMatrix, DVector};
 
@@ -54,24 +57,7 @@ pub fn piece_max(a: &[f64; 4]) -> PieceMax {
     };
     consider(0.0);
     consider(1.0);
-    // p'(s) = c + b s + q s², stable roots.
-    let (q, b, c) = (3.0 * a[3], 2.0 * a[2], a[1]);
-    if q.abs() <= 1e-14 * (b.abs() + c.abs()) {
-        if b != 0.0 {
-            consider(-c / b);
-        }
-    } else {
-        let disc = b * b - 4.0 * q * c;
-        if disc >= 0.0 {
-            let r = -0.5 * (b + b.signum() * disc.sqrt());
-            if r != 0.0 {
-                consider(r / q);
-                consider(c / r);
-            } else {
-                consider(0.0);
-            }
-        }
-    }
+    critical_points(a).into_iter().for_each(consider);
     best
 }
 
@@ -94,13 +80,42 @@ pub fn accel_maxima(traj: &Trajectory, duration: f64) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// Uniform samples per piece that the min–max LP starts from, its exchange
+/// rounds at most, and the relative gap between the sampled and the exact
+/// max |φ̈| at which it stops.
+const MINMAX_SAMPLES: usize = 32;
+const MINMAX_ROUNDS: usize = 30;
+const MINMAX_TOL: f64 = 1e-8;
+
+/// The roots of p′ in (0, 1) for a cubic p.
+fn critical_points(a: &[f64; 4]) -> Vec<f64> {
+    let (q, b, c) = (3.0 * a[3], 2.0 * a[2], a[1]);
+    let mut out = Vec::new();
+    if q.abs() <= 1e-14 * (b.abs() + c.abs()) {
+        if b != 0.0 {
+            out.push(-c / b);
+        }
+    } else {
+        let disc = b * b - 4.0 * q * c;
+        if disc >= 0.0 {
+            let r = -0.5 * (b + b.signum() * disc.sqrt());
+            if r != 0.0 {
+                out.push(r / q);
+                out.push(c / r);
+            }
+        }
+    }
+    out.retain(|s| *s > 0.0 && *s < 1.0);
+    out
+}
+
 /// The min–max motion of a subspace.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MinMax {
     /// Its coordinates y.
     pub y: Vec<f64>,
     /// Its exact max |φ̈| [rad/s²]: no motion of the subspace does better
-    /// than this by more than ~1e−9 relative.
+    /// than this by more than ~1e−8 relative.
     pub accel: f64,
 }
 
@@ -175,75 +190,44 @@ impl AccelMap {
         self.maxima(y).iter().fold(0.0f64, |a, m| a.max(m.value))
     }
 
-    /// B(y) = −Σ_i ln(1 − m_i/A) over the per-piece maxima m_i, and ∂B/∂y
-    /// into `grad` (overwritten); None unless every m_i < A. m_i is
-    /// continuous in y, and where its maximiser is unique its gradient is
-    /// ±∂φ̈/∂y at that fixed instant (Danskin: φ⃛ = 0 there, or it is an end).
-    pub fn barrier(&self, y: &[f64], amax: f64, grad: &mut [f64]) -> Option<f64> {
-        grad.iter_mut().for_each(|g| *g = 0.0);
-        let mut a = vec![0.0; self.dim];
-        let mut b = 0.0;
-        for (i, m) in self.maxima(y).iter().enumerate() {
-            let gap = amax - m.value;
-            if !(gap > 0.0) {
-                return None;
-            }
-            b -= (gap / amax).ln();
-            self.affine_at(i, m.s, &mut a);
-            let c = m.sign / gap;
-            for (g, v) in grad.iter_mut().zip(&a) {
-                *g += c * v;
-            }
-        }
-        Some(b)
-    }
-
-    /// Σ_i ∇m_i ∇m_iᵀ/(A − m_i)² (row-major dim × dim): the Gauss–Newton
-    /// part of the barrier's Hessian, for the solver's preconditioner.
-    pub fn barrier_gauss_newton(&self, y: &[f64], amax: f64) -> Option<Vec<f64>> {
-        let d = self.dim;
-        let mut h = vec![0.0; d * d];
-        let mut a = vec![0.0; d];
-        for (i, m) in self.maxima(y).iter().enumerate() {
-            let gap = amax - m.value;
-            if !(gap > 0.0) {
-                return None;
-            }
-            self.affine_at(i, m.s, &mut a);
-            let w = 1.0 / (gap * gap);
-            for r in 0..d {
-                for c in 0..d {
-                    h[r * d + c] += w * a[r] * a[c];
-                }
-            }
-        }
-        Some(h)
-    }
-
     /// The motion with the smallest max |φ̈|, a convex problem: an LP over
     /// sampled instants (z ≥ ±φ̈(t_j)) solved by a log-barrier Newton
     /// method, with the exact per-piece maximisers added to the samples
     /// until the sampled and the exact maxima agree. `y0` is any start.
     pub fn min_max(&self, y0: &[f64]) -> MinMax {
         let mut pts: Vec<(usize, f64)> = (0..self.n)
-            .flat_map(|i| (0..=16).map(move |k| (i, k as f64 / 16.0)))
+            .flat_map(|i| (0..=MINMAX_SAMPLES).map(move |k| (i, k as f64 / MINMAX_SAMPLES as f64)))
             .collect();
         let mut y = y0.to_vec();
-        for _round in 0..40 {
-            let z = self.lp(&pts, &mut y);
-            let ms = self.maxima(&y);
-            let exact = ms.iter().fold(0.0f64, |a, m| a.max(m.value));
-            if exact - z <= 1e-10 * exact.max(1e-300) {
+        let (mut t0, mut want) = (1.0, 1e-4);
+        for _round in 0..MINMAX_ROUNDS {
+            let z = self.lp(&pts, &mut y, t0, want);
+            let exact = self.max_abs(&y);
+            let gap = exact - z;
+            if gap <= MINMAX_TOL * exact.max(1e-300) {
                 break;
             }
-            pts.extend(ms.iter().enumerate().map(|(i, m)| (i, m.s)));
+            // Every critical point of φ̈ on every piece joins the samples.
+            for i in 0..self.n {
+                pts.extend(
+                    critical_points(&self.piece(i, &y))
+                        .into_iter()
+                        .map(|s| (i, s)),
+                );
+            }
+            // The next LP starts near its optimum, on the central path where
+            // the duality gap is about the sampling gap just found, and
+            // needs to be a little more precise than that gap.
+            t0 = (2.0 * pts.len() as f64 / (10.0 * gap)).max(1.0);
+            want = (0.01 * gap / exact).max(0.1 * MINMAX_TOL);
         }
         let accel = self.max_abs(&y);
         MinMax { y, accel }
     }
 
-    /// min z s.t. |φ̈(t_j)| ≤ z over `pts`, from y (updated); returns z.
-    fn lp(&self, pts: &[(usize, f64)], y: &mut [f64]) -> f64 {
+    /// min z s.t. |φ̈(t_j)| ≤ z over `pts`, from y (updated) and barrier
+    /// parameter t0, to a duality gap below `rel_gap`·z; returns z.
+    fn lp(&self, pts: &[(usize, f64)], y: &mut [f64], t0: f64, rel_gap: f64) -> f64 {
         let d = self.dim;
         let m = pts.len();
         let mut a = vec![0.0; m * d];
@@ -251,69 +235,80 @@ impl AccelMap {
         for (j, &(i, s)) in pts.iter().enumerate() {
             b[j] = self.affine_at(i, s, &mut a[j * d..(j + 1) * d]);
         }
-        let vals = |y: &[f64]| -> Vec<f64> {
-            (0..m)
-                .map(|j| dot(&a[j * d..(j + 1) * d], y) + b[j])
-                .collect()
+        let vals = |y: &[f64], out: &mut Vec<f64>| {
+            out.clear();
+            out.extend((0..m).map(|j| dot(&a[j * d..(j + 1) * d], y) + b[j]));
         };
-        let worst = vals(y).iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
-        let mut z = 1.1 * worst + 1e-3;
-        // φ(y, z) = t z − Σ ln(z − p_j) − Σ ln(z + p_j).
-        let barrier = |y: &[f64], z: f64, t: f64| -> Option<f64> {
+        let mut p = Vec::with_capacity(m);
+        vals(y, &mut p);
+        let worst = p.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
+        // Strictly feasible, with about the central gap 2m/t0 as room.
+        let mut z = worst + (2.0 * m as f64 / t0).min(0.1 * worst + 1e-3);
+        // f(y, z) = t z − Σ ln(z − p_j) − Σ ln(z + p_j).
+        let barrier = |p: &[f64], z: f64, t: f64| -> Option<f64> {
             let mut f = t * z;
-            for p in vals(y) {
-                let (lo, hi) = (z - p, z + p);
+            for &pj in p {
+                let (lo, hi) = (z - pj, z + pj);
                 if !(lo > 0.0 && hi > 0.0) {
                     return None;
                 }
-                f -= lo.ln() + hi.ln();
+                f -= (lo * hi).ln();
             }
             Some(f)
         };
-        let mut t = 1.0;
         let nv = d + 1;
+        let mut t = t0;
+        let mut h = vec![0.0; nv * nv];
+        let mut g = vec![0.0; nv];
+        let mut yt = vec![0.0; d];
+        let mut pt = Vec::with_capacity(m);
         loop {
-            for _newton in 0..100 {
-                let p = vals(y);
-                let mut g = DVector::<f64>::zeros(nv);
-                let mut h = DMatrix::<f64>::zeros(nv, nv);
+            for _newton in 0..30 {
+                vals(y, &mut p);
+                h.iter_mut().for_each(|v| *v = 0.0);
+                g.iter_mut().for_each(|v| *v = 0.0);
                 g[d] = t;
                 for j in 0..m {
                     let aj = &a[j * d..(j + 1) * d];
-                    for (sgn, gap) in [(1.0, z - p[j]), (-1.0, z + p[j])] {
-                        // Constraint c = z − sgn p: ∇c = (−sgn a, 1).
-                        let w = 1.0 / gap;
-                        for r in 0..d {
-                            g[r] += w * sgn * aj[r];
+                    // Constraints z ∓ p: gradients (∓a, 1), weights 1/gap.
+                    let (w1, w2) = (1.0 / (z - p[j]), 1.0 / (z + p[j]));
+                    let (q1, q2) = (w1 * w1, w2 * w2);
+                    let (yy, yz) = (q1 + q2, q2 - q1);
+                    for r in 0..d {
+                        g[r] += (w1 - w2) * aj[r];
+                        let hr = &mut h[r * nv..(r + 1) * nv];
+                        for c in 0..d {
+                            hr[c] += yy * aj[r] * aj[c];
                         }
-                        g[d] -= w;
-                        let w2 = w * w;
-                        for r in 0..nv {
-                            let gr = if r < d { -sgn * aj[r] } else { 1.0 };
-                            for c in 0..nv {
-                                let gc = if c < d { -sgn * aj[c] } else { 1.0 };
-                                h[(r, c)] += w2 * gr * gc;
-                            }
-                        }
+                        hr[d] += yz * aj[r];
                     }
+                    g[d] -= w1 + w2;
+                    h[d * nv + d] += yy;
                 }
-                let ridge = 1e-14 * h.trace() / nv as f64;
-                for r in 0..nv {
-                    h[(r, r)] += ridge;
+                for r in 0..d {
+                    h[d * nv + r] = h[r * nv + d];
                 }
-                let Some(ch) = h.cholesky() else { break };
-                let step = -ch.solve(&g);
-                let decrement = -g.dot(&step);
-                if !(decrement > 1e-18) {
+                let hm = DMatrix::from_row_slice(nv, nv, &h);
+                let ridge = 1e-14 * hm.trace() / nv as f64;
+                let hm = hm + DMatrix::identity(nv, nv) * ridge;
+                let Some(ch) = hm.cholesky() else { break };
+                let gv = DVector::from_column_slice(&g);
+                let step = -ch.solve(&gv);
+                let decrement = -gv.dot(&step);
+                // Below the rounding of f ≈ t z, Newton cannot improve.
+                if !(decrement > 1e-9 * (1.0 + t * z * 1e-6)) {
                     break;
                 }
-                let f0 = barrier(y, z, t).unwrap_or(f64::INFINITY);
+                let f0 = barrier(&p, z, t).unwrap_or(f64::INFINITY);
                 let mut alpha = 1.0;
                 let mut moved = false;
                 for _ in 0..60 {
-                    let yt: Vec<f64> = (0..d).map(|r| y[r] + alpha * step[r]).collect();
+                    for r in 0..d {
+                        yt[r] = y[r] + alpha * step[r];
+                    }
                     let zt = z + alpha * step[d];
-                    if let Some(f) = barrier(&yt, zt, t) {
+                    vals(&yt, &mut pt);
+                    if let Some(f) = barrier(&pt, zt, t) {
                         if f <= f0 - 0.25 * alpha * decrement {
                             y.copy_from_slice(&yt);
                             z = zt;
@@ -323,15 +318,15 @@ impl AccelMap {
                     }
                     alpha *= 0.5;
                 }
-                if !moved || decrement < 1e-12 {
+                if !moved {
                     break;
                 }
             }
             // Duality gap of the central point: 2m/t.
-            if 2.0 * m as f64 / t < 1e-11 * z.max(1e-12) {
+            if 2.0 * m as f64 / t < rel_gap * z.max(1e-12) {
                 break;
             }
-            t *= 10.0;
+            t *= 20.0;
         }
         z
     }
@@ -365,6 +360,120 @@ impl AccelMap {
             }
         }
         Some(at(lo))
+    }
+}
+
+/// |φ̈| < A at a set of fixed instants, as a log barrier: each φ̈(t_j) is
+/// affine in y, so the barrier is smooth and its Hessian is exactly
+/// Σ_j a_j a_jᵀ (1/(A − p_j)² + 1/(A + p_j)²). The instants grow by
+/// exchange: the exact maximisers of a solution are added to them.
+#[derive(Clone, Debug, Default)]
+pub struct Samples {
+    dim: usize,
+    pts: Vec<(usize, f64)>,
+    /// Row-major, one row of length `dim` per instant.
+    a: Vec<f64>,
+    b: Vec<f64>,
+}
+
+impl AccelMap {
+    /// `per_piece` + 1 uniform instants on every piece, ends included.
+    pub fn samples(&self, per_piece: usize) -> Samples {
+        let mut s = Samples {
+            dim: self.dim,
+            ..Samples::default()
+        };
+        let k = per_piece.max(1);
+        for i in 0..self.n {
+            let pts: Vec<(usize, f64)> = (0..=k).map(|j| (i, j as f64 / k as f64)).collect();
+            self.add_samples(&mut s, &pts);
+        }
+        s
+    }
+
+    /// Adds instants (piece, s) not already there.
+    pub fn add_samples(&self, s: &mut Samples, pts: &[(usize, f64)]) {
+        let mut row = vec![0.0; self.dim];
+        for &(i, t) in pts {
+            if s.pts.iter().any(|&(j, u)| j == i && (u - t).abs() < 1e-12) {
+                continue;
+            }
+            let b = self.affine_at(i, t, &mut row);
+            s.pts.push((i, t));
+            s.a.extend_from_slice(&row);
+            s.b.push(b);
+        }
+    }
+
+    /// The exact maximiser of |φ̈| on every piece, as instants.
+    pub fn argmax_points(&self, y: &[f64]) -> Vec<(usize, f64)> {
+        self.maxima(y)
+            .iter()
+            .enumerate()
+            .map(|(i, m)| (i, m.s))
+            .collect()
+    }
+}
+
+impl Samples {
+    pub fn len(&self) -> usize {
+        self.b.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.b.is_empty()
+    }
+
+    fn value(&self, j: usize, y: &[f64]) -> f64 {
+        dot(&self.a[j * self.dim..(j + 1) * self.dim], y) + self.b[j]
+    }
+
+    /// max |φ̈| over the instants.
+    pub fn max_abs(&self, y: &[f64]) -> f64 {
+        (0..self.len()).fold(0.0f64, |m, j| m.max(self.value(j, y).abs()))
+    }
+
+    /// B = −Σ_j ln(1 − (p_j/A)²) and ∂B/∂y into `grad` (overwritten);
+    /// None unless every |p_j| < A.
+    pub fn barrier(&self, y: &[f64], amax: f64, grad: &mut [f64]) -> Option<f64> {
+        grad.iter_mut().for_each(|g| *g = 0.0);
+        let mut b = 0.0;
+        for j in 0..self.len() {
+            let p = self.value(j, y);
+            let (lo, hi) = (amax - p, amax + p);
+            if !(lo > 0.0 && hi > 0.0) {
+                return None;
+            }
+            b -= (lo / amax).ln() + (hi / amax).ln();
+            let c = 1.0 / lo - 1.0 / hi;
+            for (g, a) in grad
+                .iter_mut()
+                .zip(&self.a[j * self.dim..(j + 1) * self.dim])
+            {
+                *g += c * a;
+            }
+        }
+        Some(b)
+    }
+
+    /// ∇²B (row-major dim × dim), None outside the domain.
+    pub fn hessian(&self, y: &[f64], amax: f64) -> Option<Vec<f64>> {
+        let d = self.dim;
+        let mut h = vec![0.0; d * d];
+        for j in 0..self.len() {
+            let p = self.value(j, y);
+            let (lo, hi) = (amax - p, amax + p);
+            if !(lo > 0.0 && hi > 0.0) {
+                return None;
+            }
+            let w = 1.0 / (lo * lo) + 1.0 / (hi * hi);
+            let a = &self.a[j * d..(j + 1) * d];
+            for r in 0..d {
+                for c in 0..d {
+                    h[r * d + c] += w * a[r] * a[c];
+                }
+            }
+        }
+        Some(h)
     }
 }
 

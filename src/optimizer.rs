@@ -1,13 +1,23 @@
 //! One base location end to end: reachability → quadrature rule → motion
 //! solve → status. The entry point the grid, the refinement and the CLI use.
+//!
+//! With a force limit (Sec. VII) the model is wrapped in [`ForceLimited`],
+//! the motion is constrained to max_t |φ̈| < F_max l3/I_h (base-independent,
+//! so its min–max motion and feasible start are computed once here), and
+//! every solution is checked on a dense uniform time grid.
 
 use codegen::params::{Mechanism, Task};
 
 use crate::cost::{Cost, NodeMaps};
 use crate::dynamics::{Base, Dynamics};
+use crate::feasible::{accel_maxima, AccelMap, MinMax};
+use crate::force_limit::{limit_value, ForceLimited, LimitModel};
+use crate::history::sample_at;
 use crate::quadrature::{QuadOptions, Rule};
 use crate::reach::{Limit, Reach, Reachability, Where};
-use crate::solver::{solve, Coordinates, Setup, SolveReport, SolverOptions, StopReason};
+use crate::solver::{
+    solve, solve_bounded, AccelBound, Coordinates, Setup, SolveReport, SolverOptions, StopReason,
+};
 use crate::spline::{RestEnds, SplineError, SplineKind, SplineMap, Subspace, Trajectory};
 use crate::status::PointStatus;
 
@@ -22,6 +32,8 @@ pub struct Options {
     /// At a base singular only at its ends, also solve with rest enforced
     /// there and report that cost beside the `singular` status.
     pub solve_singular: bool,
+    /// The hand-force limit ‖F‖ ≤ F_max [N] of Sec. VII, if any.
+    pub fmax: Option<f64>,
 }
 
 impl Default for Options {
@@ -32,6 +44,7 @@ impl Default for Options {
             solver: SolverOptions::default(),
             singular_tol: crate::reach::SINGULAR_TOL,
             solve_singular: true,
+            fmax: None,
         }
     }
 }
@@ -69,7 +82,47 @@ pub struct Optimizer<'a, D: Dynamics> {
     regular: NodeMaps,
     /// Rest at start, at end, at both.
     rest: [Result<Subspace, SplineError>; 3],
+    limits: Option<Limits>,
 }
+
+/// The force limit's motion-only data.
+struct Limits {
+    fmax: f64,
+    /// A = F_max l3/I_h [rad/s²].
+    amax: f64,
+    model: LimitModel,
+    free: Feasibility,
+    /// For each rest subspace that exists.
+    rest: [Option<Feasibility>; 3],
+}
+
+/// One subspace under |φ̈| < A.
+struct Feasibility {
+    accel: AccelMap,
+    min_max: MinMax,
+    /// Strictly feasible, as near the single cubic as the set allows;
+    /// None when even the min–max motion violates the limit.
+    start: Option<Vec<f64>>,
+}
+
+impl Feasibility {
+    fn new(map: &SplineMap, sub: &Subspace, amax: f64) -> Self {
+        let accel = AccelMap::new(map, sub);
+        let cubic = sub.project(&map.scale(&map.initial_phi()));
+        let min_max = accel.min_max(&cubic);
+        let start = accel.feasible_start(&min_max, &cubic, amax);
+        Feasibility {
+            accel,
+            min_max,
+            start,
+        }
+    }
+}
+
+/// Uniform samples of the dense check of ‖F(t)‖ ≤ F_max (plus the exact
+/// maximisers of |φ̈|), and its relative slack.
+pub const VERIFY_SAMPLES: usize = 2001;
+pub const VERIFY_SLACK: f64 = 1e-9;
 
 /// A line gradient tolerance below which a line-search failure is just
 /// the rounding floor of a converged solve.
@@ -86,6 +139,22 @@ impl<'a, D: Dynamics> Optimizer<'a, D> {
             .map(|(start, end)| Subspace::new(&map, opts.kind, RestEnds { start, end }));
         let mut reach = Reachability::new(mech, task);
         reach.singular_tol = opts.singular_tol;
+        let limits = opts.fmax.map(|fmax| {
+            let model = LimitModel::of(dynamics);
+            let amax = model.max_accel(fmax);
+            Limits {
+                fmax,
+                amax,
+                model,
+                free: Feasibility::new(&map, &free, amax),
+                rest: std::array::from_fn(|k| {
+                    rest[k]
+                        .as_ref()
+                        .ok()
+                        .map(|sub| Feasibility::new(&map, sub, amax))
+                }),
+            }
+        });
         Optimizer {
             dynamics,
             opts,
@@ -94,7 +163,114 @@ impl<'a, D: Dynamics> Optimizer<'a, D> {
             free,
             regular,
             rest,
+            limits,
         }
+    }
+
+    /// With a force limit: the smallest F_max [N] that any motion of the
+    /// spline family allows (the min–max motion's peak I_h|φ̈|/l3).
+    pub fn min_fmax(&self) -> Option<f64> {
+        self.limits
+            .as_ref()
+            .map(|l| l.model.force_for(l.free.min_max.accel))
+    }
+
+    /// The motion solve on one subspace, force-limited when asked.
+    fn run_solve(
+        &self,
+        base: Base,
+        setup: &Setup<'_>,
+        feas: Option<&Feasibility>,
+        warm: Option<&[f64]>,
+    ) -> SolveReport {
+        let window = self.reach.phi_window(&base);
+        match (
+            &self.limits,
+            feas.and_then(|f| f.start.as_deref().map(|s| (f, s))),
+        ) {
+            (Some(l), Some((f, start))) => {
+                let limited = ForceLimited {
+                    inner: self.dynamics,
+                    model: l.model,
+                    fmax: l.fmax,
+                };
+                let bound = AccelBound {
+                    accel: &f.accel,
+                    amax: l.amax,
+                    start,
+                };
+                solve_bounded(
+                    &limited,
+                    base,
+                    window,
+                    setup,
+                    &self.opts.solver,
+                    warm,
+                    Some(bound),
+                )
+            }
+            _ => solve(self.dynamics, base, window, setup, &self.opts.solver, warm),
+        }
+    }
+
+    /// The dense check of a force-limited solution: ‖F(t)‖ ≤ F_max (within
+    /// [`VERIFY_SLACK`]) at [`VERIFY_SAMPLES`] uniform instants and at every
+    /// piece's maximiser of |φ̈|. Ok(peak ‖F‖), or why not.
+    pub fn verify_force_limit(&self, base: Base, phi: &[f64]) -> Option<Result<f64, String>> {
+        let l = self.limits.as_ref()?;
+        let duration = self.map.duration();
+        let traj = self.map.trajectory(phi);
+        let n = VERIFY_SAMPLES.max(2);
+        let times = (0..n)
+            .map(|k| duration * k as f64 / (n - 1) as f64)
+            .chain(accel_maxima(&traj, duration).into_iter().map(|m| m.0));
+        let mut peak = 0.0f64;
+        for t in times {
+            let e = traj.eval(t);
+            let s = [e[0], e[1], e[2]];
+            let free = sample_at(self.dynamics, &traj, base, duration, t);
+            let (lim, _) = limit_value(&l.model, &s, &free, l.fmax);
+            let f = lim.force[0].hypot(lim.force[1]);
+            if !f.is_finite() {
+                return Some(Err(format!(
+                    "the limited force is not finite at t = {t:.6} s"
+                )));
+            }
+            if f > l.fmax * (1.0 + VERIFY_SLACK) {
+                return Some(Err(format!(
+                    "the dense check found ‖F‖ = {f:.9} N > F_max = {} N at t = {t:.6} s \
+                     (|φ̈| = {:.9} rad/s², limit {:.9})",
+                    l.fmax,
+                    s[2].abs(),
+                    l.amax
+                )));
+            }
+            peak = peak.max(f);
+        }
+        Some(Ok(peak))
+    }
+
+    /// The `infeasible` status, where the limit rules out every motion.
+    fn infeasible(&self) -> Option<PointStatus> {
+        let l = self.limits.as_ref()?;
+        if l.free.start.is_some() {
+            return None;
+        }
+        let min_fmax = l.model.force_for(l.free.min_max.accel);
+        let kind = match self.opts.kind {
+            SplineKind::Quintic => "quintic",
+            SplineKind::Cubic => "cubic",
+        };
+        let reason = format!(
+            "no {kind}-spline motion with n = {} keeps ‖F‖ ≤ F_max = {} N: moving the door \
+             needs |F| ≥ I_h|φ̈|/l3, the smallest peak |φ̈| these splines allow is {:.6} rad/s², \
+             so the smallest F_max that would do is {} N",
+            self.map.segments(),
+            l.fmax,
+            l.free.min_max.accel,
+            round_up(min_fmax)
+        );
+        Some(PointStatus::Infeasible { reason, min_fmax })
     }
 
     pub fn options(&self) -> &Options {
@@ -170,16 +346,24 @@ impl<'a, D: Dynamics> Optimizer<'a, D> {
                         return result(PointStatus::Failed { reason }, None, None, 0);
                     }
                 };
+                if let Some(status) = self.infeasible() {
+                    return result(status, None, None, 0);
+                }
                 let maps = own.as_ref().unwrap_or(&self.regular);
                 let setup = Setup {
                     map: &self.map,
                     sub: &self.free,
                     maps,
                 };
-                let window = self.reach.phi_window(&base);
-                let rep = solve(self.dynamics, base, window, &setup, &self.opts.solver, warm);
+                let feas = self.limits.as_ref().map(|l| &l.free);
+                let rep = self.run_solve(base, &setup, feas, warm);
                 let nodes = maps.len();
-                match classify(&rep) {
+                let verdict =
+                    classify(&rep).or_else(|| match self.verify_force_limit(base, &rep.phi) {
+                        Some(Err(why)) => Some(why),
+                        _ => None,
+                    });
+                match verdict {
                     None => {
                         let cost = rep.cost;
                         result(PointStatus::Ok, cost, Some(rep), nodes)
@@ -254,23 +438,47 @@ impl<'a, D: Dynamics> Optimizer<'a, D> {
             self.map.segments(),
             q.near_nodes_per_segment,
         );
+        let feas = self.limits.as_ref().and_then(|l| l.rest[idx].as_ref());
+        if let (Some(l), Some(f)) = (&self.limits, feas) {
+            if f.start.is_none() {
+                reason.push_str(&format!(
+                    "; no motion resting there keeps ‖F‖ ≤ F_max = {} N (that needs F_max ≥ {} N)",
+                    l.fmax,
+                    round_up(l.model.force_for(f.min_max.accel))
+                ));
+                let status = PointStatus::Singular {
+                    reason,
+                    rest_cost: None,
+                };
+                return result(status, None, None, 0);
+            }
+        }
         let maps = NodeMaps::new(&self.map, sub, &rule);
         let setup = Setup {
             map: &self.map,
             sub,
             maps: &maps,
         };
-        let window = self.reach.phi_window(&base);
-        let rep = solve(self.dynamics, base, window, &setup, &self.opts.solver, None);
-        let rest_cost = if classify(&rep).is_none() {
-            rep.cost
-        } else {
-            None
-        };
-        reason.push_str(match rest_cost {
-            Some(_) => "; rest_cost is the optimum with φ̈ = φ⃛ = 0 at the singular end(s)",
-            None => "; the solve with rest at the singular end(s) did not converge",
+        let rep = self.run_solve(base, &setup, feas, None);
+        let verdict = classify(&rep).or_else(|| match self.verify_force_limit(base, &rep.phi) {
+            Some(Err(why)) => Some(why),
+            _ => None,
         });
+        let rest_cost = match &verdict {
+            None => rep.cost,
+            Some(_) => None,
+        };
+        match (&verdict, rest_cost) {
+            (_, Some(_)) => {
+                reason.push_str("; rest_cost is the optimum with φ̈ = φ⃛ = 0 at the singular end(s)")
+            }
+            (Some(why), None) => reason.push_str(&format!(
+                "; the solve with rest at the singular end(s) has no usable result: {why}"
+            )),
+            (None, None) => {
+                reason.push_str("; the solve with rest at the singular end(s) did not converge")
+            }
+        }
         let status = PointStatus::Singular { reason, rest_cost };
         result(status, None, Some(rep), maps.len())
     }
@@ -290,12 +498,7 @@ impl<'a, D: Dynamics> Optimizer<'a, D> {
         }
         let own = self.node_maps(margins, interior).ok()?;
         let maps = own.as_ref().unwrap_or(&self.regular);
-        let cost = Cost {
-            dynamics: self.dynamics,
-            base,
-            maps,
-            window: self.reach.phi_window(&base),
-        };
+        let window = self.reach.phi_window(&base);
         let coords = Coordinates {
             n_knots: self.free.n_knots(),
             final_angle: self.map.final_angle(),
@@ -303,8 +506,34 @@ impl<'a, D: Dynamics> Optimizer<'a, D> {
         let mut y = vec![0.0; self.free.dim()];
         let mut s = vec![0.0; coords.n_knots + 1];
         coords.to_y(&report.x, &mut y, &mut s);
-        cost.base_partials(&y)
+        // The force limit's constraint does not depend on the base, so the
+        // envelope argument holds with it too.
+        match &self.limits {
+            None => Cost {
+                dynamics: self.dynamics,
+                base,
+                maps,
+                window,
+            }
+            .base_partials(&y),
+            Some(l) => Cost {
+                dynamics: &ForceLimited {
+                    inner: self.dynamics,
+                    model: l.model,
+                    fmax: l.fmax,
+                },
+                base,
+                maps,
+                window,
+            }
+            .base_partials(&y),
+        }
     }
+}
+
+/// A force in N for a message, rounded up at 1e−4 N so that it does.
+fn round_up(f: f64) -> String {
+    format!("{:.4}", (f * 1e4).ceil() / 1e4)
 }
 
 /// None for a usable solve, else why not.

@@ -7,6 +7,18 @@
 //! point the solver can visit satisfies it (an active constraint is a gap
 //! driven towards 0). The cost is divided by its value at the start so the
 //! tolerances are relative.
+//!
+//! The Sec. VII constraint max_t |φ̈| < A ([`AccelBound`]) is kept by an
+//! interior-point method: L-BFGS on J/J₀ + μB, μ decreasing over
+//! warm-started stages. B is the log barrier of |φ̈| < A at a set of
+//! instants (smooth: φ̈ there is affine in y); after each stage the exact
+//! per-piece maximisers of |φ̈| join that set ([`crate::feasible`]). A
+//! trial point whose exact max |φ̈| is not below A has no value, so the
+//! line search backs off and every iterate is strictly feasible, between
+//! the instants too.
+
+// Negated comparisons are deliberate: NaN must fail them.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use std::cell::{Cell, RefCell};
 
@@ -19,8 +31,9 @@ use argmin::solver::quasinewton::LBFGS;
 
 use crate::cost::{Cost, NodeMaps};
 use crate::dynamics::{Base, Dynamics};
+use crate::feasible::{AccelMap, Samples};
 use crate::spline::{dot, SplineMap, Subspace};
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector};
 
 /// Stopping criteria and L-BFGS settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -97,6 +110,41 @@ pub struct SolveReport {
     pub grad_norm: Option<f64>,
     pub stop: StopReason,
 }
+
+/// The Sec. VII constraint on the motion: max_t |φ̈(t)| < `amax`.
+#[derive(Clone, Copy, Debug)]
+pub struct AccelBound<'a> {
+    pub accel: &'a AccelMap,
+    /// A = F_max l3 / I_h [rad/s²].
+    pub amax: f64,
+    /// A strictly feasible start (subspace coordinates y): the cold start.
+    pub start: &'a [f64],
+}
+
+/// Barrier weights: from `MU_START`, times `MU_FACTOR` per stage, down to
+/// `MU_END` (relative to J/J₀ ≈ 1, so the barrier's bias on J is about
+/// n·MU_END relative).
+const MU_START: f64 = 1e-3;
+const MU_FACTOR: f64 = 1e-2;
+const MU_END: f64 = 1e-9;
+/// BFGS runs per bounded stage at most, each after an exchange that found
+/// the exact max of |φ̈| above the sampled one.
+const BFGS_ROUNDS: usize = 4;
+/// Gradient tolerance of the stages before the last.
+const STAGE_GRAD_TOL: f64 = 1e-6;
+
+/// Points count as feasible only with max |φ̈| < A·WALL_MARGIN, so that an
+/// instant added at a maximiser is strictly inside the barrier's domain.
+const WALL_MARGIN: f64 = 1.0 - 1e-12;
+/// Uniform barrier instants per piece at the start of a bounded solve.
+const BARRIER_SAMPLES: usize = 8;
+/// Extra final-μ stages while the exact maximum of |φ̈| exceeds the
+/// sampled one by more than 1e−10 A.
+const EXTRA_FINAL_STAGES: usize = 2;
+
+/// The barrier term of an evaluation: the exact maxima (the wall), the
+/// barrier's instants, A and μ.
+type Barrier<'a> = Option<(&'a AccelMap, &'a Samples, f64, f64)>;
 
 /// Everything a solve needs besides the model and the base.
 pub struct Setup<'a> {
@@ -187,21 +235,42 @@ impl Coordinates {
     }
 }
 
-/// J/J₀ and its gradient in solver coordinates, or None off the window.
+/// J/J₀ (+ μB) and its gradient in solver coordinates, or None off the
+/// window or outside the barrier's domain.
 fn eval_x<D: Dynamics>(
     cost: &Cost<'_, D>,
     coords: &Coordinates,
     inv_scale: f64,
+    barrier: Barrier<'_>,
     x: &[f64],
     sc: &mut Scratch,
     gx: &mut [f64],
 ) -> Option<f64> {
     let Scratch { y, s, gy } = sc;
     coords.to_y(x, y, s);
+    let mut extra = None;
+    if let Some((am, samples, amax, mu)) = barrier {
+        // First: it is cheap, and outside its domain the model is not needed.
+        if !(am.max_abs(y) < amax * WALL_MARGIN) {
+            return None;
+        }
+        let mut gb = vec![0.0; y.len()];
+        let b = samples.barrier(y, amax, &mut gb)?;
+        extra = Some((mu * b, gb, mu));
+    }
     let j = cost.value_grad(y, gy)?;
     coords.pull_back(y, s, gy, gx);
     gx.iter_mut().for_each(|g| *g *= inv_scale);
-    Some(j * inv_scale)
+    let mut value = j * inv_scale;
+    if let Some((b, gb, mu)) = extra {
+        let mut gbx = vec![0.0; gx.len()];
+        coords.pull_back(y, s, &gb, &mut gbx);
+        for (g, v) in gx.iter_mut().zip(&gbx) {
+            *g += mu * v;
+        }
+        value += b;
+    }
+    Some(value)
 }
 
 /// The argmin problem: J/J₀ in solver coordinates, cost and gradient
@@ -211,6 +280,7 @@ struct Problem<'a, D: Dynamics> {
     cost: Cost<'a, D>,
     coords: Coordinates,
     inv_scale: f64,
+    barrier: Barrier<'a>,
     /// x = x0 + T z: the solver moves in z, preconditioned by T.
     x0: Vec<f64>,
     t: Vec<f64>,
@@ -261,6 +331,7 @@ impl<D: Dynamics> Problem<'_, D> {
             &self.cost,
             &self.coords,
             self.inv_scale,
+            self.barrier,
             &x,
             &mut self.scratch.borrow_mut(),
             &mut gx,
@@ -305,6 +376,22 @@ pub fn solve<D: Dynamics>(
     opts: &SolverOptions,
     start: Option<&[f64]>,
 ) -> SolveReport {
+    solve_bounded(dynamics, base, window, setup, opts, start, None)
+}
+
+/// [`solve`] subject to max_t |φ̈| < A when `bound` is given (the model is
+/// then normally [`crate::force_limit::ForceLimited`]): a start must be
+/// strictly feasible, the cold start is `bound.start`, and the reported
+/// cost is J itself, without the barrier.
+pub fn solve_bounded<D: Dynamics>(
+    dynamics: &D,
+    base: Base,
+    window: (f64, f64),
+    setup: &Setup<'_>,
+    opts: &SolverOptions,
+    start: Option<&[f64]>,
+    bound: Option<AccelBound<'_>>,
+) -> SolveReport {
     let coords = Coordinates {
         n_knots: setup.sub.n_knots(),
         final_angle: setup.map.final_angle(),
@@ -317,9 +404,12 @@ pub fn solve<D: Dynamics>(
     };
     let cost = make_cost();
     let dim = setup.sub.dim();
-    let cold = || {
-        let phi_hat = setup.map.scale(&setup.map.initial_phi());
-        coords.to_x(&setup.sub.project(&phi_hat))
+    let cold = || match &bound {
+        Some(b) => coords.to_x(b.start),
+        None => {
+            let phi_hat = setup.map.scale(&setup.map.initial_phi());
+            coords.to_x(&setup.sub.project(&phi_hat))
+        }
     };
     let y_of = |x: &[f64]| {
         let mut y = vec![0.0; dim];
@@ -334,7 +424,15 @@ pub fn solve<D: Dynamics>(
     // A start needs a finite gradient too: the model's derivatives can
     // overflow where its value does not (θ2 → 0 at a singular end).
     let mut gscratch = vec![0.0; dim];
-    let mut feasible = |x: &[f64]| cost.value_grad(&y_of(x), &mut gscratch);
+    let mut feasible = |x: &[f64]| {
+        let y = y_of(x);
+        if let Some(b) = &bound {
+            if !(b.accel.max_abs(&y) < b.amax * WALL_MARGIN) {
+                return None;
+            }
+        }
+        cost.value_grad(&y, &mut gscratch)
+    };
     let mut j0 = feasible(&x0);
     if let Some(w) = start.filter(|w| w.len() == dim) {
         if let Some(jw) = feasible(w) {
@@ -371,98 +469,332 @@ pub fn solve<D: Dynamics>(
         );
     }
 
-    // L-BFGS restarts from its best point (with fresh memory) after a
-    // line-search failure, as long as that failure followed progress.
-    let (mut x, mut j, mut it, mut ce, mut ge) = (x0, j0, 0u64, 1u64, 0u64);
-    let mut stop;
-    let mut restarts = 0;
-    loop {
-        let t = preconditioner(&make_cost(), &coords, &x, 1.0 / j0);
-        let t_used = t.clone();
-        let problem = Problem {
-            cost: make_cost(),
-            coords,
-            inv_scale: 1.0 / j0,
-            x0: x.clone(),
-            t,
-            scratch: RefCell::new(Scratch::new(dim, coords.n_knots)),
-            cache: RefCell::new(None),
-            kernel_passes: &passes,
-        };
-        let solver = LBFGS::new(MoreThuenteLineSearch::new(), opts.memory.max(1))
-            .with_tolerance_grad(opts.grad_tol.max(0.0))
-            .and_then(|s| s.with_tolerance_cost(opts.cost_tol.max(0.0)));
-        let solver = match solver {
-            Ok(s) => s,
-            Err(e) => {
-                stop = StopReason::Failed(e.to_string());
-                break;
+    // Barrier stages (one stage with μ = 0 without a bound).
+    let mut mus = Vec::new();
+    if bound.is_some() {
+        let mut mu = MU_START;
+        while mu > MU_END * (1.0 + 1e-9) {
+            mus.push(mu);
+            mu *= MU_FACTOR;
+        }
+        mus.push(MU_END);
+    } else {
+        mus.push(0.0);
+    }
+    let mut samples = bound.as_ref().map(|b| {
+        let mut s = b.accel.samples(BARRIER_SAMPLES);
+        b.accel
+            .add_samples(&mut s, &b.accel.argmax_points(&y_of(&x0)));
+        s
+    });
+
+    // Adds the exact maximisers at x to the instants; returns by how much
+    // the exact max exceeded the sampled one there.
+    let exchange = |samples: &mut Option<Samples>, x: &[f64]| -> f64 {
+        match (&bound, samples.as_mut()) {
+            (Some(b), Some(s)) => {
+                let y = y_of(x);
+                let gap = b.accel.max_abs(&y) - s.max_abs(&y);
+                b.accel.add_samples(s, &b.accel.argmax_points(&y));
+                gap
             }
+            _ => 0.0,
+        }
+    };
+    let (mut x, mut it, mut ce, mut ge) = (x0, 0u64, 1u64, 0u64);
+    let mut stop = StopReason::NoFreeParameters;
+    let (mut stage, mut extra) = (0, 0);
+    while stage < mus.len() {
+        let mu = mus[stage];
+        let last = stage + 1 == mus.len();
+        let grad_tol = if last {
+            opts.grad_tol
+        } else {
+            opts.grad_tol.max(STAGE_GRAD_TOL)
         };
-        let left = opts.max_iters.saturating_sub(it);
-        let run = Executor::new(problem, solver)
-            .configure(|st| st.param(vec![0.0; dim]).max_iters(left).counting(true))
-            .run();
-        let res = match run {
-            Ok(r) => r,
-            Err(e) => {
-                stop = StopReason::Failed(e.to_string());
-                break;
+        let mut failed_start = false;
+        if let Some(b) = &bound {
+            // Bounded: dense BFGS, with the instants refreshed between runs.
+            for _round in 0..BFGS_ROUNDS {
+                let barrier: Barrier<'_> = samples.as_ref().map(|s| (b.accel, s, b.amax, mu));
+                let f = |x: &[f64], gx: &mut [f64]| {
+                    passes.set(passes.get() + 1);
+                    let mut sc = Scratch::new(dim, coords.n_knots);
+                    eval_x(&make_cost(), &coords, 1.0 / j0, barrier, x, &mut sc, gx)
+                };
+                let t = preconditioner(&make_cost(), &coords, &x, 1.0 / j0, barrier);
+                let left = opts.max_iters.saturating_sub(it);
+                let Some(run) = bfgs(&f, &x, &t, grad_tol, opts.cost_tol, left) else {
+                    failed_start = true;
+                    break;
+                };
+                it += run.iterations;
+                ce += run.evaluations;
+                ge += run.evaluations;
+                x = run.x;
+                stop = run.stop;
+                let gap = exchange(&mut samples, &x);
+                if gap <= 1e-10 * b.amax || stop == StopReason::MaxIterations {
+                    break;
+                }
             }
-        };
-        let state = res.state();
-        let count = |k: &str| state.counts.get(k).copied().unwrap_or(0);
-        ce += count("cost_count");
-        ge += count("gradient_count");
-        it += state.get_iter();
-        let improved = state.get_best_cost() * j0 < j;
-        if let Some(b) = state.get_best_param() {
-            if improved {
-                x = x_of_z(&x, &t_used, b);
-                j = state.get_best_cost() * j0;
+        } else {
+            // L-BFGS restarts from its best point (with fresh memory) after a
+            // line-search failure, as long as that failure followed progress.
+            let mut restarts = 0;
+            let mut j = j0;
+            loop {
+                let barrier: Barrier<'_> = None;
+                let t = preconditioner(&make_cost(), &coords, &x, 1.0 / j0, barrier);
+                let t_used = t.clone();
+                let problem = Problem {
+                    cost: make_cost(),
+                    coords,
+                    inv_scale: 1.0 / j0,
+                    barrier,
+                    x0: x.clone(),
+                    t,
+                    scratch: RefCell::new(Scratch::new(dim, coords.n_knots)),
+                    cache: RefCell::new(None),
+                    kernel_passes: &passes,
+                };
+                let solver = LBFGS::new(MoreThuenteLineSearch::new(), opts.memory.max(1))
+                    .with_tolerance_grad(grad_tol.max(0.0))
+                    .and_then(|s| s.with_tolerance_cost(opts.cost_tol.max(0.0)));
+                let solver = match solver {
+                    Ok(s) => s,
+                    Err(e) => {
+                        stop = StopReason::Failed(e.to_string());
+                        break;
+                    }
+                };
+                let left = opts.max_iters.saturating_sub(it);
+                let run = Executor::new(problem, solver)
+                    .configure(|st| st.param(vec![0.0; dim]).max_iters(left).counting(true))
+                    .run();
+                let res = match run {
+                    Ok(r) => r,
+                    Err(e) => {
+                        stop = StopReason::Failed(e.to_string());
+                        break;
+                    }
+                };
+                let state = res.state();
+                let count = |k: &str| state.counts.get(k).copied().unwrap_or(0);
+                ce += count("cost_count");
+                ge += count("gradient_count");
+                it += state.get_iter();
+                let improved = state.get_best_cost() * j0 < j;
+                if let Some(b) = state.get_best_param() {
+                    if improved {
+                        x = x_of_z(&x, &t_used, b);
+                        j = state.get_best_cost() * j0;
+                    }
+                }
+                stop = match &state.termination_status {
+                    TerminationStatus::Terminated(TerminationReason::MaxItersReached) => {
+                        StopReason::MaxIterations
+                    }
+                    TerminationStatus::Terminated(TerminationReason::SolverConverged) => {
+                        StopReason::ConvergedCost
+                    }
+                    TerminationStatus::Terminated(TerminationReason::SolverExit(m))
+                        if m.contains("Line search") =>
+                    {
+                        StopReason::LineSearchFailure(m.clone())
+                    }
+                    other => StopReason::Failed(other.to_string()),
+                };
+                let retry = matches!(stop, StopReason::LineSearchFailure(_))
+                    && improved
+                    && restarts < MAX_RESTARTS
+                    && it < opts.max_iters;
+                if !retry {
+                    break;
+                }
+                restarts += 1;
             }
         }
-        stop = match &state.termination_status {
-            TerminationStatus::Terminated(TerminationReason::MaxItersReached) => {
-                StopReason::MaxIterations
-            }
-            TerminationStatus::Terminated(TerminationReason::SolverConverged) => {
-                StopReason::ConvergedCost
-            }
-            TerminationStatus::Terminated(TerminationReason::SolverExit(m))
-                if m.contains("Line search") =>
-            {
-                StopReason::LineSearchFailure(m.clone())
-            }
-            other => StopReason::Failed(other.to_string()),
-        };
-        let retry = matches!(stop, StopReason::LineSearchFailure(_))
-            && improved
-            && restarts < MAX_RESTARTS
-            && it < opts.max_iters;
-        if !retry {
+        if failed_start {
+            stop = StopReason::Failed("the barrier stage's start has no finite value".into());
             break;
         }
-        restarts += 1;
+        // An earlier stage may end on a line-search failure at its rounding
+        // floor; the next, smaller μ goes on from its best point.
+        let go_on = matches!(
+            stop,
+            StopReason::ConvergedCost
+                | StopReason::ConvergedGradient
+                | StopReason::LineSearchFailure(_)
+        );
+        // Exchange: the exact maximisers join the barrier's instants; the
+        // last stage runs again while they were far above the sampled max.
+        let gap = exchange(&mut samples, &x);
+        let again = last
+            && go_on
+            && bound.as_ref().is_some_and(|b| gap > 1e-10 * b.amax)
+            && extra < EXTRA_FINAL_STAGES;
+        if !last && !go_on {
+            break;
+        }
+        if again {
+            extra += 1;
+        } else {
+            stage += 1;
+        }
     }
-    // Re-evaluate the reported point exactly (never trust a cached scaled value).
+    // Re-evaluate the reported point exactly (never trust a cached scaled
+    // value): J without the barrier, the gradient of the last objective.
+    let final_barrier: Barrier<'_> = match (&bound, &samples) {
+        (Some(b), Some(s)) => Some((b.accel, s, b.amax, MU_END)),
+        _ => None,
+    };
     let cost = make_cost();
     let mut gx = vec![0.0; dim];
     let mut sc = Scratch::new(dim, coords.n_knots);
-    match eval_x(&cost, &coords, 1.0 / j0, &x, &mut sc, &mut gx) {
-        Some(scaled) => {
+    let mut gy = vec![0.0; dim];
+    let exact = cost.value_grad(&y_of(&x), &mut gy);
+    let scaled = eval_x(
+        &cost,
+        &coords,
+        1.0 / j0,
+        final_barrier,
+        &x,
+        &mut sc,
+        &mut gx,
+    );
+    match (exact, scaled) {
+        (Some(jx), Some(_)) => {
             let gn = gx.iter().map(|v| v * v).sum::<f64>().sqrt();
             if stop == StopReason::ConvergedCost && gn < opts.grad_tol {
                 stop = StopReason::ConvergedGradient;
             }
-            report(x, Some(scaled * j0), stop, it, ce, ge, Some(gn))
+            report(x, Some(jx), stop, it, ce, ge, Some(gn))
         }
         // The best point had a finite cost; only its gradient can fail.
-        None => {
+        (jx, _) => {
             let stop = StopReason::Failed("non-finite gradient at the solution".into());
-            report(x, Some(j), stop, it, ce, ge, None)
+            let j = jx.or_else(|| cost.value(&y_of(&x)));
+            report(x, j, stop, it, ce, ge, None)
         }
     }
+}
+
+/// x ↦ value, with the gradient written into the second argument.
+type Objective<'a> = dyn Fn(&[f64], &mut [f64]) -> Option<f64> + 'a;
+
+/// The end of one [`bfgs`] run.
+struct BfgsRun {
+    x: Vec<f64>,
+    iterations: u64,
+    evaluations: u64,
+    stop: StopReason,
+}
+
+/// Dense BFGS with Armijo backtracking, for the bounded stages (small
+/// dimension). Near an active limit the quasi-Newton step usually lands
+/// past the barrier's singularity; More–Thuente then spends many
+/// evaluations bracketing valueless points for a short step, where plain
+/// backtracking from the full step does it in a few. `t` is the
+/// preconditioner: the first inverse-Hessian guess is T Tᵀ. None when the
+/// start has no value.
+fn bfgs(
+    f: &Objective<'_>,
+    x0: &[f64],
+    t: &[f64],
+    grad_tol: f64,
+    cost_tol: f64,
+    max_iters: u64,
+) -> Option<BfgsRun> {
+    let d = x0.len();
+    let tm = DMatrix::from_row_slice(d, d, t);
+    let h0 = &tm * tm.transpose();
+    let mut h = h0.clone();
+    let mut x = x0.to_vec();
+    let mut g = vec![0.0; d];
+    let mut fx = f(&x, &mut g)?;
+    let mut evaluations = 1;
+    let mut gn = vec![0.0; d];
+    let mut xn = vec![0.0; d];
+    let mut calm = 0;
+    for iteration in 0..max_iters {
+        let gv = DVector::from_column_slice(&g);
+        if gv.norm() < grad_tol {
+            let stop = StopReason::ConvergedGradient;
+            return Some(BfgsRun {
+                x,
+                iterations: iteration,
+                evaluations,
+                stop,
+            });
+        }
+        let mut p = -(&h * &gv);
+        let mut slope = p.dot(&gv);
+        if !(slope < 0.0) {
+            h = h0.clone();
+            p = -(&h * &gv);
+            slope = p.dot(&gv);
+        }
+        let mut alpha = 1.0;
+        let mut accepted = None;
+        for _ in 0..60 {
+            for k in 0..d {
+                xn[k] = x[k] + alpha * p[k];
+            }
+            evaluations += 1;
+            if let Some(fnew) = f(&xn, &mut gn) {
+                if fnew <= fx + 1e-4 * alpha * slope {
+                    accepted = Some(fnew);
+                    break;
+                }
+            }
+            alpha *= 0.5;
+        }
+        let Some(fnew) = accepted else {
+            let stop = StopReason::LineSearchFailure("backtracking found no decrease".into());
+            return Some(BfgsRun {
+                x,
+                iterations: iteration,
+                evaluations,
+                stop,
+            });
+        };
+        let s = DVector::from_fn(d, |k, _| xn[k] - x[k]);
+        let y = DVector::from_fn(d, |k, _| gn[k] - g[k]);
+        let sy = s.dot(&y);
+        if sy > 1e-12 * s.norm() * y.norm() {
+            let rho = 1.0 / sy;
+            let hy = &h * &y;
+            let yhy = y.dot(&hy);
+            h += (&s * s.transpose()) * (rho * (1.0 + rho * yhy))
+                - (&hy * s.transpose() + &s * hy.transpose()) * rho;
+        }
+        let change = (fx - fnew).abs();
+        x.copy_from_slice(&xn);
+        g.copy_from_slice(&gn);
+        fx = fnew;
+        calm = if change <= cost_tol * fx.abs().max(1e-300) {
+            calm + 1
+        } else {
+            0
+        };
+        if calm >= 2 {
+            let stop = StopReason::ConvergedCost;
+            return Some(BfgsRun {
+                x,
+                iterations: iteration + 1,
+                evaluations,
+                stop,
+            });
+        }
+    }
+    let stop = StopReason::MaxIterations;
+    Some(BfgsRun {
+        x,
+        iterations: max_iters,
+        evaluations,
+        stop,
+    })
 }
 
 fn x_of_z(x0: &[f64], t: &[f64], z: &[f64]) -> Vec<f64> {
@@ -482,6 +814,7 @@ fn preconditioner<D: Dynamics>(
     coords: &Coordinates,
     x0: &[f64],
     inv_scale: f64,
+    barrier: Barrier<'_>,
 ) -> Vec<f64> {
     let d = x0.len();
     let identity = || {
@@ -496,7 +829,15 @@ fn preconditioner<D: Dynamics>(
         return identity();
     };
     let k = DMatrix::from_row_slice(d, d, &coords.jacobian(&y, &s));
-    let hy = DMatrix::from_row_slice(d, d, &hy) * inv_scale;
+    let mut hy = DMatrix::from_row_slice(d, d, &hy) * inv_scale;
+    // The barrier's stiff directions near the bound (Gauss–Newton part).
+    if let Some(hb) = barrier.and_then(|(_, samples, amax, mu)| {
+        samples
+            .hessian(&y, amax)
+            .map(|h| DMatrix::from_row_slice(d, d, &h) * mu)
+    }) {
+        hy += hb;
+    }
     let mut hx = k.transpose() * hy * &k;
     let trace = hx.trace();
     if !(trace.is_finite() && trace > 0.0) {

@@ -1,4 +1,5 @@
-//! Per-base-location outcome: `ok | unreachable | singular | failed`, each
+//! Per-base-location outcome: `ok | unreachable | singular | infeasible |
+//! failed`, each
 //! with a reason. Costs travel as `Option<f64>` beside the status, never as
 //! NaN or infinity.
 
@@ -20,17 +21,24 @@ pub enum PointStatus {
         reason: String,
         rest_cost: Option<f64>,
     },
-    /// The solver did not converge (iteration limit, line-search failure...).
+    /// No motion of the spline family keeps ‖F‖ ≤ F_max (Sec. VII): the door's
+    /// inertia alone needs more. `min_fmax` [N] is the smallest limit that
+    /// would do. Feasibility depends on the motion only, so this holds at
+    /// every reachable base alike.
+    Infeasible { reason: String, min_fmax: f64 },
+    /// The solver did not converge (iteration limit, line-search failure...),
+    /// or the result failed its checks.
     Failed { reason: String },
 }
 
 impl PointStatus {
-    /// "ok", "unreachable", "singular" or "failed".
+    /// "ok", "unreachable", "singular", "infeasible" or "failed".
     pub fn label(&self) -> &'static str {
         match self {
             PointStatus::Ok => "ok",
             PointStatus::Unreachable { .. } => "unreachable",
             PointStatus::Singular { .. } => "singular",
+            PointStatus::Infeasible { .. } => "infeasible",
             PointStatus::Failed { .. } => "failed",
         }
     }
@@ -41,6 +49,7 @@ impl PointStatus {
             PointStatus::Ok => None,
             PointStatus::Unreachable { reason }
             | PointStatus::Singular { reason, .. }
+            | PointStatus::Infeasible { reason, .. }
             | PointStatus::Failed { reason } => Some(reason),
         }
     }

@@ -22,10 +22,11 @@ const LONG_RUN_S: f64 = 600.0;
 pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
     let x = parse_range(&a.x, "x").map_err(|e| usage(anyhow!(e)))?;
     let y = parse_range(&a.y, "y").map_err(|e| usage(anyhow!(e)))?;
-    let _fmax = check_fmax(a.fmax)?;
+    let fmax = check_fmax(a.fmax)?;
     let spec = GridSpec { x, y, step: a.step };
     let n = spec.count().map_err(usage)?;
-    let setup = Setup::new(c)?;
+    let mut setup = Setup::new(c)?;
+    setup.options.fmax = fmax;
     let file = &setup.source.file;
     door::with_evaluator!(&setup.evaluator, d => {
         let opt = Optimizer::new(d, &file.mechanism, &file.task, setup.options);

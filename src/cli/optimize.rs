@@ -12,11 +12,12 @@ use super::common::{check_fmax, runtime, usage, CmdResult, Setup};
 
 pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
     let base = parse_point(&a.base, "base").map_err(|e| usage(anyhow!(e)))?;
-    let _fmax = check_fmax(a.fmax)?;
+    let fmax = check_fmax(a.fmax)?;
     if a.samples < 2 {
         return Err(usage(anyhow!("--samples {}: need at least 2", a.samples)));
     }
-    let setup = Setup::new(c)?;
+    let mut setup = Setup::new(c)?;
+    setup.options.fmax = fmax;
     let file = &setup.source.file;
     door::with_evaluator!(&setup.evaluator, d => {
         let opt = Optimizer::new(d, &file.mechanism, &file.task, setup.options);
