@@ -1,9 +1,11 @@
 //! Time histories of a solved motion: φ, φ̇, φ̈, τ and F on a uniform grid
-//! that includes t = 0 and t = T, and their peaks.
+//! that includes t = 0 and t = T, and their peaks; optionally with the
+//! Sec. VII force limit applied at every instant.
 
 use serde::Serialize;
 
 use crate::dynamics::{Base, Dynamics, Sample};
+use crate::force_limit::{limit_value, LimitModel};
 use crate::singular_limit::stretched_limit;
 use crate::spline::Trajectory;
 
@@ -62,13 +64,47 @@ pub fn history<D: Dynamics>(
     duration: f64,
     samples: usize,
 ) -> Vec<Instant> {
+    history_with(d, traj, base, duration, samples, None)
+}
+
+/// [`history`] with the force-limited minimum-norm torque ‖F‖ ≤ `fmax`
+/// (Sec. VII) at every instant; τ and F are `None` where no force within
+/// the limit moves the door.
+pub fn history_limited<D: Dynamics>(
+    d: &D,
+    traj: &Trajectory,
+    base: Base,
+    duration: f64,
+    samples: usize,
+    fmax: f64,
+) -> Vec<Instant> {
+    history_with(d, traj, base, duration, samples, Some(fmax))
+}
+
+fn history_with<D: Dynamics>(
+    d: &D,
+    traj: &Trajectory,
+    base: Base,
+    duration: f64,
+    samples: usize,
+    fmax: Option<f64>,
+) -> Vec<Instant> {
+    let model = LimitModel::of(d);
     let samples = samples.max(2);
     (0..samples)
         .map(|k| {
             let t = duration * k as f64 / (samples - 1) as f64;
             let e = traj.eval(t);
             let phi = [e[0], e[1], e[2]];
-            let s = sample_at(d, traj, base, duration, t);
+            let mut s = sample_at(d, traj, base, duration, t);
+            if let Some(f) = fmax {
+                let (lim, excess) = limit_value(&model, &phi, &s, f);
+                s = lim;
+                if excess > 0.0 {
+                    s.tau = [f64::NAN; 2];
+                    s.force = [f64::NAN; 2];
+                }
+            }
             let finite = |v: [f64; 2]| v.iter().all(|x| x.is_finite()).then_some(v);
             Instant {
                 t,

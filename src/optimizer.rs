@@ -333,6 +333,10 @@ impl<'a, D: Dynamics> Optimizer<'a, D> {
             Reach::Usable {
                 margins, interior, ..
             } => {
+                // No motion at all is feasible: that outranks anything else.
+                if let Some(status) = self.infeasible() {
+                    return result(status, None, None, 0);
+                }
                 let own = match self.node_maps(margins, interior) {
                     Ok(own) => own,
                     Err(need) => {
@@ -346,9 +350,6 @@ impl<'a, D: Dynamics> Optimizer<'a, D> {
                         return result(PointStatus::Failed { reason }, None, None, 0);
                     }
                 };
-                if let Some(status) = self.infeasible() {
-                    return result(status, None, None, 0);
-                }
                 let maps = own.as_ref().unwrap_or(&self.regular);
                 let setup = Setup {
                     map: &self.map,

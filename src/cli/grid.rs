@@ -69,16 +69,26 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
                 "points": pts,
                 "params": setup.source.origin,
                 "evaluator": d.name(),
+                "fmax": fmax,
+                "min_fmax": opt.min_fmax(),
                 "elapsed_s": elapsed,
             });
             println!("{v}");
         } else {
             let count = |label: &str| g.points.iter().filter(|p| p.status.label() == label).count();
             println!("{}", setup.describe());
+            if let Some(f) = fmax {
+                println!(
+                    "force limit: |F| <= F_max = {f} N (the smallest feasible F_max for these \
+                     splines is {:.4} N)",
+                    opt.min_fmax().unwrap_or(f64::NAN)
+                );
+            }
             println!(
-                "grid x {}:{} y {}:{} step {}: {n} points ({} ok, {} unreachable, {} singular, {} failed) in {elapsed:.3} s",
+                "grid x {}:{} y {}:{} step {}: {n} points ({} ok, {} unreachable, {} singular, {} infeasible, {} failed) in {elapsed:.3} s",
                 x.0, x.1, y.0, y.1, a.step,
-                count("ok"), count("unreachable"), count("singular"), count("failed")
+                count("ok"), count("unreachable"), count("singular"), count("infeasible"),
+                count("failed")
             );
             match best {
                 Some(b) => println!(
@@ -94,6 +104,11 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
                 );
             } else if a.refine {
                 println!("refined optimum: none");
+            }
+        }
+        if let Some(p) = g.points.iter().find(|p| p.status.label() == "infeasible") {
+            if best.is_none() {
+                return Err(runtime(anyhow!("infeasible at every usable base: {}", p.status)));
             }
         }
         if best.is_none() {

@@ -4,7 +4,7 @@ use anyhow::{anyhow, Context};
 use serde_json::json;
 
 use door::dynamics::Dynamics;
-use door::history::{history, peaks, to_csv};
+use door::history::{history, history_limited, peaks, to_csv};
 use door::optimizer::Optimizer;
 
 use super::args::{parse_point, Common, OptimizeArgs};
@@ -23,8 +23,14 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
         let opt = Optimizer::new(d, &file.mechanism, &file.task, setup.options);
         let r = opt.solve_at(base, None);
         let report = r.report.as_ref();
+        // With a limit the histories show the limited τ and F the cost used.
         let hist = report.map(|rep| {
-            history(d, &opt.trajectory(&rep.phi), base, file.task.duration, a.samples)
+            let traj = opt.trajectory(&rep.phi);
+            let t = file.task.duration;
+            match fmax {
+                Some(f) => history_limited(d, &traj, base, t, a.samples, f),
+                None => history(d, &traj, base, t, a.samples),
+            }
         });
         let pk = hist.as_deref().map(peaks);
         if let (Some(path), Some(h)) = (&a.csv, &hist) {
@@ -39,6 +45,8 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
                 "evaluator": d.name(),
                 "status": r.status.label(),
                 "reason": r.status.reason(),
+                "fmax": fmax,
+                "min_fmax": opt.min_fmax(),
                 "cost": r.cost,
                 "phi": report.map(|rep| &rep.phi),
                 "iterations": report.map(|rep| rep.iterations),
@@ -53,6 +61,13 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
         } else {
             println!("base ({}, {}) m", base[0], base[1]);
             println!("{}", setup.describe());
+            if let Some(f) = fmax {
+                println!(
+                    "force limit: |F| <= F_max = {f} N (the smallest feasible F_max for these \
+                     splines is {:.4} N)",
+                    opt.min_fmax().unwrap_or(f64::NAN)
+                );
+            }
             println!("status: {}", r.status);
             if let Some(cost) = r.cost {
                 println!("cost J = {cost:.6} N^2 m^2 s");

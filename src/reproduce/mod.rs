@@ -11,7 +11,7 @@ use serde::Serialize;
 use crate::dynamics::{Base, Dynamics};
 use crate::figures::FigureSet;
 use crate::grid::{fine_spec, solve_grid, GridOptions, GridResult, GridSpec};
-use crate::history::{history, peaks, Instant};
+use crate::history::{history, history_limited, peaks, Instant};
 use crate::model::{Evaluator, EvaluatorKind, ModelSource};
 use crate::optimizer::{BaseResult, Optimizer, Options};
 use crate::reach::Reachability;
@@ -33,6 +33,13 @@ pub const FINE_STEP: f64 = 0.001;
 pub const FINE_HALF_WIDTH: f64 = 0.025;
 /// Sec. VII.
 pub const FMAX: f64 = 20.0;
+/// Sec. VII searches coarse → medium → fine, each around the previous
+/// optimum: Δ = 0.005 over ± half a coarse step, then Δ = 0.001 over ± one
+/// medium step. That finds the fine optimum of a full Δ = 0.001 window
+/// around the coarse one with a tenth of its solves (the limited solves
+/// cost several times the free ones).
+pub const FMAX_MEDIUM_STEP: f64 = 0.005;
+pub const FMAX_FINE_HALF_WIDTH: f64 = 0.005;
 /// Samples of the time histories.
 const SAMPLES: usize = 401;
 /// Distances from S along the diagonal for the Remark 4 table [m].
@@ -78,6 +85,60 @@ fn search<D: Dynamics>(opt: &Optimizer<'_, D>, with_refine: bool) -> Search {
     }
 }
 
+/// The Sec. VII experiment.
+#[derive(Serialize)]
+pub struct ForceLimit {
+    pub fmax: f64,
+    /// The smallest F_max any quintic motion allows [N].
+    pub min_fmax: Option<f64>,
+    pub coarse: GridResult,
+    pub medium: Option<GridResult>,
+    pub fine: Option<GridResult>,
+    /// max ‖F‖ at the limited optimum, on the dense check's grid [N].
+    pub peak_force: Option<f64>,
+}
+
+impl ForceLimit {
+    pub fn best(&self) -> Option<&BaseResult> {
+        [&self.fine, &self.medium]
+            .iter()
+            .find_map(|g| g.as_ref().and_then(|g| g.best()))
+            .or(self.coarse.best())
+    }
+}
+
+fn search_limited<D: Dynamics>(opt: &Optimizer<'_, D>, fmax: f64) -> ForceLimit {
+    let go = GridOptions::default();
+    let coarse = solve_grid(opt, &COARSE, &go, None).expect("valid coarse grid");
+    let around = |g: Option<&GridResult>, half: f64, step: f64| {
+        g.and_then(|g| g.best()).map(|b| {
+            solve_grid(opt, &fine_spec(b.base(), half, step), &go, None).expect("valid grid")
+        })
+    };
+    let medium = around(Some(&coarse), COARSE.step / 2.0, FMAX_MEDIUM_STEP);
+    let fine = around(medium.as_ref(), FMAX_FINE_HALF_WIDTH, FINE_STEP);
+    let mut r = ForceLimit {
+        fmax,
+        min_fmax: opt.min_fmax(),
+        coarse,
+        medium,
+        fine,
+        peak_force: None,
+    };
+    r.peak_force = r.best().and_then(|b| {
+        let rep = b.report.as_ref()?;
+        opt.verify_force_limit(b.base(), &rep.phi)?.ok()
+    });
+    r
+}
+
+fn grid_command(prefix: &str, s: &GridSpec, suffix: &str) -> String {
+    format!(
+        "door-opt {prefix}grid --x={:.3}:{:.3} --y={:.3}:{:.3} --step {}{suffix}",
+        s.x.0, s.x.1, s.y.0, s.y.1, s.step
+    )
+}
+
 /// Costs of the quintic and cubic optima as the base approaches S.
 #[derive(Serialize)]
 pub struct Approach {
@@ -94,6 +155,7 @@ pub struct Reproduction {
     pub paper: Search,
     pub cubic: Search,
     pub light_door: Search,
+    pub force_limit: ForceLimit,
     pub approach: Vec<Approach>,
     pub singular: SingularReport,
     #[serde(skip)]
@@ -202,11 +264,22 @@ fn run<D: Dynamics, L: Dynamics>(
             ..base_opts
         },
     );
+    let limited = Optimizer::new(
+        paper_d,
+        &f.mechanism,
+        &f.task,
+        Options {
+            kind: SplineKind::Quintic,
+            fmax: Some(FMAX),
+            ..base_opts
+        },
+    );
     let s_loc = Reachability::new(&f.mechanism, &f.task).singular_location();
 
     let paper = search(&quintic, true);
     let cubic_s = search(&cubic, false);
     let light_s = search(&light_opt, false);
+    let force_s = search_limited(&limited, FMAX);
     let singular = singular_report(paper_d, &f.mechanism, &f.task);
 
     let mut rows = Vec::new();
@@ -244,6 +317,70 @@ fn run<D: Dynamics, L: Dynamics>(
     let opt_hist = paper
         .best()
         .and_then(|b| histories_at(&quintic, b, duration).map(|(t, h)| (b.clone(), t, h)));
+    // Sec. VII: its optimum and the histories there with the limit.
+    let fsuffix = format!(" --fmax {FMAX}");
+    let limited_hist = force_s.best().and_then(|b| {
+        let rep = b.report.as_ref()?;
+        let traj = limited.trajectory(&rep.phi);
+        let h = history_limited(paper_d, &traj, b.base(), duration, SAMPLES, FMAX);
+        Some((b.clone(), h))
+    });
+    if let Some(b) = force_s.coarse.best() {
+        rows.push(Row::new(
+            "Sec. VII",
+            &format!("coarse-grid optimum (x_b, y_b) with F_max = {FMAX} N [m]"),
+            None,
+            fmt_point(b.base()),
+            format!("door-opt {prefix}{COARSE_CMD}{fsuffix}"),
+        ));
+    }
+    let last_grid = force_s.fine.as_ref().or(force_s.medium.as_ref());
+    if let (Some(g), Some(b)) = (last_grid, force_s.best()) {
+        let cmd = grid_command(&prefix, &g.spec, &fsuffix);
+        rows.push(Row::new(
+            "Sec. VII",
+            &format!("grid optimum (x_b, y_b) with F_max = {FMAX} N [m]"),
+            None,
+            fmt_point(b.base()),
+            cmd.clone(),
+        ));
+        if let Some(c) = b.cost {
+            rows.push(Row::new(
+                "Sec. VII",
+                &format!("J with F_max = {FMAX} N, at that optimum [N²m²s]"),
+                None,
+                format!("{c:.4}"),
+                cmd,
+            ));
+        }
+    }
+    if let (Some(pk), Some(b)) = (force_s.peak_force, force_s.best()) {
+        rows.push(Row::new(
+            "Sec. VII",
+            &format!("peak ‖F‖ with the limit F_max = {FMAX} N, at its optimum [N]"),
+            None,
+            format!(
+                "{pk:.6} (checked at {} instants)",
+                crate::optimizer::VERIFY_SAMPLES
+            ),
+            format!(
+                "door-opt {prefix}optimize --base={:.3},{:.3}{fsuffix}",
+                b.x, b.y
+            ),
+        ));
+    }
+    if let (Some(m), Some(b)) = (force_s.min_fmax, force_s.best()) {
+        rows.push(Row::new(
+            "Sec. VII",
+            "smallest F_max any quintic motion allows (n = 4) [N]",
+            None,
+            format!("{m:.4}"),
+            format!(
+                "door-opt {prefix}optimize --base={:.3},{:.3}{fsuffix}",
+                b.x, b.y
+            ),
+        ));
+    }
     if let Some((b, traj, h)) = &opt_hist {
         let pk = peaks(h);
         if let Some((fpk, t)) = pk.force {
@@ -263,10 +400,26 @@ fn run<D: Dynamics, L: Dynamics>(
             "fig5_torque".into(),
             torques("Joint torques at the optimum (Fig. 5)", h),
         ));
+        let title = format!("Hand force without and with F_max = {FMAX} N (Fig. 9)");
         figures.histories.push((
             "fig9_force".into(),
-            forces("Hand force at the optimum (Fig. 9)", h, None),
+            forces(
+                &title,
+                h,
+                limited_hist.as_ref().map(|(_, l)| (l.as_slice(), FMAX)),
+            ),
         ));
+        if let Some((_, l)) = &limited_hist {
+            figures.histories.push((
+                "fig8_door_angle_force_limit".into(),
+                door_angle(
+                    &format!("Door motion with F_max = {FMAX} N (Fig. 8)"),
+                    h,
+                    Some(("with F_max", l.as_slice())),
+                    "without",
+                ),
+            ));
+        }
         figures.motions.push((
             "motion_at_optimum".into(),
             poses(
@@ -383,6 +536,13 @@ fn run<D: Dynamics, L: Dynamics>(
         figures.maps.push(("fig3_cost_fine".into(), m));
     }
     if let Some(m) = cost_map(
+        &format!("Optimal cost J with F_max = {FMAX} N (Sec. VII)"),
+        &force_s.coarse,
+        s_loc,
+    ) {
+        figures.maps.push(("fig7_force_limit_map".into(), m));
+    }
+    if let Some(m) = cost_map(
         "Light door (Remark 5): J over the base location",
         &light_s.coarse,
         s_loc,
@@ -426,6 +586,7 @@ fn run<D: Dynamics, L: Dynamics>(
         paper,
         cubic: cubic_s,
         light_door: light_s,
+        force_limit: force_s,
         approach,
         singular,
         figures,
