@@ -209,3 +209,17 @@ fn plot_without_a_reproduction_is_a_clear_error() {
     assert!(!Path::new(&dir.join("figures")).exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn out_of_reach_inputs_are_bad_input() {
+    let o = door_opt(&["optimize", "--base", "3,3", "--json"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("unreachable"), "{}", stderr(&o));
+    let o = door_opt(&["grid", "--x", "5:6", "--y", "5:6", "--step", "0.1"]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("can reach the knob's whole path"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -111,6 +111,12 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
                 return Err(runtime(anyhow!("infeasible at every usable base: {}", p.status)));
             }
         }
+        if g.points.iter().all(|p| p.status.label() == "unreachable") {
+            return Err(usage(anyhow!(
+                "no base location in x {}:{} y {}:{} can reach the knob's whole path",
+                x.0, x.1, y.0, y.1
+            )));
+        }
         if best.is_none() {
             return Err(runtime(anyhow!(
                 "no grid point could be solved: every point is unreachable, singular or failed"

@@ -95,8 +95,14 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
                 println!("time histories written to {}", path.display());
             }
         }
-        if r.cost.is_none() && !matches!(r.status, door::status::PointStatus::Singular { .. }) {
-            return Err(runtime(anyhow!("no solution at this base: {}", r.status)));
+        match &r.status {
+            // A base out of reach is bad input, not a failed run.
+            door::status::PointStatus::Unreachable { .. } => {
+                return Err(usage(anyhow!("--base {}: {}", a.base, r.status)));
+            }
+            door::status::PointStatus::Singular { .. } => {}
+            s if r.cost.is_none() => return Err(runtime(anyhow!("no solution at this base: {s}"))),
+            _ => {}
         }
         Ok(())
     })
