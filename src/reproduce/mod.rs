@@ -65,7 +65,7 @@ impl Search {
 fn search<D: Dynamics>(opt: &Optimizer<'_, D>, with_refine: bool) -> Search {
     let go = GridOptions::default();
     let coarse = solve_grid(opt, &COARSE, &go, None).expect("valid coarse grid");
-    let fine = coarse.best().map(|b| {
+    let mut fine = coarse.best().map(|b| {
         solve_grid(
             opt,
             &fine_spec(b.base(), FINE_HALF_WIDTH, FINE_STEP),
@@ -74,6 +74,25 @@ fn search<D: Dynamics>(opt: &Optimizer<'_, D>, with_refine: bool) -> Search {
         )
         .expect("valid fine grid")
     });
+    // A fine optimum on the window's edge may not be the optimum: move the
+    // window onto it (a few times at most) until it lies inside.
+    for _ in 0..4 {
+        let Some(g) = &fine else { break };
+        let Some(b) = g.best() else { break };
+        let on_edge = [
+            b.x - g.spec.x.0,
+            g.spec.x.1 - b.x,
+            b.y - g.spec.y.0,
+            g.spec.y.1 - b.y,
+        ]
+        .iter()
+        .any(|d| *d < 0.5 * FINE_STEP);
+        if !on_edge {
+            break;
+        }
+        let next = fine_spec(b.base(), FINE_HALF_WIDTH, FINE_STEP);
+        fine = Some(solve_grid(opt, &next, &go, None).expect("valid fine grid"));
+    }
     let refined = match (with_refine, fine.as_ref().and_then(|f| f.best())) {
         (true, Some(b)) => refine(opt, b, &RefineOptions::default()).ok(),
         _ => None,
@@ -166,11 +185,11 @@ fn fmt_point(p: Base) -> String {
     format!("({:.4}, {:.4})", p[0], p[1])
 }
 
-fn fine_command(prefix: &str, b: &BaseResult) -> String {
-    let s = fine_spec(b.base(), FINE_HALF_WIDTH, FINE_STEP);
+/// The `door-opt grid` command for exactly this grid.
+fn fine_command(prefix: &str, s: &GridSpec) -> String {
     format!(
         "door-opt {prefix}grid --x={:.3}:{:.3} --y={:.3}:{:.3} --step {}",
-        s.x.0, s.x.1, s.y.0, s.y.1, FINE_STEP
+        s.x.0, s.x.1, s.y.0, s.y.1, s.step
     )
 }
 
@@ -187,13 +206,13 @@ fn search_rows(rows: &mut Vec<Row>, sec: &str, prefix: &str, s: &Search, paper: 
             format!("door-opt {prefix}{COARSE_CMD}"),
         ));
     }
-    if let Some(f) = s.fine.as_ref().and_then(|f| f.best()) {
+    if let Some((g, f)) = s.fine.as_ref().and_then(|g| g.best().map(|f| (g, f))) {
         rows.push(Row::new(
             sec,
             "fine-grid optimum (x_b, y_b) [m]",
             paper[1],
             fmt_point(f.base()),
-            fine_command(prefix, f),
+            fine_command(prefix, &g.spec),
         ));
         if let Some(c) = f.cost {
             let mut row = Row::new(
@@ -201,7 +220,7 @@ fn search_rows(rows: &mut Vec<Row>, sec: &str, prefix: &str, s: &Search, paper: 
                 "J at the fine-grid optimum [N²m²s]",
                 paper[2],
                 format!("{c:.4}"),
-                fine_command(prefix, f),
+                fine_command(prefix, &g.spec),
             );
             if let Some(p) = paper[2].and_then(|p| p.parse::<f64>().ok()) {
                 row = row.compared(c, p);
@@ -290,13 +309,13 @@ fn run<D: Dynamics, L: Dynamics>(
         &paper,
         [Some("(-0.9, -0.9)"), Some("(-0.911, -0.911)"), Some("6.58")],
     );
-    if let Some(r) = &paper.refined {
+    if let (Some(r), Some(g)) = (&paper.refined, &paper.fine) {
         rows.push(Row::new(
             "Sec. V",
             "refined optimum (x_b, y_b) [m], J [N²m²s]",
             None,
             format!("({:.6}, {:.6}), J = {:.4}", r.x, r.y, r.cost),
-            format!("{} --refine", fine_command(&prefix, &r.result)),
+            format!("{} --refine", fine_command(&prefix, &g.spec)),
         ));
     }
     if let Some(s) = s_loc {
@@ -485,14 +504,14 @@ fn run<D: Dynamics, L: Dynamics>(
         &light_s,
         [None, None, None],
     );
-    if let (Some(s), Some(b)) = (s_loc, light_s.best()) {
+    if let (Some(s), Some(b), Some(g)) = (s_loc, light_s.best(), &light_s.fine) {
         let dist = (b.x - s[0]).hypot(b.y - s[1]);
         rows.push(Row::new(
             "Remark 5 (light door)",
             "distance of the light-door optimum from S [m]",
             None,
             format!("{dist:.4}"),
-            fine_command("--params params/light-door.toml ", b),
+            fine_command("--params params/light-door.toml ", &g.spec),
         ));
     }
 
