@@ -139,8 +139,14 @@ const WALL_MARGIN: f64 = 1.0 - 1e-12;
 /// Uniform barrier instants per piece at the start of a bounded solve.
 const BARRIER_SAMPLES: usize = 8;
 /// Extra final-μ stages while the exact maximum of |φ̈| exceeds the
-/// sampled one by more than 1e−10 A.
+/// sampled one by more than EXCHANGE_TOL·A (feasibility never depends on
+/// it: the wall is the exact maximum; only how close to the limit the
+/// optimum may go does).
 const EXTRA_FINAL_STAGES: usize = 2;
+const EXCHANGE_TOL: f64 = 1e-8;
+/// A bounded solve may take this many times `max_iters` iterations in
+/// all: several barrier stages, each a few BFGS runs.
+const BOUNDED_ITERS: u64 = 2;
 
 /// The barrier term of an evaluation: the exact maxima (the wall), the
 /// barrier's instants, A and μ.
@@ -523,7 +529,7 @@ pub fn solve_bounded<D: Dynamics>(
                     eval_x(&make_cost(), &coords, 1.0 / j0, barrier, x, &mut sc, gx)
                 };
                 let t = preconditioner(&make_cost(), &coords, &x, 1.0 / j0, barrier);
-                let left = opts.max_iters.saturating_sub(it);
+                let left = (BOUNDED_ITERS * opts.max_iters).saturating_sub(it);
                 let Some(run) = bfgs(&f, &x, &t, grad_tol, opts.cost_tol, left) else {
                     failed_start = true;
                     break;
@@ -534,7 +540,7 @@ pub fn solve_bounded<D: Dynamics>(
                 x = run.x;
                 stop = run.stop;
                 let gap = exchange(&mut samples, &x);
-                if gap <= 1e-10 * b.amax || stop == StopReason::MaxIterations {
+                if gap <= EXCHANGE_TOL * b.amax || stop == StopReason::MaxIterations {
                     break;
                 }
             }
@@ -632,7 +638,7 @@ pub fn solve_bounded<D: Dynamics>(
         let gap = exchange(&mut samples, &x);
         let again = last
             && go_on
-            && bound.as_ref().is_some_and(|b| gap > 1e-10 * b.amax)
+            && bound.as_ref().is_some_and(|b| gap > EXCHANGE_TOL * b.amax)
             && extra < EXTRA_FINAL_STAGES;
         if !last && !go_on {
             break;
