@@ -131,13 +131,7 @@ pub fn parse_range(s: &str, what: &str) -> Result<(f64, f64), String> {
     let (a, b) = s
         .split_once(':')
         .ok_or_else(|| format!("--{what} {s:?}: expected MIN:MAX, e.g. -1:0"))?;
-    let num = |t: &str| {
-        t.trim()
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| format!("--{what} {s:?}: {t:?} is not a finite number"))
-    };
+    let num = |t: &str| finite(t, s, what);
     let (lo, hi) = (num(a)?, num(b)?);
     if lo > hi {
         return Err(format!("--{what} {s:?}: MIN {lo} is greater than MAX {hi}"));
@@ -150,12 +144,15 @@ pub fn parse_point(s: &str, what: &str) -> Result<[f64; 2], String> {
     let (a, b) = s
         .split_once(',')
         .ok_or_else(|| format!("--{what} {s:?}: expected X,Y, e.g. -0.9,-0.9"))?;
-    let num = |t: &str| {
-        t.trim()
-            .parse::<f64>()
-            .ok()
-            .filter(|v| v.is_finite())
-            .ok_or_else(|| format!("--{what} {s:?}: {t:?} is not a finite number"))
-    };
+    let num = |t: &str| finite(t, s, what);
     Ok([num(a)?, num(b)?])
+}
+
+/// One finite number of an option's value `s`, or an error naming it.
+fn finite(t: &str, s: &str, what: &str) -> Result<f64, String> {
+    t.trim()
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .ok_or_else(|| format!("--{what} {s:?}: {t:?} is not a finite number"))
 }
