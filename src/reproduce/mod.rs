@@ -204,7 +204,8 @@ fn search_rows(rows: &mut Vec<Row>, sec: &str, prefix: &str, s: &Search, paper: 
             paper[0],
             fmt_point(b.base()),
             format!("door-opt {prefix}{COARSE_CMD}"),
-        ));
+        )
+        .values(b.base()));
     }
     if let Some((g, f)) = s.fine.as_ref().and_then(|g| g.best().map(|f| (g, f))) {
         rows.push(Row::new(
@@ -213,7 +214,8 @@ fn search_rows(rows: &mut Vec<Row>, sec: &str, prefix: &str, s: &Search, paper: 
             paper[1],
             fmt_point(f.base()),
             fine_command(prefix, &g.spec),
-        ));
+        )
+        .values(f.base()));
         if let Some(c) = f.cost {
             let mut row = Row::new(
                 sec,
@@ -221,7 +223,8 @@ fn search_rows(rows: &mut Vec<Row>, sec: &str, prefix: &str, s: &Search, paper: 
                 paper[2],
                 format!("{c:.4}"),
                 fine_command(prefix, &g.spec),
-            );
+            )
+            .values([c]);
             if let Some(p) = paper[2].and_then(|p| p.parse::<f64>().ok()) {
                 row = row.compared(c, p);
             }
@@ -316,7 +319,8 @@ fn run<D: Dynamics, L: Dynamics>(
             None,
             format!("({:.6}, {:.6}), J = {:.4}", r.x, r.y, r.cost),
             format!("{} --refine", fine_command(&prefix, &g.spec)),
-        ));
+        )
+        .values([r.x, r.y, r.cost]));
     }
     if let Some(s) = s_loc {
         rows.push(
@@ -327,7 +331,8 @@ fn run<D: Dynamics, L: Dynamics>(
                 format!("({:.6}, {:.6})", s[0], s[1]),
                 format!("door-opt {prefix}singular"),
             )
-            .compared(s[0], -0.9114),
+            .compared(s[0], -0.9114)
+            .values(s),
         );
     }
 
@@ -351,7 +356,8 @@ fn run<D: Dynamics, L: Dynamics>(
             None,
             fmt_point(b.base()),
             format!("door-opt {prefix}{COARSE_CMD}{fsuffix}"),
-        ));
+        )
+        .values(b.base()));
     }
     let last_grid = force_s.fine.as_ref().or(force_s.medium.as_ref());
     if let (Some(g), Some(b)) = (last_grid, force_s.best()) {
@@ -362,7 +368,8 @@ fn run<D: Dynamics, L: Dynamics>(
             None,
             fmt_point(b.base()),
             cmd.clone(),
-        ));
+        )
+        .values(b.base()));
         if let Some(c) = b.cost {
             rows.push(Row::new(
                 "Sec. VII",
@@ -370,7 +377,8 @@ fn run<D: Dynamics, L: Dynamics>(
                 None,
                 format!("{c:.4}"),
                 cmd,
-            ));
+            )
+            .values([c]));
         }
     }
     if let (Some(pk), Some(b)) = (force_s.peak_force, force_s.best()) {
@@ -386,7 +394,8 @@ fn run<D: Dynamics, L: Dynamics>(
                 "door-opt {prefix}optimize --base={:.3},{:.3}{fsuffix}",
                 b.x, b.y
             ),
-        ));
+        )
+        .values([pk]));
     }
     if let (Some(m), Some(b)) = (force_s.min_fmax, force_s.best()) {
         rows.push(Row::new(
@@ -398,7 +407,8 @@ fn run<D: Dynamics, L: Dynamics>(
                 "door-opt {prefix}optimize --base={:.3},{:.3}{fsuffix}",
                 b.x, b.y
             ),
-        ));
+        )
+        .values([m]));
     }
     if let Some((b, traj, h)) = &opt_hist {
         let pk = peaks(h);
@@ -409,7 +419,8 @@ fn run<D: Dynamics, L: Dynamics>(
                 None,
                 format!("{fpk:.3} at t = {t:.3} s"),
                 format!("door-opt {prefix}optimize --base={:.3},{:.3}", b.x, b.y),
-            ));
+            )
+            .values([fpk, t]));
         }
         figures.histories.push((
             "fig4_door_angle".into(),
@@ -495,6 +506,13 @@ fn run<D: Dynamics, L: Dynamics>(
                 "door-opt {prefix}--spline cubic optimize --base={:.6},{:.6}",
                 last.base[0], last.base[1]
             ),
+        )
+        .values(
+            approach
+                .iter()
+                .flat_map(|a| [a.cubic, a.quintic])
+                .flatten()
+                .collect::<Vec<f64>>(),
         ));
     }
     search_rows(
@@ -512,7 +530,8 @@ fn run<D: Dynamics, L: Dynamics>(
             None,
             format!("{dist:.4}"),
             fine_command("--params params/light-door.toml ", &g.spec),
-        ));
+        )
+        .values([dist]));
     }
 
     let v = &singular.vi_a;
@@ -525,7 +544,9 @@ fn run<D: Dynamics, L: Dynamics>(
             v.along_velocity, v.along_acceleration, v.along_fourth
         ),
         format!("door-opt {prefix}singular"),
-    ));
+    )
+    // The two zeros are rounding noise; tests/degenerate_vi_a.rs checks them.
+    .values([v.along_fourth]));
     if let (Some(a), Some(z)) = (singular.energy.first(), singular.energy.last()) {
         rows.push(Row::new(
             "Sec. VI-B",
@@ -536,7 +557,8 @@ fn run<D: Dynamics, L: Dynamics>(
                 a.ratio, a.hand_mass, z.ratio, z.hand_mass
             ),
             format!("door-opt {prefix}singular"),
-        ));
+        )
+        .values(singular.energy.iter().map(|r| r.ratio).collect::<Vec<f64>>()));
     }
 
     // Figures of the grids and of the mechanism at S.

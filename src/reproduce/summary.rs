@@ -17,6 +17,9 @@ pub struct Row {
     pub command: String,
     /// Relative difference from the paper's number, where both are numbers.
     pub rel_diff: Option<f64>,
+    /// The numbers behind `ours` at full precision, for the golden test.
+    #[serde(default)]
+    pub values: Vec<f64>,
 }
 
 impl Row {
@@ -34,7 +37,14 @@ impl Row {
             ours,
             command,
             rel_diff: None,
+            values: Vec::new(),
         }
+    }
+
+    /// Attaches the full-precision numbers behind `ours`.
+    pub fn values(mut self, v: impl Into<Vec<f64>>) -> Row {
+        self.values = v.into();
+        self
     }
 
     /// Records |ours − paper| / |paper| for a scalar pair.
