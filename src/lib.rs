@@ -1,25 +1,26 @@
-//! Optimal base placement and door motion for a two-link arm opening a door.
+//! Where a mobile robot with a two-link arm should park to pull a door
+//! open, and how it should move the door, so that ∫‖τ‖² dt is smallest.
+//!
+//! The pipeline, one module per stage: a params file (`door-params`) →
+//! [`dynamics`] (the generated evaluators behind the hot-loop [`dynamics::Kernel`]
+//! and the Sec. VI [`dynamics::Mechanics`], the hand-written baseline,
+//! reachability) → [`motion`] (splines, subspaces, quadrature nodes) →
+//! [`cost`] (J and its gradient, with the per-node [`limits`]) → [`solve`]
+//! (the motion at one base: one quasi-Newton loop, barrier stages under a
+//! limit) → [`base`] (one base end to end, its status and histories) →
+//! [`search`] (grids, coarse-to-fine, refinement) → [`reproduce`] and the
+//! CLI, drawn by [`figures`]. [`singular`] is Sec. VI.
 
-pub mod atomic;
+pub mod base;
 pub mod cost;
-pub mod degenerate;
 pub mod dynamics;
-pub mod energy;
-pub mod feasible;
 pub mod figures;
-pub mod force_limit;
-pub mod generated_model;
-pub mod grid;
-pub mod handwritten;
-pub mod history;
-pub mod model;
-pub mod optimizer;
-pub mod quadrature;
-pub mod reach;
-pub mod refine;
+pub mod io;
+pub mod limits;
+pub mod motion;
 pub mod reproduce;
-pub mod singular_limit;
-pub mod singular_report;
-pub mod solver;
-pub mod spline;
-pub mod status;
+pub mod search;
+pub mod singular;
+pub mod solve;
+
+pub use door_params as params;

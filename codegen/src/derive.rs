@@ -14,7 +14,7 @@ use std::collections::BTreeSet;
 
 use crate::diff::Seeds;
 use crate::expr::{Arena, Id};
-use crate::params::MECHANISM_KEYS;
+use door_params::MECHANISM_KEYS;
 
 /// The variables of the derivation.
 pub struct Symbols {

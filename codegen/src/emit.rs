@@ -14,10 +14,16 @@ use quote::{format_ident, quote};
 
 use crate::cse::Program;
 use crate::expr::{Arena, Id, Node};
-use crate::model::{Function, Model};
+use crate::layout::{Dim, Kind, Layout};
+use crate::module::{Function, Module, Ret};
 
-/// The command that regenerates everything, quoted in every header.
-pub const REGENERATE: &str = "cargo run -p codegen --release";
+/// The command that regenerates everything, quoted in every header (a
+/// cargo alias for `cargo run -p door-codegen --release --`).
+pub const REGENERATE: &str = "cargo codegen";
+
+/// Functions with at most this many operations are `#[inline]`; bigger
+/// ones compile once, in the crate that holds them.
+const INLINE_STEPS: usize = 64;
 
 /// The lines every generated file starts with.
 pub fn header(source: &str) -> String {
@@ -40,6 +46,13 @@ pub fn literal(v: f64) -> TokenStream {
 }
 
 /// Emits one function as tokens.
+///
+/// A batched function (`math::Lanes` arguments) runs the same scalar
+/// straight-line code in a loop over the lanes, reading lane l of each
+/// batched input: every lane is bit-identical to the scalar function, and
+/// LLVM vectorises the loop as a whole (one wide instruction per
+/// operation), which also compiles far faster than one small loop per
+/// operation.
 pub fn function(a: &Arena, f: &Function) -> TokenStream {
     let program = Program::new(a, &f.outputs);
     let live = a.cone(&f.outputs);
@@ -47,9 +60,17 @@ pub fn function(a: &Arena, f: &Function) -> TokenStream {
     let mut params = Vec::new();
     for arg in &f.args {
         let used = arg.vars.iter().any(|(id, _)| live[id.index()]);
+        // Parameters are shared by all lanes; other batched inputs are
+        // read at the current lane.
+        let lane = f.batched && arg.name != "p";
         for (id, text) in &arg.vars {
             let expr: syn::Expr = syn::parse_str(text).expect("valid access expression");
-            access.insert(*id, quote!(#expr));
+            let read = if lane {
+                quote!(#expr.0[l])
+            } else {
+                quote!(#expr)
+            };
+            access.insert(*id, read);
         }
         let name = if used {
             format_ident!("{}", arg.name)
@@ -60,47 +81,20 @@ pub fn function(a: &Arena, f: &Function) -> TokenStream {
         params.push(quote!(#name: #ty));
     }
 
-    // In a batched function, constants and parameters are shared by all
-    // lanes: they are splatted where used (LLVM hoists the broadcasts).
-    let shared: BTreeMap<Id, ()> = f
-        .args
-        .iter()
-        .filter(|arg| f.batched && arg.name == "p")
-        .flat_map(|arg| arg.vars.iter().map(|(id, _)| (*id, ())))
-        .collect();
-    let splat = |t: TokenStream| -> TokenStream {
-        if f.batched {
-            quote!(math::Lanes::splat(#t))
-        } else {
-            t
-        }
-    };
     let mut names: BTreeMap<Id, TokenStream> = BTreeMap::new();
     let operand = |names: &BTreeMap<Id, TokenStream>, id: Id| -> TokenStream {
         match a.node(id) {
-            Node::Const(bits) => splat(literal(f64::from_bits(bits))),
-            Node::Var(v) => {
-                let t = access
-                    .get(&id)
-                    .unwrap_or_else(|| {
-                        panic!("{}: variable {} is not an argument", f.name, a.var_name(v))
-                    })
-                    .clone();
-                if shared.contains_key(&id) {
-                    splat(t)
-                } else {
-                    t
-                }
-            }
+            Node::Const(bits) => literal(f64::from_bits(bits)),
+            Node::Var(v) => access
+                .get(&id)
+                .unwrap_or_else(|| {
+                    panic!("{}: variable {} is not an argument", f.name, a.var_name(v))
+                })
+                .clone(),
             _ => names[&id].clone(),
         }
     };
-    let scalar = if f.batched {
-        quote!(math::Lanes)
-    } else {
-        quote!(f64)
-    };
-    let one = splat(quote!(1.0));
+    let scalar_result = matches!(&f.ret, Ret::Array(d) if d.is_empty()) && !f.batched;
     let mut lets = Vec::new();
     for (n, &id) in program.steps.iter().enumerate() {
         let o = |c: Id| operand(&names, c);
@@ -135,30 +129,30 @@ pub fn function(a: &Arena, f: &Function) -> TokenStream {
                 if k > 0 {
                     prod
                 } else {
-                    quote!(#one / (#prod))
+                    quote!(1.0 / (#prod))
                 }
             }
-            Node::Sin(x) => call(f.batched, "sin", &[o(x)]),
-            Node::Cos(x) => call(f.batched, "cos", &[o(x)]),
-            Node::Sqrt(x) => call(f.batched, "sqrt", &[o(x)]),
-            Node::Acos(x) => call(f.batched, "acos", &[o(x)]),
-            Node::Atan2(y, x) => call(f.batched, "atan2", &[o(y), o(x)]),
+            Node::Sin(x) => call("sin", &[o(x)]),
+            Node::Cos(x) => call("cos", &[o(x)]),
+            Node::Sqrt(x) => call("sqrt", &[o(x)]),
+            Node::Acos(x) => call("acos", &[o(x)]),
+            Node::Atan2(y, x) => call("atan2", &[o(y), o(x)]),
             Node::Min(x, y) => {
                 let (x, y) = (o(x), o(y));
-                quote!(#scalar::min(#x, #y))
+                quote!(f64::min(#x, #y))
             }
             Node::Max(x, y) => {
                 let (x, y) = (o(x), o(y));
-                quote!(#scalar::max(#x, #y))
+                quote!(f64::max(#x, #y))
             }
             Node::Sign(x) => {
                 let x = o(x);
-                quote!(#scalar::signum(#x))
+                quote!(f64::signum(#x))
             }
         };
         // A scalar result computed last is the tail expression itself
         // (clippy's `let_and_return`).
-        if f.dims.is_empty() && n + 1 == program.steps.len() && f.outputs == [id] {
+        if scalar_result && n + 1 == program.steps.len() && f.outputs == [id] {
             names.insert(id, rhs);
             continue;
         }
@@ -167,49 +161,183 @@ pub fn function(a: &Arena, f: &Function) -> TokenStream {
         names.insert(id, quote!(#name));
     }
     let outputs: Vec<TokenStream> = f.outputs.iter().map(|&id| operand(&names, id)).collect();
-    let body = nest(&outputs, &f.dims);
-    let ret = return_type(&f.dims, f.batched);
+    let ret = return_type(&f.ret, f.batched);
     let name = format_ident!("{}", f.name);
     let doc = format!(" {}", f.doc);
-    // A batched function is only worth it inlined into its caller, which
-    // may be compiled with wider vectors (see `math::Lanes`).
-    let inline = if f.batched {
-        quote!(#[inline(always)])
-    } else {
-        quote!(#[inline])
+    let inline = inline_attr(f, program.steps.len());
+    if !f.batched {
+        let body = match &f.ret {
+            Ret::Array(dims) => nest(&outputs, dims),
+            Ret::Struct { layout, partials } => {
+                literal_struct(layout, *partials, &mut outputs.iter().cloned())
+            }
+        };
+        return quote! {
+            #[doc = #doc]
+            #inline
+            pub fn #name(#(#params),*) -> #ret {
+                #(#lets)*
+                #body
+            }
+        };
+    }
+    let count = proc_macro2::Literal::usize_unsuffixed(outputs.len());
+    let lanes: Vec<TokenStream> = (0..outputs.len())
+        .map(|k| {
+            let k = proc_macro2::Literal::usize_unsuffixed(k);
+            quote!(math::Lanes(out[#k]))
+        })
+        .collect();
+    let body = match &f.ret {
+        Ret::Array(dims) => nest(&lanes, dims),
+        Ret::Struct { layout, partials } => {
+            literal_struct(layout, *partials, &mut lanes.iter().cloned())
+        }
     };
     quote! {
         #[doc = #doc]
         #inline
         pub fn #name(#(#params),*) -> #ret {
-            #(#lets)*
+            let mut out = [[0.0; math::LANES]; #count];
+            for l in 0..math::LANES {
+                #(#lets)*
+                let lane = [#(#outputs),*];
+                for (o, v) in out.iter_mut().zip(lane) {
+                    o[l] = v;
+                }
+            }
             #body
         }
     }
 }
 
-/// A call of `math::name`, or of its lane-wise `math::Lanes::name`.
-fn call(batched: bool, name: &str, args: &[TokenStream]) -> TokenStream {
+/// A call of `math::name`.
+fn call(name: &str, args: &[TokenStream]) -> TokenStream {
     let f = format_ident!("{}", name);
-    if batched {
-        quote!(math::Lanes::#f(#(#args),*))
+    quote!(math::#f(#(#args),*))
+}
+
+/// A batched function is only worth it inlined into its caller, which is
+/// compiled with wider vectors (see `math::Lanes`); small functions inline,
+/// big ones compile once where they are defined.
+pub fn inline_attr(f: &Function, steps: usize) -> TokenStream {
+    if f.batched {
+        quote!(#[inline(always)])
+    } else if steps <= INLINE_STEPS {
+        quote!(#[inline])
     } else {
-        quote!(math::#f(#(#args),*))
+        quote!()
     }
 }
 
-/// The output type: nested arrays of `f64`, or of `math::Lanes` when batched.
-pub fn return_type(dims: &[usize], batched: bool) -> TokenStream {
-    let mut t = if batched {
+/// The element type: `f64`, or `math::Lanes` when batched.
+pub fn element(batched: bool) -> TokenStream {
+    if batched {
         quote!(math::Lanes)
     } else {
         quote!(f64)
-    };
-    for &n in dims.iter().rev() {
+    }
+}
+
+/// Nested arrays of `elem` with these dimensions.
+fn array_type(elem: &TokenStream, dims: impl DoubleEndedIterator<Item = usize>) -> TokenStream {
+    let mut t = elem.clone();
+    for n in dims.rev() {
         let n = proc_macro2::Literal::usize_unsuffixed(n);
         t = quote!([#t; #n]);
     }
     t
+}
+
+/// A layout's type with its parameters, e.g. `KernelGrad<f64, 5>`.
+pub fn struct_type(layout: &Layout, elem: &TokenStream, partials: usize) -> TokenStream {
+    let name = format_ident!("{}", layout.name);
+    if layout.has_partials() {
+        let n = proc_macro2::Literal::usize_unsuffixed(partials);
+        quote!(#name<#elem, #n>)
+    } else {
+        quote!(#name<#elem>)
+    }
+}
+
+/// The output type of a function.
+pub fn return_type(ret: &Ret, batched: bool) -> TokenStream {
+    let elem = element(batched);
+    match ret {
+        Ret::Array(dims) => array_type(&elem, dims.iter().copied()),
+        Ret::Struct { layout, partials } => struct_type(layout, &elem, *partials),
+    }
+}
+
+/// A struct literal of `layout` from the flat outputs, in field order.
+fn literal_struct(
+    layout: &Layout,
+    partials: usize,
+    flat: &mut dyn Iterator<Item = TokenStream>,
+) -> TokenStream {
+    let name = format_ident!("{}", layout.name);
+    let fields = layout.fields.iter().map(|f| {
+        let field = format_ident!("{}", f.name);
+        let value = match &f.kind {
+            Kind::Struct(inner) => literal_struct(inner, partials, flat),
+            Kind::Array(dims) => {
+                let dims: Vec<usize> = dims.iter().map(|d| d.size(partials)).collect();
+                let n = dims.iter().product();
+                let items: Vec<TokenStream> = flat.take(n).collect();
+                nest(&items, &dims)
+            }
+        };
+        quote!(#field: #value)
+    });
+    quote!(#name { #(#fields),* })
+}
+
+/// The definition of an output struct, generic over `T` (and `N`).
+pub fn struct_definition(layout: &Layout) -> TokenStream {
+    let name = format_ident!("{}", layout.name);
+    let doc = format!(" {}", layout.doc);
+    let generics = if layout.has_partials() {
+        quote!(<T, const N: usize>)
+    } else {
+        quote!(<T>)
+    };
+    let t = quote!(T);
+    let fields = layout.fields.iter().map(|f| {
+        let field = format_ident!("{}", f.name);
+        let doc = format!(" {}", f.doc);
+        let ty = match &f.kind {
+            Kind::Struct(inner) => {
+                let inner_name = format_ident!("{}", inner.name);
+                if inner.has_partials() {
+                    quote!(#inner_name<T, N>)
+                } else {
+                    quote!(#inner_name<T>)
+                }
+            }
+            Kind::Array(dims) => {
+                let mut ty = t.clone();
+                for d in dims.iter().rev() {
+                    ty = match d {
+                        Dim::Fixed(n) => {
+                            let n = proc_macro2::Literal::usize_unsuffixed(*n);
+                            quote!([#ty; #n])
+                        }
+                        Dim::Partials => quote!([#ty; N]),
+                    };
+                }
+                ty
+            }
+        };
+        quote!(#[doc = #doc] pub #field: #ty,)
+    });
+    quote! {
+        #[doc = #doc]
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        #[repr(C)]
+        pub struct #name #generics {
+            #(#fields)*
+        }
+    }
 }
 
 /// Nests a flat row-major list into array literals of shape `dims`.
@@ -250,10 +378,9 @@ fn separate_items(text: &str) -> String {
     out
 }
 
-/// One model module.
-pub fn module(m: &Model, source_label: &str) -> String {
-    let source = m.source.clone().unwrap_or_default();
-    let module_doc = match &m.source {
+/// The module's doc line.
+pub fn module_doc(m: &Module) -> String {
+    match &m.source {
         Some(s) => format!(
             " The `{}` model, from `{s}`: {} parameter(s) folded as constants, {} kept as \
              runtime fields of [`Params`].",
@@ -264,7 +391,14 @@ pub fn module(m: &Model, source_label: &str) -> String {
         None => " The `generic` model: every mechanism parameter is a runtime field of \
                   [`Params`], for a mechanism that matches no folded model."
             .to_owned(),
-    };
+    }
+}
+
+/// The items of one model: its constants, `Params` and functions. They
+/// name `math` and the output structs unqualified, so the caller puts
+/// those in scope.
+pub fn module_items(m: &Module) -> TokenStream {
+    let source = m.source.clone().unwrap_or_default();
     let folded = m.folded.iter().map(|(k, v)| {
         let v = literal(*v);
         quote!((#k, #v))
@@ -286,16 +420,7 @@ pub fn module(m: &Model, source_label: &str) -> String {
         quote!(mut get)
     };
     let functions = m.functions.iter().map(|f| function(&m.arena, f));
-    let tokens = quote! {
-        #![doc = #module_doc]
-        #![doc = ""]
-        #![doc = " All functions are branch-free straight-line code (see `OPCOUNTS.md`)."]
-        // prettyplease formats this file; rustfmt must leave it alone so
-        // that the staleness test compares like with like.
-        #![cfg_attr(rustfmt, rustfmt::skip)]
-
-        use crate::math;
-
+    quote! {
         /// The params file this module was generated from (empty for `generic`).
         pub const SOURCE: &str = #source;
 
@@ -320,6 +445,40 @@ pub fn module(m: &Model, source_label: &str) -> String {
         }
 
         #(#functions)*
+    }
+}
+
+/// The output structs a module's functions return, as a `use` list.
+pub fn used_layouts(m: &Module) -> Vec<proc_macro2::Ident> {
+    let mut names: Vec<&str> = Vec::new();
+    for f in &m.functions {
+        if let Ret::Struct { layout, .. } = &f.ret {
+            if !names.contains(&layout.name) {
+                names.push(layout.name);
+            }
+        }
+    }
+    names.sort_unstable();
+    names.iter().map(|n| format_ident!("{}", n)).collect()
+}
+
+/// One model module of the `generated` crate.
+pub fn module(m: &Module, source_label: &str) -> String {
+    let module_doc = module_doc(m);
+    let layouts = used_layouts(m);
+    let items = module_items(m);
+    let tokens = quote! {
+        #![doc = #module_doc]
+        #![doc = ""]
+        #![doc = " All functions are branch-free straight-line code (see `OPCOUNTS.md`)."]
+        // prettyplease formats this file; rustfmt must leave it alone so
+        // that the staleness test compares like with like.
+        #![cfg_attr(rustfmt, rustfmt::skip)]
+
+        use crate::math;
+        use crate::{#(#layouts),*};
+
+        #items
     };
     render(&header(source_label), tokens)
 }

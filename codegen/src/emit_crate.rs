@@ -4,9 +4,11 @@
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
-use crate::emit::{header, render};
-use crate::model::Model;
-use crate::params::MECHANISM_KEYS;
+use door_params::MECHANISM_KEYS;
+
+use crate::emit::{header, render, return_type, struct_definition};
+use crate::layout;
+use crate::module::{Function, Module};
 
 /// The math helpers, copied with a header.
 pub fn math() -> String {
@@ -31,8 +33,8 @@ fn variant(module: &str) -> proc_macro2::Ident {
 }
 
 /// `lib.rs`: `folded` are the params-file models in order, then `generic`.
-pub fn lib(folded: &[&Model], generic: &Model) -> String {
-    let all: Vec<&Model> = folded.iter().copied().chain([generic]).collect();
+pub fn lib(folded: &[&Module], generic: &Module) -> String {
+    let all: Vec<&Module> = folded.iter().copied().chain([generic]).collect();
     let mods = all.iter().map(|m| {
         let name = format_ident!("{}", m.name);
         let doc = match &m.source {
@@ -64,6 +66,8 @@ pub fn lib(folded: &[&Model], generic: &Model) -> String {
     let generic_variant = variant(&generic.name);
     let keys = MECHANISM_KEYS.iter().map(|(s, k)| format!("{s}.{k}"));
     let methods = generic.functions.iter().map(|f| method(f, &all));
+    let structs = layout::ALL.iter().map(|l| struct_definition(l));
+    let inputs = crate::kernel::INPUTS;
 
     let tokens = quote! {
         //! Generated arm–door evaluators, one module per params file plus
@@ -82,6 +86,11 @@ pub fn lib(folded: &[&Model], generic: &Model) -> String {
         /// Every mechanism parameter as "section.key", in the order of the
         /// `values` arrays below.
         pub const KEYS: [&str; 12] = [#(#keys),*];
+
+        /// The kernels' input x, in order: x = [φ, φ̇, φ̈, x_b, y_b].
+        pub const INPUTS: [&str; 5] = [#(#inputs),*];
+
+        #(#structs)*
 
         /// A model with its runtime parameters: dispatch over the modules
         /// without trait objects.
@@ -133,8 +142,10 @@ pub fn lib(folded: &[&Model], generic: &Model) -> String {
 }
 
 /// A `Model` method forwarding to each module's function of that name.
-fn method(f: &crate::model::Function, all: &[&Model]) -> TokenStream {
-    let name = format_ident!("{}", f.name);
+/// A batched function also gets `_avx2` and `_avx512` variants compiled
+/// for those extensions (x86-64 only), with the module's code inlined, so
+/// that each `Lanes` operation is one or two wide instructions.
+fn method(f: &Function, all: &[&Module]) -> TokenStream {
     let args: Vec<(proc_macro2::Ident, syn::Type)> = f
         .args
         .iter()
@@ -146,27 +157,47 @@ fn method(f: &crate::model::Function, all: &[&Model]) -> TokenStream {
             )
         })
         .collect();
-    let params = args.iter().map(|(n, t)| quote!(#n: #t));
+    let params: Vec<TokenStream> = args.iter().map(|(n, t)| quote!(#n: #t)).collect();
     let names: Vec<_> = args.iter().map(|(n, _)| n.clone()).collect();
-    let arms = all.iter().map(|m| {
-        let v = variant(&m.name);
-        let module = format_ident!("{}", m.name);
-        quote!(Model::#v(p) => #module::#name(p, #(#names),*),)
-    });
-    let ret = crate::emit::return_type(&f.dims, f.batched);
+    let target = format_ident!("{}", f.name);
+    let arms: Vec<TokenStream> = all
+        .iter()
+        .map(|m| {
+            let v = variant(&m.name);
+            let module = format_ident!("{}", m.name);
+            quote!(Model::#v(p) => #module::#target(p, #(#names),*),)
+        })
+        .collect();
+    let ret = return_type(&f.ret, f.batched);
     let doc = format!(" {}", f.doc);
-    let inline = if f.batched {
-        quote!(#[inline(always)])
-    } else {
-        quote!(#[inline])
-    };
+    let body = quote! {{
+        match self {
+            #(#arms)*
+        }
+    }};
+    if !f.batched {
+        return quote! {
+            #[doc = #doc]
+            #[inline]
+            pub fn #target(&self, #(#params),*) -> #ret #body
+        };
+    }
+    let wide = [("avx2", "avx2"), ("avx512", "avx512f")].map(|(suffix, feature)| {
+        let name = format_ident!("{}_{}", f.name, suffix);
+        let doc = format!(
+            " [`Model::{}`] compiled for {feature}: call it only where the CPU has it.",
+            f.name
+        );
+        quote! {
+            #[doc = #doc]
+            #[cfg(target_arch = "x86_64")]
+            #[target_feature(enable = #feature)]
+            pub fn #name(&self, #(#params),*) -> #ret #body
+        }
+    });
     quote! {
         #[doc = #doc]
-        #inline
-        pub fn #name(&self, #(#params),*) -> #ret {
-            match self {
-                #(#arms)*
-            }
-        }
+        pub fn #target(&self, #(#params),*) -> #ret #body
+        #(#wide)*
     }
 }

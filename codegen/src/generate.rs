@@ -8,17 +8,20 @@ use std::path::{Path, PathBuf};
 
 use thiserror::Error;
 
+use door_params::{ParamsError, ParamsFile};
+
 use crate::cse::{OpCounts, Program};
 use crate::emit::{self, REGENERATE};
 use crate::emit_crate;
-use crate::model::{self, Folding, Model};
-use crate::params::{self, ParamsError, ParamsFile};
+use crate::module::{self, Folding, Module};
 
 /// Why generation was refused.
 #[derive(Debug, Error)]
 pub enum GenerateError {
     #[error(transparent)]
     Params(#[from] ParamsError),
+    #[error("{path}: missing key `name`: the generator needs a module name")]
+    NoName { path: PathBuf },
     #[error("{path}: `name` = {name:?}: {problem}")]
     Name {
         path: PathBuf,
@@ -32,6 +35,11 @@ pub enum GenerateError {
     },
     #[error("{dir}: no params files (*.toml)")]
     NoParams { dir: PathBuf },
+    #[error("{path}: cannot write: {source}")]
+    Write {
+        path: PathBuf,
+        source: std::io::Error,
+    },
 }
 
 /// Module names that a params file may not take.
@@ -40,6 +48,8 @@ const RESERVED: [&str; 4] = ["generic", "math", "lib", "opcounts"];
 /// One input: the path as written in headers, and its contents.
 pub struct Input {
     pub label: String,
+    /// The module name (the file's `name`).
+    pub name: String,
     pub file: ParamsFile,
 }
 
@@ -66,7 +76,8 @@ pub fn workspace_root() -> PathBuf {
         .to_owned()
 }
 
-/// Every `params/*.toml` of the workspace, sorted by file name.
+/// Every `params/*.toml` of the workspace but the crate's own
+/// `Cargo.toml`, sorted by file name.
 pub fn default_params() -> Result<Vec<PathBuf>, GenerateError> {
     let dir = workspace_root().join("params");
     let entries = std::fs::read_dir(&dir).map_err(|source| GenerateError::ListDir {
@@ -76,6 +87,7 @@ pub fn default_params() -> Result<Vec<PathBuf>, GenerateError> {
     let mut files: Vec<PathBuf> = entries
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .filter(|p| p.file_name().is_some_and(|n| n != "Cargo.toml"))
         .collect();
     files.sort();
     if files.is_empty() {
@@ -91,7 +103,10 @@ pub fn load_all(paths: &[PathBuf]) -> Result<Vec<Input>, GenerateError> {
     let mut inputs: Vec<Input> = Vec::new();
     let mut names = BTreeSet::new();
     for path in paths {
-        let file = params::load(path)?;
+        let file = door_params::load(path)?;
+        let Some(name) = file.name.clone() else {
+            return Err(GenerateError::NoName { path: path.clone() });
+        };
         let label = path
             .canonicalize()
             .ok()
@@ -103,9 +118,9 @@ pub fn load_all(paths: &[PathBuf]) -> Result<Vec<Input>, GenerateError> {
             .unwrap_or_else(|| path.clone())
             .display()
             .to_string();
-        let problem = if RESERVED.contains(&file.name.as_str()) {
+        let problem = if RESERVED.contains(&name.as_str()) {
             Some("is reserved for a generated module".to_owned())
-        } else if !names.insert(file.name.clone()) {
+        } else if !names.insert(name.clone()) {
             Some("is already the name of another params file".to_owned())
         } else {
             None
@@ -113,22 +128,22 @@ pub fn load_all(paths: &[PathBuf]) -> Result<Vec<Input>, GenerateError> {
         if let Some(problem) = problem {
             return Err(GenerateError::Name {
                 path: path.clone(),
-                name: file.name,
+                name,
                 problem,
             });
         }
-        inputs.push(Input { label, file });
+        inputs.push(Input { label, name, file });
     }
     Ok(inputs)
 }
 
 /// Generates every file in memory.
 pub fn generate(inputs: &[Input]) -> Output {
-    let models: Vec<Model> = inputs
+    let models: Vec<Module> = inputs
         .iter()
         .map(|i| {
-            model::build(
-                &i.file.name,
+            module::build(
+                &i.name,
                 Some(&i.label),
                 Folding::File {
                     mechanism: &i.file.mechanism,
@@ -137,7 +152,7 @@ pub fn generate(inputs: &[Input]) -> Output {
             )
         })
         .collect();
-    let generic = model::build("generic", None, Folding::Generic);
+    let generic = module::build("generic", None, Folding::Generic);
 
     let mut files = Vec::new();
     let mut opcounts = Vec::new();
@@ -157,7 +172,7 @@ pub fn generate(inputs: &[Input]) -> Output {
             });
         }
     }
-    let folded: Vec<&Model> = models.iter().collect();
+    let folded: Vec<&Module> = models.iter().collect();
     files.push(("lib.rs".to_owned(), emit_crate::lib(&folded, &generic)));
     files.push(("math.rs".to_owned(), emit_crate::math()));
     files.sort();

@@ -23,6 +23,19 @@ pub struct Kernel {
     pub inputs: [Id; 5],
     /// [θ1, θ2, θ̇1, θ̇2, θ̈1, θ̈2, τ1, τ2, F1, F2].
     pub values: [Id; 10],
+    /// σ* = F·n with n = (cos φ, sin φ), the force along the door.
+    pub along: Id,
+    /// u = Jᵀn: τ moves by σu when the force along the door moves by σ.
+    pub lever: [Id; 2],
+    /// K₃, the door row of K.
+    pub door: Id,
+}
+
+impl Kernel {
+    /// [σ*, u1, u2, K₃]: what the per-node limits need besides τ.
+    pub fn limit_terms(&self) -> [Id; 4] {
+        [self.along, self.lever[0], self.lever[1], self.door]
+    }
 }
 
 fn var_index(a: &Arena, id: Id) -> u32 {
@@ -167,6 +180,18 @@ pub fn build(a: &mut Arena, d: &Derived) -> Kernel {
     let f1 = a.sub(f1a, f1b);
     let force = [a.mul(f0, inv_gg), a.mul(f1, inv_gg)];
 
+    // Along the door, n = (cos φ, sin φ) ⊥ ∂Ψ/∂φ: the door row fixes F·n⊥,
+    // so every force that moves the door is F + σn, and τ then moves by
+    // σ Jᵀn (the arm rows).
+    let fc = a.mul(force[0], cos_phi);
+    let fs = a.mul(force[1], sin_phi);
+    let along = a.add(fc, fs);
+    let lever: [Id; 2] = std::array::from_fn(|c| {
+        let x = a.mul(j[c], cos_phi);
+        let y = a.mul(j[2 + c], sin_phi);
+        a.add(x, y)
+    });
+
     Kernel {
         inputs: [phi, phi_d, phi_dd, x_b, y_b],
         values: [
@@ -181,6 +206,9 @@ pub fn build(a: &mut Arena, d: &Derived) -> Kernel {
             force[0],
             force[1],
         ],
+        along,
+        lever,
+        door: k[2],
     }
 }
 

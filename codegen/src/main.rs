@@ -1,4 +1,4 @@
-//! `cargo run -p codegen --release`: regenerates `generated/` from every
+//! `cargo codegen` (`cargo run -p door-codegen --release --`): regenerates `generated/` from every
 //! `params/*.toml`. Options (used by the tests):
 //! `--params FILE` (repeatable; replaces the default set), `--out DIR`
 //! (default `generated/src`), `--opcounts FILE` (default
@@ -11,7 +11,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use codegen::generate::{self, GenerateError};
+use door_codegen::generate::{self, GenerateError};
 
 struct Options {
     params: Vec<PathBuf>,

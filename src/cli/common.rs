@@ -3,9 +3,10 @@
 
 use anyhow::anyhow;
 
-use door::model::{Evaluator, EvaluatorKind, ModelSource};
-use door::optimizer::Options;
-use door::spline::SplineKind;
+use door::base::Options;
+use door::dynamics::evaluator::{Evaluator, EvaluatorKind};
+use door::motion::SplineKind;
+use door::params::Source;
 
 use super::args::{Common, EvaluatorArg, SplineArg};
 
@@ -36,19 +37,19 @@ pub fn runtime(e: impl Into<anyhow::Error>) -> Failure {
 
 /// The model, evaluator and optimiser options a command runs with.
 pub struct Setup {
-    pub source: ModelSource,
+    pub source: Source,
     pub evaluator: Evaluator,
     pub options: Options,
 }
 
 impl Setup {
     pub fn new(c: &Common) -> Result<Setup, Failure> {
-        let source = ModelSource::load(c.params.as_ref()).map_err(usage)?;
+        let source = Source::load(c.params.as_deref()).map_err(usage)?;
         let kind = match c.evaluator {
             EvaluatorArg::Generated => EvaluatorKind::Generated,
             EvaluatorArg::Handwritten => EvaluatorKind::Handwritten,
         };
-        let evaluator = Evaluator::new(kind, &source);
+        let evaluator = Evaluator::new(kind, &source.file.mechanism);
         let options = Options {
             kind: match c.spline {
                 SplineArg::Quintic => SplineKind::Quintic,
@@ -65,7 +66,7 @@ impl Setup {
 
     /// "model from <origin>, evaluator <name>".
     pub fn describe(&self) -> String {
-        let name = door::with_evaluator!(&self.evaluator, d => door::dynamics::Dynamics::name(d));
+        let name = door::with_evaluator!(&self.evaluator, d => door::dynamics::Kernel::name(d));
         format!("params: {}; evaluator: {name}", self.source.origin)
     }
 }

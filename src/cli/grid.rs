@@ -8,10 +8,9 @@ use anyhow::anyhow;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
-use door::dynamics::Dynamics;
-use door::grid::{solve_grid, GridOptions, GridSpec};
-use door::optimizer::Optimizer;
-use door::refine::{refine, RefineOptions};
+use door::base::BaseSolver;
+use door::dynamics::{Dynamics, Kernel};
+use door::search::{refine, solve_grid, GridOptions, GridSpec, RefineOptions};
 
 use super::args::{parse_range, Common, GridArgs};
 use super::common::{check_fmax, runtime, usage, CmdResult, Setup};
@@ -29,7 +28,7 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
     setup.options.fmax = fmax;
     let file = &setup.source.file;
     door::with_evaluator!(&setup.evaluator, d => {
-        let opt = Optimizer::new(d, &file.mechanism, &file.task, setup.options);
+        let opt = BaseSolver::new(d, &file.mechanism, &file.task, setup.options);
         let points = spec.points().map_err(usage)?;
         if !a.yes {
             let est = estimate_seconds(&opt, &points);
@@ -138,7 +137,7 @@ fn progress_bar(n: u64) -> ProgressBar {
 }
 
 /// Seconds the whole grid would take, from a few timed solves.
-fn estimate_seconds<D: Dynamics>(opt: &Optimizer<'_, D>, points: &[[f64; 2]]) -> f64 {
+fn estimate_seconds<D: Dynamics>(opt: &BaseSolver<'_, D>, points: &[[f64; 2]]) -> f64 {
     if points.len() <= 2000 {
         return 0.0;
     }

@@ -3,9 +3,9 @@
 use anyhow::{anyhow, Context};
 use serde_json::json;
 
-use door::dynamics::Dynamics;
-use door::history::{history, history_limited, peaks, to_csv};
-use door::optimizer::Optimizer;
+use door::base::history::{history, history_limited, peaks, to_csv};
+use door::base::{BaseSolver, PointStatus};
+use door::dynamics::Kernel;
 
 use super::args::{parse_point, Common, OptimizeArgs};
 use super::common::{check_fmax, runtime, usage, CmdResult, Setup};
@@ -20,7 +20,7 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
     setup.options.fmax = fmax;
     let file = &setup.source.file;
     door::with_evaluator!(&setup.evaluator, d => {
-        let opt = Optimizer::new(d, &file.mechanism, &file.task, setup.options);
+        let opt = BaseSolver::new(d, &file.mechanism, &file.task, setup.options);
         let r = opt.solve_at(base, None);
         let report = r.report.as_ref();
         // With a limit the histories show the limited τ and F the cost used.
@@ -34,7 +34,7 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
         });
         let pk = hist.as_deref().map(peaks);
         if let (Some(path), Some(h)) = (&a.csv, &hist) {
-            door::atomic::write_atomic(path, to_csv(h).as_bytes())
+            door::io::write_atomic(path, to_csv(h).as_bytes())
                 .with_context(|| format!("writing {}", path.display()))
                 .map_err(runtime)?;
         }
@@ -97,10 +97,10 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
         }
         match &r.status {
             // A base out of reach is bad input, not a failed run.
-            door::status::PointStatus::Unreachable { .. } => {
+            PointStatus::Unreachable { .. } => {
                 return Err(usage(anyhow!("--base {}: {}", a.base, r.status)));
             }
-            door::status::PointStatus::Singular { .. } => {}
+            PointStatus::Singular { .. } => {}
             s if r.cost.is_none() => return Err(runtime(anyhow!("no solution at this base: {s}"))),
             _ => {}
         }

@@ -2,8 +2,8 @@
 
 use anyhow::Context;
 
-use door::atomic::write_atomic;
-use door::model::EvaluatorKind;
+use door::dynamics::evaluator::EvaluatorKind;
+use door::io::write_atomic;
 use door::reproduce::{reproduce, summary::to_markdown};
 
 use super::args::{Common, EvaluatorArg, ReproduceArgs};

@@ -1,6 +1,6 @@
 //! `door-opt singular`: S, the VI-A check and the VI-B energy table.
 
-use door::singular_report::{singular_report, to_text};
+use door::singular::{singular_report, to_text};
 
 use super::args::{Common, SingularArgs};
 use super::common::{CmdResult, Setup};

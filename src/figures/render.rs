@@ -2,7 +2,7 @@
 //! (an in-memory RGB buffer encoded with `png`), each written atomically.
 
 use super::{font, FigureError};
-use crate::atomic::write_atomic;
+use crate::io::write_atomic;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};

@@ -3,9 +3,9 @@
 
 use crate::dynamics::{Base, Dynamics};
 use crate::figures::{CellStatus, CostMap, Frame, Mechanism, Series, TimeHistory};
-use crate::grid::GridResult;
-use crate::history::{sample_at, Instant};
-use crate::spline::Trajectory;
+use crate::base::history::{sample_at, Instant};
+use crate::motion::Trajectory;
+use crate::search::GridResult;
 
 /// A cost map of a solved grid.
 pub fn cost_map(title: &str, g: &GridResult, s: Option<Base>) -> Option<CostMap> {

@@ -10,14 +10,16 @@ use serde::Serialize;
 
 use crate::dynamics::{Base, Dynamics};
 use crate::figures::FigureSet;
-use crate::grid::{fine_spec, solve_grid, GridOptions, GridResult, GridSpec};
-use crate::history::{history, history_limited, peaks, Instant};
-use crate::model::{Evaluator, EvaluatorKind, ModelSource};
-use crate::optimizer::{BaseResult, Optimizer, Options};
-use crate::reach::Reachability;
-use crate::refine::{refine, RefineOptions, Refined};
-use crate::singular_report::{singular_report, SingularReport};
-use crate::spline::SplineKind;
+use door_params::Source;
+
+use crate::base::history::{history, history_limited, peaks, Instant};
+use crate::base::{BaseResult, BaseSolver, Options};
+use crate::dynamics::evaluator::{Evaluator, EvaluatorKind};
+use crate::dynamics::reach::Reachability;
+use crate::motion::{SplineKind, Trajectory};
+use crate::search::{fine_spec, refine, solve_grid, GridOptions, GridResult, GridSpec};
+use crate::search::{RefineOptions, Refined};
+use crate::singular::{singular_report, SingularReport};
 
 use figure_data::{cost_map, door_angle, forces, poses, torques};
 use summary::{Row, Summary};
@@ -62,7 +64,7 @@ impl Search {
     }
 }
 
-fn search<D: Dynamics>(opt: &Optimizer<'_, D>, with_refine: bool) -> Search {
+fn search<D: Dynamics>(opt: &BaseSolver<'_, D>, with_refine: bool) -> Search {
     let go = GridOptions::default();
     let coarse = solve_grid(opt, &COARSE, &go, None).expect("valid coarse grid");
     let mut fine = coarse.best().map(|b| {
@@ -126,7 +128,7 @@ impl ForceLimit {
     }
 }
 
-fn search_limited<D: Dynamics>(opt: &Optimizer<'_, D>, fmax: f64) -> ForceLimit {
+fn search_limited<D: Dynamics>(opt: &BaseSolver<'_, D>, fmax: f64) -> ForceLimit {
     let go = GridOptions::default();
     let coarse = solve_grid(opt, &COARSE, &go, None).expect("valid coarse grid");
     let around = |g: Option<&GridResult>, half: f64, step: f64| {
@@ -235,10 +237,10 @@ fn search_rows(rows: &mut Vec<Row>, sec: &str, prefix: &str, s: &Search, paper: 
 
 /// Solved motion histories at a grid optimum.
 fn histories_at<D: Dynamics>(
-    opt: &Optimizer<'_, D>,
+    opt: &BaseSolver<'_, D>,
     b: &BaseResult,
     duration: f64,
-) -> Option<(crate::spline::Trajectory, Vec<Instant>)> {
+) -> Option<(Trajectory, Vec<Instant>)> {
     let rep = b.report.as_ref()?;
     let traj = opt.trajectory(&rep.phi);
     let h = history(opt.dynamics(), &traj, b.base(), duration, SAMPLES);
@@ -248,18 +250,18 @@ fn histories_at<D: Dynamics>(
 fn run<D: Dynamics, L: Dynamics>(
     paper_d: &D,
     light_d: &L,
-    src: &ModelSource,
+    src: &Source,
     base_opts: Options,
 ) -> Reproduction {
     let clock = Clock::now();
     let f = &src.file;
-    let light = ModelSource::light_door();
-    let prefix = if src.origin.starts_with("built-in") {
+    let light = Source::light_door();
+    let prefix = if src.is_builtin() {
         String::new()
     } else {
         format!("--params {} ", src.origin)
     };
-    let quintic = Optimizer::new(
+    let quintic = BaseSolver::new(
         paper_d,
         &f.mechanism,
         &f.task,
@@ -268,7 +270,7 @@ fn run<D: Dynamics, L: Dynamics>(
             ..base_opts
         },
     );
-    let cubic = Optimizer::new(
+    let cubic = BaseSolver::new(
         paper_d,
         &f.mechanism,
         &f.task,
@@ -277,7 +279,7 @@ fn run<D: Dynamics, L: Dynamics>(
             ..base_opts
         },
     );
-    let light_opt = Optimizer::new(
+    let light_opt = BaseSolver::new(
         light_d,
         &light.file.mechanism,
         &light.file.task,
@@ -286,7 +288,7 @@ fn run<D: Dynamics, L: Dynamics>(
             ..base_opts
         },
     );
-    let limited = Optimizer::new(
+    let limited = BaseSolver::new(
         paper_d,
         &f.mechanism,
         &f.task,
@@ -388,7 +390,7 @@ fn run<D: Dynamics, L: Dynamics>(
             None,
             format!(
                 "{pk:.6} (checked at {} instants)",
-                crate::optimizer::VERIFY_SAMPLES
+                crate::base::VERIFY_SAMPLES
             ),
             format!(
                 "door-opt {prefix}optimize --base={:.3},{:.3}{fsuffix}",
@@ -635,9 +637,9 @@ fn run<D: Dynamics, L: Dynamics>(
 }
 
 /// Runs every experiment with the chosen evaluator.
-pub fn reproduce(kind: EvaluatorKind, src: &ModelSource, opts: Options) -> Reproduction {
-    let main = Evaluator::new(kind, src);
-    let light = Evaluator::new(kind, &ModelSource::light_door());
+pub fn reproduce(kind: EvaluatorKind, src: &Source, opts: Options) -> Reproduction {
+    let main = Evaluator::new(kind, &src.file.mechanism);
+    let light = Evaluator::new(kind, &Source::light_door().file.mechanism);
     crate::with_evaluator!(&main, d => match &light {
         Evaluator::Generated(l) => run(d, l, src, opts),
         Evaluator::Handwritten(l) => run(d, l, src, opts),

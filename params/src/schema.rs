@@ -1,0 +1,100 @@
+//! The params file as serde reads it: every table and key, nothing else
+//! (`deny_unknown_fields`). Ranges are checked by [`crate::validate`].
+
+use serde::Deserialize;
+
+use crate::error::Fault;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct Raw {
+    pub name: Option<String>,
+    pub arm: Arm,
+    pub door: Door,
+    pub task: Task,
+    pub codegen: Option<Codegen>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct Arm {
+    pub l1: f64,
+    pub l2: f64,
+    pub m1: f64,
+    pub m2: f64,
+    pub c1: f64,
+    pub c2: f64,
+    pub i1: f64,
+    pub i2: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct Door {
+    pub l3: f64,
+    pub mass: f64,
+    pub com: f64,
+    pub inertia: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct Task {
+    pub duration: f64,
+    pub final_angle: f64,
+    pub segments: i64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct Codegen {
+    pub runtime: Vec<String>,
+}
+
+/// Parses the text; serde's messages become faults naming the field.
+pub(crate) fn read(text: &str) -> Result<Raw, Fault> {
+    let de = toml::Deserializer::parse(text).map_err(|e| Fault::Toml(e.message().to_owned()))?;
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        fault(&path, e.inner().message())
+    })
+}
+
+/// Classifies one of serde's standard messages at `path` ("." is the root).
+fn fault(path: &str, message: &str) -> Fault {
+    let join = |key: &str| {
+        if path == "." || path.is_empty() {
+            key.to_owned()
+        } else {
+            format!("{path}.{key}")
+        }
+    };
+    let quoted = |rest: &str| rest.split('`').next().unwrap_or_default().to_owned();
+    if let Some(rest) = message.strip_prefix("missing field `") {
+        return Fault::Missing(join(&quoted(rest)));
+    }
+    if message.starts_with("unknown field `") {
+        // serde_path_to_error's path already ends at the unknown key.
+        return Fault::Unknown(path.to_owned());
+    }
+    if let Some(rest) = message.strip_prefix("invalid type: ") {
+        let expected = rest.rsplit(", expected ").next().unwrap_or_default();
+        return Fault::Type {
+            field: path.to_owned(),
+            expected: plain(expected).to_owned(),
+        };
+    }
+    Fault::Toml(format!("`{path}`: {message}"))
+}
+
+/// serde's name of an expected type in words.
+fn plain(expected: &str) -> &str {
+    match expected {
+        "f64" => "a number",
+        "i64" => "an integer",
+        "a string" => "a string",
+        "a sequence" => "an array of strings",
+        e if e.starts_with("struct ") => "a table",
+        e => e,
+    }
+}

@@ -1,0 +1,181 @@
+//! Range checks on a file serde has read: every number finite and
+//! positive, centres of mass on their links, the task well posed.
+
+use crate::error::Fault;
+use crate::schema::Raw;
+use crate::{Mechanism, ParamsFile, Task, MAX_SEGMENTS, MECHANISM_KEYS};
+
+/// Checks every field of `raw`; the first problem found is the error.
+pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
+    if let Some(name) = &raw.name {
+        if !is_identifier(name) {
+            return Err(Fault::value(
+                "name",
+                format!("{name:?}"),
+                "must be a lowercase Rust identifier ([a-z_][a-z0-9_]*)",
+            ));
+        }
+    }
+    let (a, d) = (&raw.arm, &raw.door);
+    let values = [
+        a.l1, a.l2, a.m1, a.m2, a.c1, a.c2, a.i1, a.i2, d.l3, d.mass, d.com, d.inertia,
+    ];
+    for ((sec, key), v) in MECHANISM_KEYS.iter().zip(values) {
+        positive(&format!("{sec}.{key}"), v)?;
+    }
+    let mechanism = Mechanism::from_values(values);
+    for (field, com, len) in [
+        ("arm.c1", mechanism.c1, mechanism.l1),
+        ("arm.c2", mechanism.c2, mechanism.l2),
+        ("door.com", mechanism.door_com, mechanism.l3),
+    ] {
+        if com > len {
+            return Err(Fault::value(
+                field,
+                com,
+                format!("the centre of mass lies outside its link (length {len})"),
+            ));
+        }
+    }
+
+    let t = &raw.task;
+    positive("task.duration", t.duration)?;
+    positive("task.final_angle", t.final_angle)?;
+    if t.final_angle >= std::f64::consts::PI {
+        return Err(Fault::value(
+            "task.final_angle",
+            t.final_angle,
+            "must be below pi: the door cannot swing through the wall",
+        ));
+    }
+    if t.segments < 1 || t.segments as u64 > MAX_SEGMENTS as u64 {
+        return Err(Fault::value(
+            "task.segments",
+            t.segments,
+            format!("must be between 1 and {MAX_SEGMENTS}"),
+        ));
+    }
+
+    let mut runtime: Vec<String> = Vec::new();
+    for s in raw.codegen.map(|c| c.runtime).unwrap_or_default() {
+        if !MECHANISM_KEYS
+            .iter()
+            .any(|(sec, key)| format!("{sec}.{key}") == s)
+        {
+            return Err(Fault::value(
+                "codegen.runtime",
+                format!("{s:?}"),
+                "not a mechanism parameter (expected e.g. \"door.mass\")",
+            ));
+        }
+        if !runtime.contains(&s) {
+            runtime.push(s);
+        }
+    }
+
+    Ok(ParamsFile {
+        name: raw.name,
+        mechanism,
+        task: Task {
+            duration: t.duration,
+            final_angle: t.final_angle,
+            segments: t.segments as usize,
+        },
+        runtime,
+    })
+}
+
+fn positive(field: &str, v: f64) -> Result<f64, Fault> {
+    if !v.is_finite() {
+        return Err(Fault::value(field, v, "must be a finite number"));
+    }
+    if v <= 0.0 {
+        return Err(Fault::value(field, v, "must be positive"));
+    }
+    Ok(v)
+}
+
+fn is_identifier(s: &str) -> bool {
+    let mut chars = s.chars();
+    matches!(chars.next(), Some('a'..='z' | '_'))
+        && chars.all(|c| matches!(c, 'a'..='z' | '0'..='9' | '_'))
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use crate::parse;
+
+    const PAPER: &str = include_str!("../paper.toml");
+
+    fn err(text: &str) -> String {
+        parse(text, Path::new("x.toml")).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn paper_file_loads() {
+        let p = parse(PAPER, Path::new("paper.toml")).unwrap();
+        assert_eq!(p.name.as_deref(), Some("paper"));
+        assert!((p.mechanism.hinge_inertia() - 4.51625).abs() < 1e-12);
+        assert_eq!(p.task.segments, 4);
+    }
+
+    #[test]
+    fn each_bad_field_is_named() {
+        let cases: &[(&str, &str, &str)] = &[
+            ("l1 = 0.5 ", "", "missing key `arm.l1`"),
+            ("m2 = 1.55", "m2 = 1.55\nm3 = 1.0", "unknown key `arm.m3`"),
+            ("l2 = 0.5 ", "l2 = 0.0 ", "`arm.l2` = 0: must be positive"),
+            (
+                "mass = 32.1",
+                "mass = -1.0",
+                "`door.mass` = -1: must be positive",
+            ),
+            (
+                "i1 = 0.129",
+                "i1 = nan",
+                "`arm.i1` = NaN: must be a finite number",
+            ),
+            ("i2 = 0.0323", "i2 = \"x\"", "`arm.i2` has the wrong type"),
+            (
+                "c1 = 0.25",
+                "c1 = 0.7",
+                "`arm.c1` = 0.7: the centre of mass lies outside",
+            ),
+            ("segments = 4", "segments = 0", "`task.segments` = 0"),
+            ("duration = 2.0", "duration = -2.0", "`task.duration` = -2"),
+        ];
+        for (from, to, want) in cases {
+            assert!(PAPER.contains(from), "{from}");
+            let got = err(&PAPER.replacen(from, to, 1));
+            assert!(got.contains(want), "{from} -> {to}: {got}");
+        }
+    }
+
+    #[test]
+    fn not_toml_is_refused() {
+        assert!(err("this is [not toml").contains("not valid TOML"));
+    }
+
+    #[test]
+    fn types_are_named_in_words() {
+        let p = PAPER.replacen("segments = 4", "segments = 4.5", 1);
+        assert!(err(&p).contains("`task.segments` has the wrong type: expected an integer"));
+        let p = PAPER.replacen("[door]", "door = 3\n[doorx]", 1);
+        assert!(err(&p).contains("door"), "{}", err(&p));
+        let p = PAPER.replacen("runtime = []", "runtime = [1]", 1);
+        assert!(err(&p).contains("`codegen.runtime"), "{}", err(&p));
+    }
+
+    #[test]
+    fn name_and_codegen_are_optional_at_run_time() {
+        let p = PAPER
+            .replacen("name = \"paper\"", "", 1)
+            .replacen("[codegen]", "", 1)
+            .replacen("runtime = []", "", 1);
+        let f = parse(&p, Path::new("x.toml")).unwrap();
+        assert_eq!(f.name, None);
+        assert!(f.runtime.is_empty());
+    }
+}

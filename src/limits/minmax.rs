@@ -1,0 +1,194 @@
+//! The min–max motion of Sec. VII: the motion of a subspace with the
+//! smallest max_t |φ̈(t)|, hence the smallest F_max any motion of the
+//! spline family allows, and a strictly feasible start for a given limit.
+
+// Negated comparisons are deliberate: NaN must fail them.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::motion::spline::dot;
+use crate::solve::line_search::backtrack;
+
+use super::accel::{critical_points, AccelMap};
+
+/// Uniform samples per piece that the min–max LP starts from, its exchange
+/// rounds at most, and the relative gap between the sampled and the exact
+/// max |φ̈| at which it stops.
+const MINMAX_SAMPLES: usize = 32;
+const MINMAX_ROUNDS: usize = 30;
+const MINMAX_TOL: f64 = 1e-8;
+
+/// The min–max motion of a subspace.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MinMax {
+    /// Its coordinates y.
+    pub y: Vec<f64>,
+    /// Its exact max |φ̈| [rad/s²]: no motion of the subspace does better
+    /// than this by more than ~1e−8 relative.
+    pub accel: f64,
+}
+
+impl AccelMap {
+    /// The motion with the smallest max |φ̈|, a convex problem: an LP over
+    /// sampled instants (z ≥ ±φ̈(t_j)) solved by a log-barrier Newton
+    /// method, with the exact per-piece maximisers added to the samples
+    /// until the sampled and the exact maxima agree. `y0` is any start.
+    pub fn min_max(&self, y0: &[f64]) -> MinMax {
+        let mut pts: Vec<(usize, f64)> = (0..self.pieces())
+            .flat_map(|i| (0..=MINMAX_SAMPLES).map(move |k| (i, k as f64 / MINMAX_SAMPLES as f64)))
+            .collect();
+        let mut y = y0.to_vec();
+        let (mut t0, mut want) = (1.0, 1e-4);
+        for _round in 0..MINMAX_ROUNDS {
+            let z = self.lp(&pts, &mut y, t0, want);
+            let exact = self.max_abs(&y);
+            let gap = exact - z;
+            if gap <= MINMAX_TOL * exact.max(1e-300) {
+                break;
+            }
+            // Every critical point of φ̈ on every piece joins the samples.
+            for i in 0..self.pieces() {
+                pts.extend(
+                    critical_points(&self.piece(i, &y))
+                        .into_iter()
+                        .map(|s| (i, s)),
+                );
+            }
+            // The next LP starts near its optimum, on the central path where
+            // the duality gap is about the sampling gap just found, and
+            // needs to be a little more precise than that gap.
+            t0 = (2.0 * pts.len() as f64 / (10.0 * gap)).max(1.0);
+            want = (0.01 * gap / exact).max(0.1 * MINMAX_TOL);
+        }
+        let accel = self.max_abs(&y);
+        MinMax { y, accel }
+    }
+
+    /// min z s.t. |φ̈(t_j)| ≤ z over `pts`, from y (updated) and barrier
+    /// parameter t0, to a duality gap below `rel_gap`·z; returns z.
+    fn lp(&self, pts: &[(usize, f64)], y: &mut [f64], t0: f64, rel_gap: f64) -> f64 {
+        let d = self.dim();
+        let m = pts.len();
+        let mut a = vec![0.0; m * d];
+        let mut b = vec![0.0; m];
+        for (j, &(i, s)) in pts.iter().enumerate() {
+            b[j] = self.affine_at(i, s, &mut a[j * d..(j + 1) * d]);
+        }
+        let vals = |y: &[f64], out: &mut Vec<f64>| {
+            out.clear();
+            out.extend((0..m).map(|j| dot(&a[j * d..(j + 1) * d], y) + b[j]));
+        };
+        let mut p = Vec::with_capacity(m);
+        vals(y, &mut p);
+        let worst = p.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
+        // Strictly feasible, with about the central gap 2m/t0 as room.
+        let mut z = worst + (2.0 * m as f64 / t0).min(0.1 * worst + 1e-3);
+        // f(y, z) = t z − Σ ln(z − p_j) − Σ ln(z + p_j).
+        let barrier = |p: &[f64], z: f64, t: f64| -> Option<f64> {
+            let mut f = t * z;
+            for &pj in p {
+                let (lo, hi) = (z - pj, z + pj);
+                if !(lo > 0.0 && hi > 0.0) {
+                    return None;
+                }
+                f -= (lo * hi).ln();
+            }
+            Some(f)
+        };
+        let nv = d + 1;
+        let mut t = t0;
+        let mut h = vec![0.0; nv * nv];
+        let mut g = vec![0.0; nv];
+        let mut pt = Vec::with_capacity(m);
+        loop {
+            for _newton in 0..30 {
+                vals(y, &mut p);
+                h.iter_mut().for_each(|v| *v = 0.0);
+                g.iter_mut().for_each(|v| *v = 0.0);
+                g[d] = t;
+                for j in 0..m {
+                    let aj = &a[j * d..(j + 1) * d];
+                    // Constraints z ∓ p: gradients (∓a, 1), weights 1/gap.
+                    let (w1, w2) = (1.0 / (z - p[j]), 1.0 / (z + p[j]));
+                    let (q1, q2) = (w1 * w1, w2 * w2);
+                    let (yy, yz) = (q1 + q2, q2 - q1);
+                    for r in 0..d {
+                        g[r] += (w1 - w2) * aj[r];
+                        let hr = &mut h[r * nv..(r + 1) * nv];
+                        for c in 0..d {
+                            hr[c] += yy * aj[r] * aj[c];
+                        }
+                        hr[d] += yz * aj[r];
+                    }
+                    g[d] -= w1 + w2;
+                    h[d * nv + d] += yy;
+                }
+                for r in 0..d {
+                    h[d * nv + r] = h[r * nv + d];
+                }
+                let hm = DMatrix::from_row_slice(nv, nv, &h);
+                let ridge = 1e-14 * hm.trace() / nv as f64;
+                let hm = hm + DMatrix::identity(nv, nv) * ridge;
+                let Some(ch) = hm.cholesky() else { break };
+                let gv = DVector::from_column_slice(&g);
+                let step = -ch.solve(&gv);
+                let decrement = -gv.dot(&step);
+                // Below the rounding of f ≈ t z, Newton cannot improve.
+                if !(decrement > 1e-9 * (1.0 + t * z * 1e-6)) {
+                    break;
+                }
+                let f0 = barrier(&p, z, t).unwrap_or(f64::INFINITY);
+                let here: Vec<f64> = y.iter().copied().chain([z]).collect();
+                let mut along = |v: &[f64]| {
+                    vals(&v[..d], &mut pt);
+                    barrier(&pt, v[d], t)
+                };
+                match backtrack(&mut along, &here, f0, &g, step.as_slice(), 0.25, 60) {
+                    Ok((accepted, _)) => {
+                        y.copy_from_slice(&accepted.x[..d]);
+                        z = accepted.x[d];
+                    }
+                    Err(_) => break,
+                }
+            }
+            // Duality gap of the central point: 2m/t.
+            if 2.0 * m as f64 / t < rel_gap * z.max(1e-12) {
+                break;
+            }
+            t *= 20.0;
+        }
+        z
+    }
+
+    /// A strictly feasible start for |φ̈| ≤ `amax`, as close to `preferred`
+    /// as the convex feasible set allows along the segment from the
+    /// min–max motion `mm`: its max |φ̈| is at most halfway from mm's to A.
+    /// None when even the min–max motion is not below `amax`.
+    pub fn feasible_start(&self, mm: &MinMax, preferred: &[f64], amax: f64) -> Option<Vec<f64>> {
+        if !(mm.accel < amax) {
+            return None;
+        }
+        let target = mm.accel + 0.5 * (amax - mm.accel);
+        let at = |lam: f64| -> Vec<f64> {
+            mm.y.iter()
+                .zip(preferred)
+                .map(|(a, b)| a + lam * (b - a))
+                .collect()
+        };
+        if self.max_abs(&at(1.0)) <= target {
+            return Some(at(1.0));
+        }
+        // max |φ̈| is convex along the segment and below target at 0.
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if self.max_abs(&at(mid)) <= target {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        Some(at(lo))
+    }
+}

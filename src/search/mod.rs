@@ -1,0 +1,11 @@
+//! Where to park: the grid search over base locations (Sec. IV-B), the
+//! paper's coarse-to-fine pair of grids, and the continuous refinement of
+//! the best grid point.
+
+pub mod coarse_to_fine;
+pub mod grid;
+pub mod refine;
+
+pub use coarse_to_fine::{coarse_to_fine, fine_spec};
+pub use grid::{solve_grid, GridError, GridOptions, GridResult, GridSpec};
+pub use refine::{refine, RefineOptions, RefineStop, Refined};

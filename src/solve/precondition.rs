@@ -1,0 +1,68 @@
+//! The preconditioner of every motion solve: the Gauss–Newton Hessian of
+//! the scaled cost (plus the barrier's) in solver coordinates.
+
+// Negated comparisons are deliberate: NaN must fail them.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use nalgebra::DMatrix;
+
+use crate::cost::Cost;
+use crate::dynamics::Kernel;
+
+use super::coords::Coordinates;
+use super::barrier::Barrier;
+
+/// T with Tᵀ H T ≈ I for the Gauss–Newton Hessian H of J/J₀ in x at x0
+/// (T = L⁻ᵀ, H = L Lᵀ). J is close to quadratic in the motion (τ is
+/// affine in φ̈), so the first quasi-Newton step is nearly a Newton step
+/// and the stiff boundary-layer directions near S stop dominating the
+/// iteration count. Falls back to the identity if H is not usable.
+pub fn preconditioner<K: Kernel>(
+    cost: &Cost<'_, K>,
+    coords: &Coordinates,
+    x0: &[f64],
+    inv_scale: f64,
+    barrier: Barrier<'_>,
+) -> Vec<f64> {
+    let d = x0.len();
+    let identity = || {
+        let mut t = vec![0.0; d * d];
+        (0..d).for_each(|a| t[a * d + a] = 1.0);
+        t
+    };
+    let mut y = vec![0.0; d];
+    let mut s = vec![0.0; coords.n_knots + 1];
+    coords.to_y(x0, &mut y, &mut s);
+    let Some(hy) = cost.gauss_newton(&y) else {
+        return identity();
+    };
+    let k = DMatrix::from_row_slice(d, d, &coords.jacobian(&y, &s));
+    let mut hy = DMatrix::from_row_slice(d, d, &hy) * inv_scale;
+    // The barrier's stiff directions near the bound (Gauss–Newton part).
+    if let Some(hb) = barrier.and_then(|(_, samples, amax, mu)| {
+        samples
+            .hessian(&y, amax)
+            .map(|h| DMatrix::from_row_slice(d, d, &h) * mu)
+    }) {
+        hy += hb;
+    }
+    let mut hx = k.transpose() * hy * &k;
+    let trace = hx.trace();
+    if !(trace.is_finite() && trace > 0.0) {
+        return identity();
+    }
+    for a in 0..d {
+        hx[(a, a)] += 1e-10 * trace / d as f64;
+    }
+    let Some(ch) = hx.cholesky() else {
+        return identity();
+    };
+    // T = L⁻ᵀ: solve Lᵀ T = I.
+    let lt = ch.l().transpose();
+    match lt.solve_upper_triangular(&DMatrix::identity(d, d)) {
+        Some(t) if t.iter().all(|v| v.is_finite()) => {
+            (0..d * d).map(|i| t[(i / d, i % d)]).collect()
+        }
+        _ => identity(),
+    }
+}

@@ -1,0 +1,3 @@
+//! The integration tests of the door crate, one binary.
+
+mod golden;
