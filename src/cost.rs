@@ -35,7 +35,11 @@ impl<K: Kernel> Cost<'_, K> {
     /// Calls `f(q, τ and ∂τ/∂state at node q)` for every node in order,
     /// [`LANES`] nodes per model call (a short last batch is padded with
     /// its own last state); None as soon as a node leaves the reachable
-    /// window or, under a force limit, no force within it drives the door.
+    /// window. Under a force limit, a node where no force within it drives
+    /// the door gets the continuous extension of the limit (the force
+    /// along the door clamped to 0): the solver keeps the motion feasible
+    /// by its barrier and restores strict feasibility at the end, so this
+    /// only keeps the cost continuous for the line search between.
     #[inline]
     fn for_each_torque_grad(&self, y: &[f64], mut f: impl FnMut(usize, &TorqueGrad)) -> Option<()> {
         let n = self.maps.len();
@@ -61,9 +65,6 @@ impl<K: Kernel> Cost<'_, K> {
                     let terms = self.kernel.limit_terms_states(&states, &self.base);
                     for (l, t) in terms.iter().take(count).enumerate() {
                         let lim = limit.apply(t);
-                        if lim.excess > 0.0 {
-                            return None;
-                        }
                         f(
                             start + l,
                             &TorqueGrad {

@@ -296,10 +296,15 @@ fn literal_struct(
 pub fn struct_definition(layout: &Layout) -> TokenStream {
     let name = format_ident!("{}", layout.name);
     let doc = format!(" {}", layout.doc);
-    let generics = if layout.has_partials() {
-        quote!(<T, const N: usize>)
+    // `[T; N]` has no generic `Default`, so only the layouts without
+    // partials derive it.
+    let (generics, derives) = if layout.has_partials() {
+        (
+            quote!(<T, const N: usize>),
+            quote!(Clone, Copy, Debug, PartialEq),
+        )
     } else {
-        quote!(<T>)
+        (quote!(<T>), quote!(Clone, Copy, Debug, Default, PartialEq))
     };
     let t = quote!(T);
     let fields = layout.fields.iter().map(|f| {
@@ -332,7 +337,7 @@ pub fn struct_definition(layout: &Layout) -> TokenStream {
     });
     quote! {
         #[doc = #doc]
-        #[derive(Clone, Copy, Debug, PartialEq)]
+        #[derive(#derives)]
         #[repr(C)]
         pub struct #name #generics {
             #(#fields)*

@@ -146,7 +146,11 @@ pub const LIMIT_TERMS: Layout = Layout {
             "σ* = F·n, the minimum-norm force along the door [N].",
         ),
         array("d_along", PARTIALS, "∂σ*/∂x_j."),
-        array("lever", PAIR, "u = Jᵀn [m]: the torque per newton along the door."),
+        array(
+            "lever",
+            PAIR,
+            "u = Jᵀn [m]: the torque per newton along the door.",
+        ),
         array("d_lever", PAIR_PARTIALS, "∂u_i/∂x_j."),
         array(
             "door",

@@ -49,7 +49,13 @@ pub fn generate(
         let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned());
         stem.unwrap_or_default()
             .chars()
-            .map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' })
+            .map(|c| {
+                if c.is_ascii_alphanumeric() {
+                    c.to_ascii_lowercase()
+                } else {
+                    '_'
+                }
+            })
             .collect()
     });
     let m = module::build(

@@ -45,7 +45,7 @@ pub const KEYS: [&str; 12] = [
 pub const INPUTS: [&str; 5] = ["phi", "phi_d", "phi_dd", "x_b", "y_b"];
 
 /// θ, θ̇, θ̈, the minimum-norm τ and the hand force F at one door state.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[repr(C)]
 pub struct Kernel<T> {
     /// θ [rad], branch θ2 ≥ 0, θ1 from +x.
@@ -61,7 +61,7 @@ pub struct Kernel<T> {
 }
 
 /// The minimum-norm τ and the hand force F: the kernel without θ.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[repr(C)]
 pub struct TorqueForce<T> {
     /// Minimum-norm joint torque τ [N m].
@@ -115,7 +115,7 @@ pub struct LimitTerms<T, const N: usize> {
 }
 
 /// The three terms of p_e⁽⁴⁾ in (21).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[repr(C)]
 pub struct FourthDerivativeTerms<T> {
     /// Jθ⁽⁴⁾.

@@ -54,7 +54,10 @@ pub(crate) enum Fault {
     Toml(String),
     Missing(String),
     Unknown(String),
-    Type { field: String, expected: String },
+    Type {
+        field: String,
+        expected: String,
+    },
     Value {
         field: String,
         value: String,

@@ -21,8 +21,7 @@ use crate::limits::force::lever;
 use crate::limits::minmax::MinMax;
 use crate::limits::ForceLimit;
 use crate::motion::{
-    NodeMaps, QuadOptions, RestEnds, Rule, SplineError, SplineKind, SplineMap, Subspace,
-    Trajectory,
+    NodeMaps, QuadOptions, RestEnds, Rule, SplineError, SplineKind, SplineMap, Subspace, Trajectory,
 };
 use crate::solve::{solve, AccelBound, Coordinates, Setup, SolveReport, SolverOptions, StopReason};
 

@@ -10,7 +10,7 @@
 //! clamped to that interval: a closed form on the kernel's
 //! [`LimitTerms`], with exact partials.
 
-use crate::dynamics::{LimitTerms, Sample};
+use crate::dynamics::{LimitTerms, Sample, SampleGrad};
 
 /// The hand-force limit and the mechanism numbers it needs.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -31,6 +31,7 @@ pub struct Limited<const N: usize> {
     pub d_tau: [[f64; N]; 2],
     /// σ − σ*: how far the force along the door moved.
     pub shift: f64,
+    pub d_shift: [f64; N],
     /// |K₃|/l3 − F_max: positive where no force within the limit drives
     /// the door.
     pub excess: f64,
@@ -81,19 +82,20 @@ impl ForceLimit {
             (s_star, t.d_along)
         };
         let shift = s_lim - s_star;
+        let d_shift: [f64; N] = std::array::from_fn(|j| ds_lim[j] - t.d_along[j]);
         let mut tau = t.tau;
         let mut d_tau = t.d_tau;
         for i in 0..2 {
             tau[i] += shift * t.lever[i];
             for j in 0..N {
-                let dshift = ds_lim[j] - t.d_along[j];
-                d_tau[i][j] += dshift * t.lever[i] + shift * t.d_lever[i][j];
+                d_tau[i][j] += d_shift[j] * t.lever[i] + shift * t.d_lever[i][j];
             }
         }
         Limited {
             tau,
             d_tau,
             shift,
+            d_shift,
             excess,
             d_excess,
         }
@@ -102,7 +104,13 @@ impl ForceLimit {
     /// The limited sample from a free one, given u = Jᵀn and K₃ at that
     /// instant: value only. Needs no J⁻¹, so it also holds at a stretched
     /// end's one-sided limit. Also returns the excess (see [`Limited`]).
-    pub fn apply_value(&self, phi: f64, free: &Sample, lever: [f64; 2], door: f64) -> (Sample, f64) {
+    pub fn apply_value(
+        &self,
+        phi: f64,
+        free: &Sample,
+        lever: [f64; 2],
+        door: f64,
+    ) -> (Sample, f64) {
         let (sp, cp) = phi.sin_cos();
         let n = [cp, sp];
         let f = free.force;
@@ -111,9 +119,37 @@ impl ForceLimit {
         let half = (self.fmax * self.fmax - f0 * f0).max(0.0).sqrt();
         let shift = s_star.clamp(-half, half) - s_star;
         let mut out = *free;
-        out.tau = [free.tau[0] + shift * lever[0], free.tau[1] + shift * lever[1]];
+        out.tau = [
+            free.tau[0] + shift * lever[0],
+            free.tau[1] + shift * lever[1],
+        ];
         out.force = [f[0] + shift * n[0], f[1] + shift * n[1]];
         (out, f0 - self.fmax)
+    }
+}
+
+impl ForceLimit {
+    /// The limited force F* + (σ − σ*)n and its partials w.r.t.
+    /// [φ, φ̇, φ̈, x_b, y_b], from the free sample and the limited torque
+    /// at the same state.
+    pub fn force(
+        &self,
+        phi: f64,
+        free: &SampleGrad,
+        lim: &Limited<5>,
+    ) -> ([f64; 2], [[f64; 5]; 2]) {
+        let (sp, cp) = phi.sin_cos();
+        let n = [cp, sp];
+        let dn_dphi = [-sp, cp];
+        let f = free.value.force;
+        let force = [f[0] + lim.shift * n[0], f[1] + lim.shift * n[1]];
+        let d_force = std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                let dn = if j == 0 { dn_dphi[i] } else { 0.0 };
+                free.d_force[i][j] + lim.d_shift[j] * n[i] + lim.shift * dn
+            })
+        });
+        (force, d_force)
     }
 }
 

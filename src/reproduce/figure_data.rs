@@ -1,9 +1,9 @@
 //! Figure data from optimiser results: cost maps from grids, time
 //! histories and arm poses from solved motions.
 
+use crate::base::history::{sample_at, Instant};
 use crate::dynamics::{Base, Dynamics};
 use crate::figures::{CellStatus, CostMap, Frame, Mechanism, Series, TimeHistory};
-use crate::base::history::{sample_at, Instant};
 use crate::motion::Trajectory;
 use crate::search::GridResult;
 

@@ -200,24 +200,28 @@ const COARSE_CMD: &str = "grid --x=-1:0 --y=-1:0 --step 0.05";
 /// Rows for one search: coarse optimum, fine optimum and cost.
 fn search_rows(rows: &mut Vec<Row>, sec: &str, prefix: &str, s: &Search, paper: [Option<&str>; 3]) {
     if let Some(b) = s.coarse.best() {
-        rows.push(Row::new(
-            sec,
-            "coarse-grid optimum (x_b, y_b) [m]",
-            paper[0],
-            fmt_point(b.base()),
-            format!("door-opt {prefix}{COARSE_CMD}"),
-        )
-        .values(b.base()));
+        rows.push(
+            Row::new(
+                sec,
+                "coarse-grid optimum (x_b, y_b) [m]",
+                paper[0],
+                fmt_point(b.base()),
+                format!("door-opt {prefix}{COARSE_CMD}"),
+            )
+            .values(b.base()),
+        );
     }
     if let Some((g, f)) = s.fine.as_ref().and_then(|g| g.best().map(|f| (g, f))) {
-        rows.push(Row::new(
-            sec,
-            "fine-grid optimum (x_b, y_b) [m]",
-            paper[1],
-            fmt_point(f.base()),
-            fine_command(prefix, &g.spec),
-        )
-        .values(f.base()));
+        rows.push(
+            Row::new(
+                sec,
+                "fine-grid optimum (x_b, y_b) [m]",
+                paper[1],
+                fmt_point(f.base()),
+                fine_command(prefix, &g.spec),
+            )
+            .values(f.base()),
+        );
         if let Some(c) = f.cost {
             let mut row = Row::new(
                 sec,
@@ -315,14 +319,16 @@ fn run<D: Dynamics, L: Dynamics>(
         [Some("(-0.9, -0.9)"), Some("(-0.911, -0.911)"), Some("6.58")],
     );
     if let (Some(r), Some(g)) = (&paper.refined, &paper.fine) {
-        rows.push(Row::new(
-            "Sec. V",
-            "refined optimum (x_b, y_b) [m], J [N²m²s]",
-            None,
-            format!("({:.6}, {:.6}), J = {:.4}", r.x, r.y, r.cost),
-            format!("{} --refine", fine_command(&prefix, &g.spec)),
-        )
-        .values([r.x, r.y, r.cost]));
+        rows.push(
+            Row::new(
+                "Sec. V",
+                "refined optimum (x_b, y_b) [m], J [N²m²s]",
+                None,
+                format!("({:.6}, {:.6}), J = {:.4}", r.x, r.y, r.cost),
+                format!("{} --refine", fine_command(&prefix, &g.spec)),
+            )
+            .values([r.x, r.y, r.cost]),
+        );
     }
     if let Some(s) = s_loc {
         rows.push(
@@ -352,77 +358,89 @@ fn run<D: Dynamics, L: Dynamics>(
         Some((b.clone(), h))
     });
     if let Some(b) = force_s.coarse.best() {
-        rows.push(Row::new(
-            "Sec. VII",
-            &format!("coarse-grid optimum (x_b, y_b) with F_max = {FMAX} N [m]"),
-            None,
-            fmt_point(b.base()),
-            format!("door-opt {prefix}{COARSE_CMD}{fsuffix}"),
-        )
-        .values(b.base()));
+        rows.push(
+            Row::new(
+                "Sec. VII",
+                &format!("coarse-grid optimum (x_b, y_b) with F_max = {FMAX} N [m]"),
+                None,
+                fmt_point(b.base()),
+                format!("door-opt {prefix}{COARSE_CMD}{fsuffix}"),
+            )
+            .values(b.base()),
+        );
     }
     let last_grid = force_s.fine.as_ref().or(force_s.medium.as_ref());
     if let (Some(g), Some(b)) = (last_grid, force_s.best()) {
         let cmd = grid_command(&prefix, &g.spec, &fsuffix);
-        rows.push(Row::new(
-            "Sec. VII",
-            &format!("grid optimum (x_b, y_b) with F_max = {FMAX} N [m]"),
-            None,
-            fmt_point(b.base()),
-            cmd.clone(),
-        )
-        .values(b.base()));
-        if let Some(c) = b.cost {
-            rows.push(Row::new(
+        rows.push(
+            Row::new(
                 "Sec. VII",
-                &format!("J with F_max = {FMAX} N, at that optimum [N²m²s]"),
+                &format!("grid optimum (x_b, y_b) with F_max = {FMAX} N [m]"),
                 None,
-                format!("{c:.4}"),
-                cmd,
+                fmt_point(b.base()),
+                cmd.clone(),
             )
-            .values([c]));
+            .values(b.base()),
+        );
+        if let Some(c) = b.cost {
+            rows.push(
+                Row::new(
+                    "Sec. VII",
+                    &format!("J with F_max = {FMAX} N, at that optimum [N²m²s]"),
+                    None,
+                    format!("{c:.4}"),
+                    cmd,
+                )
+                .values([c]),
+            );
         }
     }
     if let (Some(pk), Some(b)) = (force_s.peak_force, force_s.best()) {
-        rows.push(Row::new(
-            "Sec. VII",
-            &format!("peak ‖F‖ with the limit F_max = {FMAX} N, at its optimum [N]"),
-            None,
-            format!(
-                "{pk:.6} (checked at {} instants)",
-                crate::base::VERIFY_SAMPLES
-            ),
-            format!(
-                "door-opt {prefix}optimize --base={:.3},{:.3}{fsuffix}",
-                b.x, b.y
-            ),
-        )
-        .values([pk]));
+        rows.push(
+            Row::new(
+                "Sec. VII",
+                &format!("peak ‖F‖ with the limit F_max = {FMAX} N, at its optimum [N]"),
+                None,
+                format!(
+                    "{pk:.6} (checked at {} instants)",
+                    crate::base::VERIFY_SAMPLES
+                ),
+                format!(
+                    "door-opt {prefix}optimize --base={:.3},{:.3}{fsuffix}",
+                    b.x, b.y
+                ),
+            )
+            .values([pk]),
+        );
     }
     if let (Some(m), Some(b)) = (force_s.min_fmax, force_s.best()) {
-        rows.push(Row::new(
-            "Sec. VII",
-            "smallest F_max any quintic motion allows (n = 4) [N]",
-            None,
-            format!("{m:.4}"),
-            format!(
-                "door-opt {prefix}optimize --base={:.3},{:.3}{fsuffix}",
-                b.x, b.y
-            ),
-        )
-        .values([m]));
+        rows.push(
+            Row::new(
+                "Sec. VII",
+                "smallest F_max any quintic motion allows (n = 4) [N]",
+                None,
+                format!("{m:.4}"),
+                format!(
+                    "door-opt {prefix}optimize --base={:.3},{:.3}{fsuffix}",
+                    b.x, b.y
+                ),
+            )
+            .values([m]),
+        );
     }
     if let Some((b, traj, h)) = &opt_hist {
         let pk = peaks(h);
         if let Some((fpk, t)) = pk.force {
-            rows.push(Row::new(
-                "Sec. VII",
-                "peak ‖F‖ without the limit, at the Sec. V optimum [N]",
-                None,
-                format!("{fpk:.3} at t = {t:.3} s"),
-                format!("door-opt {prefix}optimize --base={:.3},{:.3}", b.x, b.y),
-            )
-            .values([fpk, t]));
+            rows.push(
+                Row::new(
+                    "Sec. VII",
+                    "peak ‖F‖ without the limit, at the Sec. V optimum [N]",
+                    None,
+                    format!("{fpk:.3} at t = {t:.3} s"),
+                    format!("door-opt {prefix}optimize --base={:.3},{:.3}", b.x, b.y),
+                )
+                .values([fpk, t]),
+            );
         }
         figures.histories.push((
             "fig4_door_angle".into(),
@@ -491,31 +509,33 @@ fn run<D: Dynamics, L: Dynamics>(
         .unwrap_or_default();
     if let (Some(first), Some(last)) = (approach.first(), approach.last()) {
         let show = |v: Option<f64>| v.map_or("none".to_owned(), |c| format!("{c:.3}"));
-        rows.push(Row::new(
-            "Remark 4 (cubic)",
-            "J cubic / quintic as the base nears S (distance d from S)",
-            None,
-            format!(
-                "d = {}: {} / {}; d = {}: {} / {}",
-                first.distance,
-                show(first.cubic),
-                show(first.quintic),
-                last.distance,
-                show(last.cubic),
-                show(last.quintic)
+        rows.push(
+            Row::new(
+                "Remark 4 (cubic)",
+                "J cubic / quintic as the base nears S (distance d from S)",
+                None,
+                format!(
+                    "d = {}: {} / {}; d = {}: {} / {}",
+                    first.distance,
+                    show(first.cubic),
+                    show(first.quintic),
+                    last.distance,
+                    show(last.cubic),
+                    show(last.quintic)
+                ),
+                format!(
+                    "door-opt {prefix}--spline cubic optimize --base={:.6},{:.6}",
+                    last.base[0], last.base[1]
+                ),
+            )
+            .values(
+                approach
+                    .iter()
+                    .flat_map(|a| [a.cubic, a.quintic])
+                    .flatten()
+                    .collect::<Vec<f64>>(),
             ),
-            format!(
-                "door-opt {prefix}--spline cubic optimize --base={:.6},{:.6}",
-                last.base[0], last.base[1]
-            ),
-        )
-        .values(
-            approach
-                .iter()
-                .flat_map(|a| [a.cubic, a.quintic])
-                .flatten()
-                .collect::<Vec<f64>>(),
-        ));
+        );
     }
     search_rows(
         &mut rows,
@@ -526,41 +546,53 @@ fn run<D: Dynamics, L: Dynamics>(
     );
     if let (Some(s), Some(b), Some(g)) = (s_loc, light_s.best(), &light_s.fine) {
         let dist = (b.x - s[0]).hypot(b.y - s[1]);
-        rows.push(Row::new(
-            "Remark 5 (light door)",
-            "distance of the light-door optimum from S [m]",
-            None,
-            format!("{dist:.4}"),
-            fine_command("--params params/light-door.toml ", &g.spec),
-        )
-        .values([dist]));
+        rows.push(
+            Row::new(
+                "Remark 5 (light door)",
+                "distance of the light-door optimum from S [m]",
+                None,
+                format!("{dist:.4}"),
+                fine_command("--params params/light-door.toml ", &g.spec),
+            )
+            .values([dist]),
+        );
     }
 
     let v = &singular.vi_a;
-    rows.push(Row::new(
-        "Sec. VI-A",
-        "e_θ1ᵀ(ṗ_e, p̈_e, p_e⁽⁴⁾) at θ2 = 0, θ̇ = 0, bounded τ",
-        Some("(0, 0, ≠ 0)"),
-        format!(
-            "({:.1e}, {:.1e}, {:.4})",
-            v.along_velocity, v.along_acceleration, v.along_fourth
-        ),
-        format!("door-opt {prefix}singular"),
-    )
-    // The two zeros are rounding noise; tests/degenerate_vi_a.rs checks them.
-    .values([v.along_fourth]));
-    if let (Some(a), Some(z)) = (singular.energy.first(), singular.energy.last()) {
-        rows.push(Row::new(
-            "Sec. VI-B",
-            "W_J2/W_J1 for m̂3 from small to large",
-            Some("grows with m̂3"),
+    rows.push(
+        Row::new(
+            "Sec. VI-A",
+            "e_θ1ᵀ(ṗ_e, p̈_e, p_e⁽⁴⁾) at θ2 = 0, θ̇ = 0, bounded τ",
+            Some("(0, 0, ≠ 0)"),
             format!(
-                "{:.3} at {} kg … {:.1} at {} kg",
-                a.ratio, a.hand_mass, z.ratio, z.hand_mass
+                "({:.1e}, {:.1e}, {:.4})",
+                v.along_velocity, v.along_acceleration, v.along_fourth
             ),
             format!("door-opt {prefix}singular"),
         )
-        .values(singular.energy.iter().map(|r| r.ratio).collect::<Vec<f64>>()));
+        // The two zeros are rounding noise; tests/degenerate_vi_a.rs checks them.
+        .values([v.along_fourth]),
+    );
+    if let (Some(a), Some(z)) = (singular.energy.first(), singular.energy.last()) {
+        rows.push(
+            Row::new(
+                "Sec. VI-B",
+                "W_J2/W_J1 for m̂3 from small to large",
+                Some("grows with m̂3"),
+                format!(
+                    "{:.3} at {} kg … {:.1} at {} kg",
+                    a.ratio, a.hand_mass, z.ratio, z.hand_mass
+                ),
+                format!("door-opt {prefix}singular"),
+            )
+            .values(
+                singular
+                    .energy
+                    .iter()
+                    .map(|r| r.ratio)
+                    .collect::<Vec<f64>>(),
+            ),
+        );
     }
 
     // Figures of the grids and of the mechanism at S.

@@ -2,9 +2,11 @@
 //! J/J₀ + μB, μ decreasing over warm-started stages. B is the log barrier
 //! of |φ̈| < A at a set of instants (smooth: φ̈ there is affine in y);
 //! after each run the exact per-piece maximisers of |φ̈| join that set
-//! (exchange). A trial point whose exact max |φ̈| is not below A has no
-//! value, so the line search backs off and every iterate is strictly
-//! feasible, between the instants too.
+//! (exchange). The barrier is smooth on its domain, so the line search
+//! meets no cliff; between the instants the motion may exceed A by about
+//! the last exchange's gap, and the end point is moved the least way
+//! towards the strictly feasible start that makes it strictly feasible
+//! between the instants too (the feasible set is convex in y).
 
 // Negated comparisons are deliberate: NaN must fail them.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -45,8 +47,8 @@ pub const MU_END: f64 = 1e-9;
 const ROUNDS: usize = 4;
 /// Gradient tolerance of the stages before the last.
 const STAGE_GRAD_TOL: f64 = 1e-6;
-/// Points count as feasible only with max |φ̈| < A·WALL_MARGIN, so that an
-/// instant added at a maximiser is strictly inside the barrier's domain.
+/// A motion counts as feasible only with max |φ̈| < A·WALL_MARGIN, so that
+/// an instant added at a maximiser is strictly inside the barrier's domain.
 pub const WALL_MARGIN: f64 = 1.0 - 1e-12;
 /// Uniform barrier instants per piece at the start of a bounded solve.
 const BARRIER_SAMPLES: usize = 8;
@@ -143,7 +145,11 @@ pub fn stages<K: Kernel>(
             };
             it += run.iterations;
             evals += run.evaluations;
-            x = run.x;
+            // Instants join at the exact maximisers, which must lie inside
+            // the barrier's domain, no nearer the limit than the instants
+            // the run balanced: restore that first.
+            let x_run = restore(coords, bound, &samples, run.x.clone());
+            x = x_run;
             stop = stop_reason(run.stop);
             let gap = exchange(&mut samples, &x);
             if gap <= EXCHANGE_TOL * bound.amax || stop == StopReason::MaxIterations {
@@ -182,4 +188,40 @@ pub fn stages<K: Kernel>(
         stop,
         samples,
     }
+}
+
+/// `x` if its exact max |φ̈| is at most the sampled one (and below
+/// A·WALL_MARGIN), else the point nearest to it on the segment towards the
+/// strictly feasible start where it is.
+fn restore(
+    coords: &Coordinates,
+    bound: &AccelBound<'_>,
+    samples: &Samples,
+    x: Vec<f64>,
+) -> Vec<f64> {
+    let mut y = vec![0.0; x.len()];
+    let mut s = vec![0.0; coords.n_knots + 1];
+    coords.to_y(&x, &mut y, &mut s);
+    let target = samples.max_abs(&y).min(bound.amax * WALL_MARGIN);
+    let feasible = |y: &[f64]| bound.accel.max_abs(y) <= target;
+    if feasible(&y) {
+        return x;
+    }
+    let at = |lam: f64| -> Vec<f64> {
+        y.iter()
+            .zip(bound.start)
+            .map(|(a, b)| a + lam * (b - a))
+            .collect()
+    };
+    // max |φ̈| is convex along the segment and below the limit at its end.
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if feasible(&at(mid)) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    coords.to_x(&at(hi))
 }

@@ -162,11 +162,8 @@ fn eval_x<K: Kernel>(
     let Scratch { y, s, gy } = sc;
     coords.to_y(x, y, s);
     let mut extra = None;
-    if let Some((am, samples, amax, mu)) = barrier {
+    if let Some((_, samples, amax, mu)) = barrier {
         // First: it is cheap, and outside its domain the model is not needed.
-        if !(am.max_abs(y) < amax * WALL_MARGIN) {
-            return None;
-        }
         let mut gb = vec![0.0; y.len()];
         let b = samples.barrier(y, amax, &mut gb)?;
         extra = Some((mu * b, gb, mu));
@@ -313,7 +310,13 @@ pub fn solve<K: Kernel>(
         }
         Some(b) => {
             let out = barrier::stages(&cost, &coords, b, x0, inv_scale, opts, &passes);
-            (out.x, out.iterations, out.evaluations, out.stop, Some(out.samples))
+            (
+                out.x,
+                out.iterations,
+                out.evaluations,
+                out.stop,
+                Some(out.samples),
+            )
         }
     };
     // Re-evaluate the reported point exactly (never trust a cached scaled
@@ -326,7 +329,15 @@ pub fn solve<K: Kernel>(
     let mut sc = Scratch::new(dim, coords.n_knots);
     let mut gy = vec![0.0; dim];
     let exact = cost.value_grad(&y_of(&x), &mut gy);
-    let scaled = eval_x(&cost, &coords, inv_scale, final_barrier, &x, &mut sc, &mut gx);
+    let scaled = eval_x(
+        &cost,
+        &coords,
+        inv_scale,
+        final_barrier,
+        &x,
+        &mut sc,
+        &mut gx,
+    );
     match (exact, scaled) {
         (Some(jx), Some(_)) => {
             let gn = gx.iter().map(|v| v * v).sum::<f64>().sqrt();

@@ -1,28 +1,9 @@
 //! Bad input through the real `door-opt` binary: a clear message naming
 //! what is wrong, exit code 2, and no output file left behind.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
 
-const PAPER: &str = include_str!("../params/paper.toml");
-
-fn door_opt(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_door-opt"))
-        .args(args)
-        .output()
-        .expect("run door-opt")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("door-opt-cli-errors-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use crate::support::{door_opt, scratch, stderr, PAPER};
 
 /// Runs `optimize --csv` with a params file and checks the refusal.
 fn refuses_params(name: &str, text: &str, want: &[&str]) {

@@ -1,22 +1,9 @@
 //! Sec. V through the real binary: the coarse and fine grids, the
 //! refinement, the JSON contract, and the two evaluators agreeing.
 
-use std::process::Command;
-
 use serde_json::Value;
 
-fn door_opt_json(args: &[&str]) -> Value {
-    let o = Command::new(env!("CARGO_BIN_EXE_door-opt"))
-        .args(args)
-        .output()
-        .expect("run door-opt");
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    serde_json::from_slice(&o.stdout).expect("stdout is exactly one JSON object")
-}
+use crate::support::door_opt_json;
 
 fn num(v: &Value) -> f64 {
     v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))

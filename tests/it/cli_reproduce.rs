@@ -2,24 +2,11 @@
 //! PNG), leaves no temporary file, and `door-opt plot` redraws the same
 //! figures from the JSON alone.
 
+use serde_json::Value;
 use std::collections::BTreeMap;
 use std::path::Path;
-use std::process::Command;
 
-use serde_json::Value;
-
-fn run(args: &[&str]) -> String {
-    let o = Command::new(env!("CARGO_BIN_EXE_door-opt"))
-        .args(args)
-        .output()
-        .expect("run door-opt");
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
+use crate::support::run_ok as run;
 
 /// The paper's figures and ours that reproduce must always draw.
 const REQUIRED: [&str; 8] = [

@@ -1,16 +1,12 @@
 //! Sec. VI-A: on the degenerate path a bounded torque moves the knob only
 //! through its fourth derivative.
 
-use std::path::Path;
-
-use door::degenerate::degenerate_check;
-use door::handwritten::Handwritten;
+use door::dynamics::handwritten::Handwritten;
+use door::singular::degenerate::degenerate_check;
 
 #[test]
 fn only_the_fourth_derivative_moves_along_the_arm() {
-    let m = codegen::params::load(Path::new("params/paper.toml"))
-        .unwrap()
-        .mechanism;
+    let m = crate::support::paper().mechanism;
     let d = Handwritten::new(m);
     for theta1 in [0.0, 0.7, -2.0] {
         let c = degenerate_check(&d, theta1, [0.5, -1.0]);

@@ -1,18 +1,12 @@
 //! Sec. VI-B: the approximations (33), (34), (36) converge to (32) as the
 //! hand mass grows, and the stretched arm does ever more work than a regular one.
 
-use std::path::Path;
-
-use door::dynamics::Dynamics;
-use door::energy::{energy_table, stretched_closed_form, EnergySetting};
-use door::handwritten::Handwritten;
+use door::dynamics::handwritten::Handwritten;
+use door::dynamics::Mechanics;
+use door::singular::energy::{energy_table, stretched_closed_form, EnergySetting};
 
 fn model() -> Handwritten {
-    Handwritten::new(
-        codegen::params::load(Path::new("params/paper.toml"))
-            .unwrap()
-            .mechanism,
-    )
+    Handwritten::new(crate::support::paper().mechanism)
 }
 
 #[test]

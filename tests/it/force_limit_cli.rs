@@ -2,25 +2,12 @@
 //! JSON, and CSV histories that respect the limit.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
 
-fn door_opt(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_door-opt"))
-        .args(args)
-        .output()
-        .expect("door-opt runs")
-}
+use crate::support::{door_opt, text};
 
-fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
-
+/// A file path in this module's scratch folder.
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("door-fl-cli-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("door-it-{}-fl-cli", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name)
 }

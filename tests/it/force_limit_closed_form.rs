@@ -1,22 +1,42 @@
 //! The closed-form force limit (Sec. VII) against its definition.
 
-use std::path::Path;
+use door::dynamics::handwritten::Handwritten;
+use door::dynamics::{Kernel, SampleGrad};
+use door::limits::ForceLimit;
 
-use door::dynamics::Dynamics;
-use door::force_limit::{limit, LimitModel};
-use door::handwritten::Handwritten;
+/// The model's numbers: what `ForceLimit::new` takes besides F_max.
+struct LimitModel {
+    lengths: [f64; 3],
+    hinge_inertia: f64,
+}
 
 fn setup() -> (Handwritten, LimitModel) {
-    let h = Handwritten::new(
-        codegen::params::load(Path::new("params/paper.toml"))
-            .unwrap()
-            .mechanism,
-    );
+    let h = Handwritten::new(crate::support::paper().mechanism);
     let lm = LimitModel {
         lengths: h.lengths(),
         hinge_inertia: h.hinge_inertia(),
     };
     (h, lm)
+}
+
+/// The limited sample with all partials at state s and base b.
+fn limit(
+    h: &Handwritten,
+    lm: &LimitModel,
+    s: &[f64; 3],
+    b: &[f64; 2],
+    fmax: f64,
+) -> (SampleGrad, f64) {
+    let fl = ForceLimit::new(fmax, lm.lengths, lm.hinge_inertia);
+    let free = h.sample_grad(s, b);
+    let l = fl.apply(&h.limit_terms(s, b));
+    let (force, d_force) = fl.force(s[0], &free, &l);
+    let mut out = free;
+    out.value.tau = l.tau;
+    out.value.force = force;
+    out.d_tau = l.d_tau;
+    out.d_force = d_force;
+    (out, l.excess)
 }
 
 const STATES: [([f64; 3], [f64; 2]); 3] = [
@@ -34,8 +54,8 @@ fn a_loose_limit_changes_nothing() {
     let (h, lm) = setup();
     for (s, b) in STATES {
         let g = h.sample_grad(&s, &b);
-        let l = limit(&lm, &s, &g, 1e9);
-        assert_eq!(l.grad, g);
+        let (l, _) = limit(&h, &lm, &s, &b, 1e9);
+        assert_eq!(l, g);
     }
 }
 
@@ -47,9 +67,9 @@ fn a_tight_limit_holds_and_is_optimal_on_the_line() {
         let unc = norm(g.value.force);
         let f0 = lm.hinge_inertia * s[2].abs() / 0.5;
         let fmax = 0.5 * (unc + f0);
-        let l = limit(&lm, &s, &g, fmax);
-        assert!(l.excess < 0.0);
-        let f = l.grad.value.force;
+        let (l, excess) = limit(&h, &lm, &s, &b, fmax);
+        assert!(excess < 0.0);
+        let f = l.value.force;
         assert!(
             (norm(f) - fmax).abs() < 1e-9 * fmax,
             "{} vs {fmax}",
@@ -61,7 +81,7 @@ fn a_tight_limit_holds_and_is_optimal_on_the_line() {
         assert!((torque - lm.hinge_inertia * s[2]).abs() < 1e-9 * (1.0 + torque.abs()));
         // Never below the unconstrained torque; every other force on the line
         // within the limit gives a larger torque.
-        let tn = norm(l.grad.value.tau);
+        let tn = norm(l.value.tau);
         assert!(tn >= norm(g.value.tau) - 1e-12);
         let n = [s[0].cos(), s[0].sin()];
         let half = (fmax * fmax - f0 * f0).sqrt();
@@ -77,8 +97,8 @@ fn a_tight_limit_holds_and_is_optimal_on_the_line() {
             let sk = -half + 2.0 * half * k as f64 / 20.0;
             let df = [(sk - s_now) * n[0], (sk - s_now) * n[1]];
             let tau = [
-                l.grad.value.tau[0] + jac[0][0] * df[0] + jac[1][0] * df[1],
-                l.grad.value.tau[1] + jac[0][1] * df[0] + jac[1][1] * df[1],
+                l.value.tau[0] + jac[0][0] * df[0] + jac[1][0] * df[1],
+                l.value.tau[1] + jac[0][1] * df[0] + jac[1][1] * df[1],
             ];
             assert!(norm(tau) >= tn - 1e-9 * tn);
         }
@@ -91,7 +111,7 @@ fn limited_partials_match_finite_differences() {
     for (s, b) in STATES {
         let g = h.sample_grad(&s, &b);
         let fmax = 0.5 * (norm(g.value.force) + lm.hinge_inertia * s[2].abs() / 0.5);
-        let l = limit(&lm, &s, &g, fmax);
+        let (l, _) = limit(&h, &lm, &s, &b, fmax);
         let x = [s[0], s[1], s[2], b[0], b[1]];
         for j in 0..5 {
             let eps = 1e-6;
@@ -99,18 +119,18 @@ fn limited_partials_match_finite_differences() {
                 let mut y = x;
                 y[j] += d;
                 let (sy, by) = ([y[0], y[1], y[2]], [y[3], y[4]]);
-                limit(&lm, &sy, &h.sample_grad(&sy, &by), fmax).grad.value
+                limit(&h, &lm, &sy, &by, fmax).0.value
             };
             let (p, m) = (at(eps), at(-eps));
             for i in 0..2 {
                 let fd = (p.tau[i] - m.tau[i]) / (2.0 * eps);
-                let an = l.grad.d_tau[i][j];
+                let an = l.d_tau[i][j];
                 assert!(
                     (fd - an).abs() < 1e-5 * (1.0 + an.abs()),
                     "tau{i}/x{j}: {fd} vs {an}"
                 );
                 let fd = (p.force[i] - m.force[i]) / (2.0 * eps);
-                let an = l.grad.d_force[i][j];
+                let an = l.d_force[i][j];
                 assert!(
                     (fd - an).abs() < 1e-5 * (1.0 + an.abs()),
                     "F{i}/x{j}: {fd} vs {an}"

@@ -1,9 +1,9 @@
 //! The motion-only side of Sec. VII: exact maxima of |φ̈|, the min–max
 //! motion of each spline family and its smallest F_max, feasible starts.
 
-use codegen::params::Task;
-use door::feasible::{accel_maxima, AccelMap};
-use door::spline::{RestEnds, SplineKind, SplineMap, Subspace};
+use door::limits::accel::{accel_maxima, AccelMap};
+use door::motion::{RestEnds, SplineKind, SplineMap, Subspace};
+use door::params::Task;
 
 fn task() -> Task {
     Task {

@@ -2,22 +2,23 @@
 //! nodes, never lowers the cost, vanishes when loose, and an impossible
 //! limit is `infeasible` with the smallest F_max that would do.
 
-use door::dynamics::Dynamics;
-use door::history::{history_limited, peaks};
-use door::model::{Evaluator, EvaluatorKind, ModelSource};
-use door::optimizer::{Optimizer, Options};
-use door::spline::SplineKind;
-use door::status::PointStatus;
+use door::base::history::{history_limited, peaks};
+use door::base::PointStatus;
+use door::base::{BaseSolver, Options};
+use door::dynamics::evaluator::{Evaluator, EvaluatorKind};
+use door::dynamics::Kernel;
+use door::motion::SplineKind;
+use door::params::Source;
 
 fn with_opt(
     kind: SplineKind,
     fmax: Option<f64>,
     mut body: impl FnMut(&dyn Fn(&[f64; 2]) -> Solved),
 ) {
-    let src = ModelSource::paper();
-    let ev = Evaluator::new(EvaluatorKind::Generated, &src);
+    let src = Source::paper();
+    let ev = Evaluator::new(EvaluatorKind::Generated, &src.file.mechanism);
     door::with_evaluator!(&ev, d => {
-        let opt = Optimizer::new(d, &src.file.mechanism, &src.file.task,
+        let opt = BaseSolver::new(d, &src.file.mechanism, &src.file.task,
             Options { kind, fmax, ..Options::default() });
         let solve = |b: &[f64; 2]| {
             let r = opt.solve_at(*b, None);
@@ -38,7 +39,7 @@ fn with_opt(
 struct Solved {
     status: PointStatus,
     cost: Option<f64>,
-    dense: Option<Vec<door::history::Instant>>,
+    dense: Option<Vec<door::base::history::Instant>>,
     min_fmax: Option<f64>,
     inertia: f64,
 }

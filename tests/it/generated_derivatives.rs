@@ -7,6 +7,12 @@ use proptest::prelude::*;
 
 const P: paper::Params = paper::Params {};
 
+/// The kernel's outputs in order [θ, θ̇, θ̈, τ, F], for differencing.
+fn flat(k: &generated::Kernel<f64>) -> [f64; 10] {
+    let parts = [k.theta, k.theta_d, k.theta_dd, k.tau, k.force];
+    std::array::from_fn(|i| parts[i / 2][i % 2])
+}
+
 /// Central difference of `f` at `x` along coordinate `j`, with one
 /// Richardson step (steps h and h/2), so the error is O(h⁴).
 fn central<const N: usize, const M: usize>(
@@ -70,16 +76,18 @@ proptest! {
         let state = paper::kernel_grad_state(&P, &x);
         let value = paper::kernel(&P, &x);
         // The three entry points agree exactly on what they share.
-        prop_assert_eq!(&grad[..10], &value[..]);
-        prop_assert_eq!(&state[..10], &value[..]);
+        prop_assert_eq!(grad.value, value);
+        prop_assert_eq!(state.value, value);
+        let rows = [grad.d_tau[0], grad.d_tau[1], grad.d_force[0], grad.d_force[1]];
+        let state_rows = [state.d_tau[0], state.d_tau[1], state.d_force[0], state.d_force[1]];
         for i in 0..4 {
-            let row = &grad[10 + 5 * i..15 + 5 * i];
+            let row = &rows[i];
             let scale = row.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             for j in 0..5 {
-                let fd = central(|x| paper::kernel(&P, x), &x, j, 1e-4)[6 + i];
+                let fd = central(|x| flat(&paper::kernel(&P, x)), &x, j, 1e-4)[6 + i];
                 assert_close(&format!("∂out{i}/∂x{j}"), row[j], fd, scale);
                 if j < 3 {
-                    prop_assert_eq!(state[10 + 3 * i + j], row[j]);
+                    prop_assert_eq!(state_rows[i][j], row[j]);
                 }
             }
         }
@@ -93,7 +101,7 @@ proptest! {
             let mut y = x;
             y[0] = s[0] + s[1] * t + 0.5 * s[2] * t * t;
             y[1] = s[1] + s[2] * t;
-            paper::kernel(&P, &y)
+            flat(&paper::kernel(&P, &y))
         };
         let mid = at(0.0);
         let fd = central(|t: &[f64; 1]| at(t[0]), &[0.0], 0, 1e-4);

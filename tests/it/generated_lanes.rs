@@ -1,11 +1,9 @@
-//! The batched τ-gradient kernel (`torque_grad_states`, `math::LANES`
-//! samples per call, wide vectors where the CPU has them) gives the same
-//! bits as the scalar `torque_grad_state` on every lane.
+//! The batched kernels (`torque_grad_states` and `limit_terms_states`,
+//! `math::LANES` samples per call, wide vectors where the CPU has them)
+//! give the same bits as the scalar functions on every lane.
 
-use std::path::Path;
-
-use door::dynamics::{Dynamics, LANES};
-use door::generated_model::GeneratedModel;
+use door::dynamics::generated::GeneratedModel;
+use door::dynamics::{state_columns, Kernel, LANES};
 use proptest::prelude::*;
 
 proptest! {
@@ -16,7 +14,7 @@ proptest! {
         phi_dd in proptest::collection::vec(-3.0f64..3.0, LANES),
         generic in any::<bool>(),
     ) {
-        let p = codegen::params::load(Path::new("params/paper.toml")).unwrap();
+        let p = crate::support::paper();
         let g = if generic {
             GeneratedModel::generic(&p.mechanism)
         } else {
@@ -24,16 +22,29 @@ proptest! {
         };
         let base = [-0.911, -0.911];
         let states: [[f64; 3]; LANES] = std::array::from_fn(|l| [phi[l], phi_d[l], phi_dd[l]]);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         let batch = g.torque_grad_states(&states, &base);
         for (s, b) in states.iter().zip(&batch) {
-            let k = g.torque_grad_state(&[s[0], s[1], s[2], base[0], base[1]]);
-            let want = [k[0], k[1], k[2], k[3], k[4], k[5], k[6], k[7]].map(f64::to_bits);
+            let k = g.model().torque_grad_state(&[s[0], s[1], s[2], base[0], base[1]]);
+            let want = [k.tau[0], k.tau[1], k.d_tau[0][0], k.d_tau[0][1], k.d_tau[0][2],
+                k.d_tau[1][0], k.d_tau[1][1], k.d_tau[1][2]];
             let got = [
                 b.tau[0], b.tau[1], b.d_tau[0][0], b.d_tau[0][1], b.d_tau[0][2],
                 b.d_tau[1][0], b.d_tau[1][1], b.d_tau[1][2],
-            ]
-            .map(f64::to_bits);
-            prop_assert_eq!(got, want);
+            ];
+            prop_assert_eq!(bits(&got), bits(&want));
+        }
+        let batch = g.limit_terms_states(&states, &base);
+        for (s, b) in states.iter().zip(&batch) {
+            let k = state_columns(&g.limit_terms(s, &base));
+            let flat = |t: &door::dynamics::LimitTerms<3>| {
+                let mut v = vec![t.along, t.door];
+                v.extend(t.tau.iter().chain(&t.lever));
+                v.extend(t.d_tau.iter().chain(&t.d_lever).flatten());
+                v.extend(t.d_along.iter().chain(&t.d_door));
+                v
+            };
+            prop_assert_eq!(bits(&flat(b)), bits(&flat(&k)));
         }
     }
 }

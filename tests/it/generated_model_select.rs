@@ -1,20 +1,12 @@
 //! `GeneratedModel::for_mechanism` picks the folded model whose folded
 //! values equal the mechanism's exactly, else `generic`, and both agree.
 
-use std::path::Path;
-
-use codegen::params;
-use door::dynamics::Dynamics;
-use door::generated_model::GeneratedModel;
+use door::dynamics::generated::GeneratedModel;
+use door::dynamics::Kernel;
+use door::params;
 
 fn mechanism(file: &str) -> params::Mechanism {
-    params::load(
-        &Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("params")
-            .join(file),
-    )
-    .unwrap()
-    .mechanism
+    crate::support::params(file).mechanism
 }
 
 #[test]
@@ -32,7 +24,16 @@ fn a_changed_value_falls_back_to_generic_and_agrees() {
     let generic = GeneratedModel::generic(&m);
     assert_eq!(generic.name(), "generated::generic (runtime parameters)");
     let x = [0.6, 0.4, -1.0, -0.9, -0.9];
-    let (a, b) = (folded.kernel_grad(&x), generic.kernel_grad(&x));
+    let flat = |k: door::dynamics::SampleGrad| {
+        let v = k.value;
+        let mut out: Vec<f64> = [v.theta, v.theta_d, v.theta_dd, v.tau, v.force].concat();
+        out.extend(k.d_tau.iter().chain(&k.d_force).flatten());
+        out
+    };
+    let (a, b) = (
+        flat(folded.model().kernel_grad(&x)),
+        flat(generic.model().kernel_grad(&x)),
+    );
     for i in 0..30 {
         assert!(
             (a[i] - b[i]).abs() <= 1e-12 * a[i].abs().max(1.0),

@@ -144,6 +144,7 @@ proptest! {
         let l = paper::lengths(&P);
         let want = fourth_derivative_of_hand(l, &d);
         let t = paper::fourth_derivative_terms(&P, &d);
+        let t = [t.j_theta4, t.jacobian_rate, t.r_theta_d];
         let scale = want.iter().chain(t.iter().flatten()).fold(1.0f64, |m, x| m.max(x.abs()));
         for i in 0..2 {
             let got = t[0][i] + t[1][i] + t[2][i];
@@ -163,7 +164,7 @@ proptest! {
         // Rθ̇ vanishes with θ̇.
         let mut still = d;
         still[1] = [0.0, 0.0];
-        let r = paper::fourth_derivative_terms(&P, &still)[2];
+        let r = paper::fourth_derivative_terms(&P, &still).r_theta_d;
         prop_assert_eq!(r, [0.0, 0.0]);
     }
 
@@ -199,6 +200,10 @@ fn off_the_reachable_set_the_kernel_is_not_finite() {
     // non-finite, which is what callers screen for.
     for x in [[0.0, 0.0, 0.0, 0.7, 0.0], [0.3, 0.5, 0.1, 0.8, 0.2]] {
         let k = paper::kernel_grad(&P, &x);
-        assert!(k[6..].iter().any(|v| !v.is_finite()), "{x:?}: {k:?}");
+        let rest = [k.value.tau, k.value.force].concat();
+        let rest = rest
+            .iter()
+            .chain(k.d_tau.iter().chain(&k.d_force).flatten());
+        assert!(rest.clone().any(|v| !v.is_finite()), "{x:?}: {k:?}");
     }
 }

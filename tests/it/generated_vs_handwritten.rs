@@ -5,21 +5,16 @@
 //! and a result that cancels (τ = k g with gᵀK ≪ |g||K|, or the baseline's
 //! Rθ̇ = p⁽⁴⁾ − …) is judged against the size of the terms it cancels.
 
-use std::path::Path;
-
-use codegen::params::{self, Mechanism};
-use door::dynamics::{Dynamics, SampleGrad};
-use door::generated_model::GeneratedModel;
-use door::handwritten::Handwritten;
+use door::dynamics::generated::GeneratedModel;
+use door::dynamics::handwritten::Handwritten;
+use door::dynamics::{Kernel, Mechanics, SampleGrad};
+use door::params::Mechanism;
 use proptest::prelude::*;
 
 const TOL: f64 = 1e-12;
 
 fn mechanism(file: &str) -> Mechanism {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("params")
-        .join(file);
-    params::load(&path).unwrap().mechanism
+    crate::support::params(file).mechanism
 }
 
 /// Angle difference wrapped into (−π, π].
@@ -143,9 +138,11 @@ fn compare(m: &Mechanism, gen: &GeneratedModel, s: [f64; 3], theta: [f64; 2]) {
     check("h", &gen.bias(&theta, &td), &bias, 0.0, &ctx);
     check("g", &gen.null_vector(&theta, s[0]), &nv, 0.0, &ctx);
     let derivs = [theta, td, v.theta_dd, [0.7, -1.3], [2.1, 0.4]];
+    let terms =
+        |t: door::dynamics::FourthDerivativeTerms| [t.j_theta4, t.jacobian_rate, t.r_theta_d];
     let (a, b) = (
-        gen.fourth_derivative_terms(&derivs),
-        hand.fourth_derivative_terms(&derivs),
+        terms(gen.fourth_derivative_terms(&derivs)),
+        terms(hand.fourth_derivative_terms(&derivs)),
     );
     // The baseline gets Rθ̇ as p⁽⁴⁾ − Jθ⁽⁴⁾ − 3(…)θ̈: its scale is theirs.
     let total: Vec<f64> = (0..2).map(|i| b[0][i] + b[1][i] + b[2][i]).collect();

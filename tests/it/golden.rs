@@ -41,18 +41,30 @@ fn golden_summary_numbers_are_unchanged() {
     let want: Vec<Value> = serde_json::from_str(&text).unwrap();
     let keys = |v: &[Value]| -> Vec<String> {
         v.iter()
-            .map(|r| key(r["section"].as_str().unwrap(), r["quantity"].as_str().unwrap()))
+            .map(|r| {
+                key(
+                    r["section"].as_str().unwrap(),
+                    r["quantity"].as_str().unwrap(),
+                )
+            })
             .collect()
     };
     assert_eq!(keys(&got), keys(&want), "the summary's rows changed");
     let mut bad = Vec::new();
     for (g, w) in got.iter().zip(&want) {
-        let k = key(g["section"].as_str().unwrap(), g["quantity"].as_str().unwrap());
+        let k = key(
+            g["section"].as_str().unwrap(),
+            g["quantity"].as_str().unwrap(),
+        );
         let gv: Vec<f64> = serde_json::from_value(g["values"].clone()).unwrap();
         let wv: Vec<f64> = serde_json::from_value(w["values"].clone()).unwrap();
         assert!(!wv.is_empty(), "{k}: the golden row has no numbers");
         if gv.len() != wv.len() {
-            bad.push(format!("{k}: {} numbers, golden has {}", gv.len(), wv.len()));
+            bad.push(format!(
+                "{k}: {} numbers, golden has {}",
+                gv.len(),
+                wv.len()
+            ));
             continue;
         }
         for (a, b) in gv.iter().zip(&wv) {

@@ -1,12 +1,10 @@
 //! The nalgebra baseline against the equations it claims to solve.
 
-use std::path::Path;
-
-use door::dynamics::Dynamics;
-use door::handwritten::Handwritten;
+use door::dynamics::handwritten::Handwritten;
+use door::dynamics::{Kernel, Mechanics};
 
 fn paper() -> Handwritten {
-    let p = codegen::params::load(Path::new("params/paper.toml")).unwrap();
+    let p = crate::support::paper();
     Handwritten::new(p.mechanism)
 }
 

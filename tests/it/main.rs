@@ -1,3 +1,32 @@
-//! The integration tests of the door crate, one binary.
+//! The integration tests of the door crate, in one binary (one link of the
+//! optimised stack instead of one per file), by topic, with the helpers in
+//! `support`.
 
+mod support;
+
+mod cli_errors;
+mod cli_grid;
+mod cli_reproduce;
+mod degenerate_vi_a;
+mod energy_vi_b;
+mod figures_draw;
+mod force_limit_cli;
+mod force_limit_closed_form;
+mod force_limit_feasible;
+mod force_limit_optim;
+mod generated_derivatives;
+mod generated_lanes;
+mod generated_math;
+mod generated_model_select;
+mod generated_structure;
+mod generated_vs_handwritten;
 mod golden;
+mod handwritten_baseline;
+mod optim_constraint;
+mod optim_gradient;
+mod optim_paper;
+mod optim_quadrature;
+mod optim_spline;
+mod remarks_physics;
+mod robustness_props;
+mod singular_histories;

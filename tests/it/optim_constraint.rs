@@ -4,12 +4,13 @@
 //! bound, and satisfy KKT: zero gradient in the free directions, a
 //! gradient that points out of the feasible set on the active knot.
 
-use codegen::params::Task;
-use door::cost::{Cost, NodeMaps};
-use door::dynamics::{Base, DoorState, Dynamics, Joints, Sample, SampleGrad};
-use door::quadrature::Rule;
-use door::solver::{solve, Coordinates, Setup, SolverOptions};
-use door::spline::{RestEnds, SplineKind, SplineMap, Subspace};
+use door::cost::Cost;
+use door::dynamics::{Base, DoorState, Kernel, LimitTerms, Sample, SampleGrad};
+use door::motion::quadrature::Rule;
+use door::motion::NodeMaps;
+use door::motion::{RestEnds, SplineKind, SplineMap, Subspace};
+use door::params::Task;
+use door::solve::{solve, Coordinates, Setup, SolverOptions};
 
 /// τ = [φ − target, ε φ̈]: J = ∫ (φ − target)² + ε² φ̈² dt.
 struct Overshoot {
@@ -17,12 +18,15 @@ struct Overshoot {
     eps: f64,
 }
 
-impl Dynamics for Overshoot {
+impl Kernel for Overshoot {
     fn name(&self) -> String {
         "toy: overshoot".into()
     }
     fn lengths(&self) -> [f64; 3] {
         [0.5; 3]
+    }
+    fn hinge_inertia(&self) -> f64 {
+        1.0
     }
     fn sample(&self, s: &DoorState, _b: &Base) -> Sample {
         Sample {
@@ -37,20 +41,19 @@ impl Dynamics for Overshoot {
             d_force: [[0.0; 5]; 2],
         }
     }
-    fn mass_matrix(&self, _t: &Joints) -> [[f64; 2]; 2] {
-        [[1.0, 0.0], [0.0, 1.0]]
-    }
-    fn bias(&self, _t: &Joints, _td: &Joints) -> [f64; 2] {
-        [0.0; 2]
-    }
-    fn hinge_inertia(&self) -> f64 {
-        1.0
-    }
-    fn null_vector(&self, _t: &Joints, _phi: f64) -> [f64; 3] {
-        [1.0, 0.0, 0.0]
-    }
-    fn fourth_derivative_terms(&self, _t: &[Joints; 5]) -> [[f64; 2]; 3] {
-        [[0.0; 2]; 3]
+    /// No force limit is ever applied to the toy.
+    fn limit_terms(&self, s: &DoorState, b: &Base) -> LimitTerms<5> {
+        let g = self.sample_grad(s, b);
+        LimitTerms {
+            tau: g.value.tau,
+            d_tau: g.d_tau,
+            along: 0.0,
+            d_along: [0.0; 5],
+            lever: [0.0; 2],
+            d_lever: [[0.0; 5]; 2],
+            door: 0.0,
+            d_door: [0.0; 5],
+        }
     }
 }
 
@@ -68,6 +71,7 @@ fn active_upper_bound_is_respected_and_kkt_holds() {
         map: &map,
         sub: &sub,
         maps: &maps,
+        limit: None,
     };
     let toy = Overshoot {
         target: 3.0,
@@ -78,7 +82,7 @@ fn active_upper_bound_is_respected_and_kkt_holds() {
         max_iters: 2000,
         ..SolverOptions::default()
     };
-    let rep = solve(&toy, [0.0, 0.0], window, &setup, &opts, None);
+    let rep = solve(&toy, [0.0, 0.0], window, &setup, &opts, None, None);
     let knots = &rep.phi[..3];
     let phi_t = task.final_angle;
     assert!(knots[0] >= 0.0 && knots.windows(2).all(|w| w[0] <= w[1]) && knots[2] <= phi_t);
@@ -95,10 +99,11 @@ fn active_upper_bound_is_respected_and_kkt_holds() {
     let mut s = vec![0.0; 4];
     coords.to_y(&rep.x, &mut y, &mut s);
     let cost = Cost {
-        dynamics: &toy,
+        kernel: &toy,
         base: [0.0, 0.0],
         maps: &maps,
         window,
+        limit: None,
     };
     let mut g = vec![0.0; y.len()];
     let j = cost.value_grad(&y, &mut g).unwrap();
@@ -131,6 +136,7 @@ fn an_inactive_constraint_converges_normally() {
         map: &map,
         sub: &sub,
         maps: &maps,
+        limit: None,
     };
     let toy = Overshoot {
         target: 0.8,
@@ -142,6 +148,7 @@ fn an_inactive_constraint_converges_normally() {
         (-100.0, 100.0),
         &setup,
         &SolverOptions::default(),
+        None,
         None,
     );
     assert!(rep.stop.converged(), "{:?}", rep.stop);

@@ -2,20 +2,17 @@
 //! the spline map, ∂J/∂(x_b, y_b) at fixed motion, and the knot-ordering
 //! change of coordinates.
 
-use std::path::Path;
-
-use door::cost::{Cost, NodeMaps};
+use door::cost::Cost;
+use door::dynamics::generated::GeneratedModel;
+use door::dynamics::handwritten::Handwritten;
+use door::dynamics::reach::{Reach, Reachability};
 use door::dynamics::Dynamics;
-use door::generated_model::GeneratedModel;
-use door::handwritten::Handwritten;
-use door::quadrature::QuadOptions;
-use door::reach::{Reach, Reachability};
-use door::solver::Coordinates;
-use door::spline::{RestEnds, SplineKind, SplineMap, Subspace};
+use door::motion::quadrature::QuadOptions;
+use door::motion::NodeMaps;
+use door::motion::{RestEnds, SplineKind, SplineMap, Subspace};
+use door::solve::Coordinates;
 
-fn paper() -> codegen::params::ParamsFile {
-    codegen::params::load(Path::new("params/paper.toml")).unwrap()
-}
+use crate::support::paper;
 
 /// Checks ∂J/∂y and ∂J/∂b at a few motions around the single cubic.
 fn check<D: Dynamics>(d: &D, base: [f64; 2], kind: SplineKind, rest: RestEnds) {
@@ -44,10 +41,11 @@ fn check<D: Dynamics>(d: &D, base: [f64; 2], kind: SplineKind, rest: RestEnds) {
             .map(|(i, v)| v + 0.01 * k as f64 * ((i * 7 + k * 3) as f64).sin())
             .collect();
         let cost = Cost {
-            dynamics: d,
+            kernel: d,
             base,
             maps: &maps,
             window,
+            limit: None,
         };
         let mut g = vec![0.0; y.len()];
         let j = cost.value_grad(&y, &mut g).unwrap();
@@ -74,10 +72,11 @@ fn check<D: Dynamics>(d: &D, base: [f64; 2], kind: SplineKind, rest: RestEnds) {
             bm[c] -= h;
             let at = |b: [f64; 2]| {
                 Cost {
-                    dynamics: d,
+                    kernel: d,
                     base: b,
                     maps: &maps,
                     window,
+                    limit: None,
                 }
                 .value(&y)
                 .unwrap()

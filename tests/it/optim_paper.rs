@@ -6,22 +6,18 @@
 //! paper's ±0.05 m, to keep the suite fast; the full window gives the same
 //! best point (see the report in the README).
 
-use std::path::Path;
-
+use door::base::PointStatus;
+use door::base::{BaseSolver, Options};
+use door::dynamics::generated::GeneratedModel;
+use door::dynamics::handwritten::Handwritten;
 use door::dynamics::Dynamics;
-use door::generated_model::GeneratedModel;
-use door::grid::{coarse_to_fine, solve_grid, GridOptions, GridResult, GridSpec};
-use door::handwritten::Handwritten;
-use door::optimizer::{Optimizer, Options};
-use door::refine::{refine, RefineOptions, RefineStop};
-use door::spline::{RestEnds, SplineKind};
-use door::status::PointStatus;
+use door::motion::{RestEnds, SplineKind};
+use door::search::{coarse_to_fine, solve_grid, GridOptions, GridResult, GridSpec};
+use door::search::{refine, RefineOptions, RefineStop};
 
 const PAPER_J: f64 = 6.58;
 
-fn paper() -> codegen::params::ParamsFile {
-    codegen::params::load(Path::new("params/paper.toml")).unwrap()
-}
+use crate::support::paper;
 
 fn coarse() -> GridSpec {
     GridSpec {
@@ -49,7 +45,7 @@ fn check_points(g: &GridResult) {
 
 fn section_v<D: Dynamics>(model: &D) -> (GridResult, GridResult) {
     let p = paper();
-    let opt = Optimizer::new(model, &p.mechanism, &p.task, Options::default());
+    let opt = BaseSolver::new(model, &p.mechanism, &p.task, Options::default());
     let (c, f) =
         coarse_to_fine(&opt, &coarse(), 0.001, 0.015, &GridOptions::default(), None).unwrap();
     (c, f.unwrap())
@@ -91,8 +87,8 @@ fn handwritten_gives_the_same_coarse_grid() {
     let p = paper();
     let g = GeneratedModel::for_mechanism(&p.mechanism);
     let h = Handwritten::new(p.mechanism);
-    let og = Optimizer::new(&g, &p.mechanism, &p.task, Options::default());
-    let oh = Optimizer::new(&h, &p.mechanism, &p.task, Options::default());
+    let og = BaseSolver::new(&g, &p.mechanism, &p.task, Options::default());
+    let oh = BaseSolver::new(&h, &p.mechanism, &p.task, Options::default());
     let a = solve_grid(&og, &coarse(), &GridOptions::default(), None).unwrap();
     let b = solve_grid(&oh, &coarse(), &GridOptions::default(), None).unwrap();
     assert_eq!(a.best, b.best);
@@ -119,7 +115,7 @@ fn handwritten_gives_the_same_coarse_grid() {
 fn singular_location_is_never_the_optimum() {
     let p = paper();
     let model = GeneratedModel::for_mechanism(&p.mechanism);
-    let opt = Optimizer::new(&model, &p.mechanism, &p.task, Options::default());
+    let opt = BaseSolver::new(&model, &p.mechanism, &p.task, Options::default());
     let s = opt.reachability().singular_location().unwrap();
     let at_s = opt.solve_at(s, None);
     let PointStatus::Singular { rest_cost, .. } = &at_s.status else {
@@ -153,7 +149,7 @@ fn singular_rest_is_unavailable_for_cubic_splines() {
         kind: SplineKind::Cubic,
         ..Options::default()
     };
-    let opt = Optimizer::new(&model, &p.mechanism, &p.task, opts);
+    let opt = BaseSolver::new(&model, &p.mechanism, &p.task, opts);
     let s = opt.reachability().singular_location().unwrap();
     let r = opt.solve_at(s, None);
     match &r.status {
@@ -170,7 +166,7 @@ fn singular_rest_is_unavailable_for_cubic_splines() {
 fn refinement_finds_the_continuous_optimum() {
     let p = paper();
     let model = GeneratedModel::for_mechanism(&p.mechanism);
-    let opt = Optimizer::new(&model, &p.mechanism, &p.task, Options::default());
+    let opt = BaseSolver::new(&model, &p.mechanism, &p.task, Options::default());
     let start = opt.solve_at([-0.911, -0.911], None);
     let r = refine(&opt, &start, &RefineOptions::default()).unwrap();
     println!(

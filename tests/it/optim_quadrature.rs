@@ -3,21 +3,20 @@
 //! location S, where the torque has a sharp boundary layer at t = 0 and T.
 //! Run with `--nocapture` to see the tables.
 
-use std::path::Path;
-
-use door::cost::{Cost, NodeMaps};
-use door::generated_model::GeneratedModel;
-use door::optimizer::{Optimizer, Options};
-use door::quadrature::{Grading, QuadOptions, Rule};
-use door::reach::Reach;
-use door::solver::Coordinates;
-use door::spline::{RestEnds, SplineKind, Subspace};
+use door::base::{BaseSolver, Options};
+use door::cost::Cost;
+use door::dynamics::generated::GeneratedModel;
+use door::dynamics::reach::Reach;
+use door::motion::quadrature::{Grading, QuadOptions, Rule};
+use door::motion::NodeMaps;
+use door::motion::{RestEnds, SplineKind, Subspace};
+use door::solve::Coordinates;
 
 #[test]
 fn cost_converges_to_1e_minus_9_regular_and_near_s() {
-    let p = codegen::params::load(Path::new("params/paper.toml")).unwrap();
+    let p = crate::support::paper();
     let model = GeneratedModel::for_mechanism(&p.mechanism);
-    let opt = Optimizer::new(&model, &p.mechanism, &p.task, Options::default());
+    let opt = BaseSolver::new(&model, &p.mechanism, &p.task, Options::default());
     let map = opt.spline();
     let sub = Subspace::new(map, SplineKind::Quintic, RestEnds::NONE).unwrap();
     let s = opt.reachability().singular_location().unwrap();
@@ -47,10 +46,11 @@ fn cost_converges_to_1e_minus_9_regular_and_near_s() {
         let j = |rule: &Rule| {
             let maps = NodeMaps::new(map, &sub, rule);
             Cost {
-                dynamics: &model,
+                kernel: &model,
                 base,
                 maps: &maps,
                 window,
+                limit: None,
             }
             .value(&y)
             .unwrap()

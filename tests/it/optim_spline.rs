@@ -1,8 +1,8 @@
 //! The spline map of (15)–(17): continuity, boundary conditions, linearity,
 //! the cubic variant and the rest (degenerate-path) option.
 
-use codegen::params::Task;
-use door::spline::{RestEnds, SplineError, SplineKind, SplineMap, Subspace};
+use door::motion::{RestEnds, SplineError, SplineKind, SplineMap, Subspace};
+use door::params::Task;
 use proptest::prelude::*;
 
 fn task(n: usize) -> Task {
@@ -14,7 +14,7 @@ fn task(n: usize) -> Task {
 }
 
 /// Left and right limits of [φ, φ̇, φ̈, φ⃛] at knot j.
-fn at_knot(tr: &door::spline::Trajectory, h: f64, j: usize) -> ([f64; 4], [f64; 4]) {
+fn at_knot(tr: &door::motion::Trajectory, h: f64, j: usize) -> ([f64; 4], [f64; 4]) {
     let c = tr.coefficients();
     let left = {
         let p = &c[j - 1];

@@ -2,23 +2,23 @@
 
 use std::process::Command;
 
-use door::generated_model::GeneratedModel;
-use door::grid::{solve_grid, GridOptions};
-use door::model::ModelSource;
-use door::optimizer::{Optimizer, Options};
-use door::reach::Reachability;
+use door::base::{BaseSolver, Options};
+use door::dynamics::generated::GeneratedModel;
+use door::dynamics::reach::Reachability;
+use door::motion::SplineKind;
+use door::params::Source;
 use door::reproduce::COARSE;
-use door::spline::SplineKind;
+use door::search::{solve_grid, GridOptions};
 
 #[test]
 fn cubic_splines_never_beat_quintic_and_fall_behind_near_s() {
     // Cubic C2 splines are the quintic family with e_i = f_i = 0, so their
     // optimum can only be higher; near S the torque spike at the ends makes
     // the gap grow (Remark 4).
-    let f = ModelSource::paper().file;
+    let f = Source::paper().file;
     let d = GeneratedModel::for_mechanism(&f.mechanism);
-    let q = Optimizer::new(&d, &f.mechanism, &f.task, Options::default());
-    let c = Optimizer::new(
+    let q = BaseSolver::new(&d, &f.mechanism, &f.task, Options::default());
+    let c = BaseSolver::new(
         &d,
         &f.mechanism,
         &f.task,
@@ -62,10 +62,10 @@ fn cubic_splines_never_beat_quintic_and_fall_behind_near_s() {
 fn a_light_door_moves_the_optimum_away_from_s() {
     // Remark 5: the advantage of the stretched arm needs a door heavier than
     // the arm; with a light one the best base is farther from S.
-    let dist_to_s = |src: ModelSource| {
+    let dist_to_s = |src: Source| {
         let f = src.file;
         let d = GeneratedModel::for_mechanism(&f.mechanism);
-        let opt = Optimizer::new(&d, &f.mechanism, &f.task, Options::default());
+        let opt = BaseSolver::new(&d, &f.mechanism, &f.task, Options::default());
         let g = solve_grid(&opt, &COARSE, &GridOptions::default(), None).unwrap();
         let b = g.best().unwrap();
         assert_eq!(b.status.label(), "ok", "a singular point never wins");
@@ -79,8 +79,8 @@ fn a_light_door_moves_the_optimum_away_from_s() {
             .unwrap();
         (b.x - s[0]).hypot(b.y - s[1])
     };
-    let heavy = dist_to_s(ModelSource::paper());
-    let light = dist_to_s(ModelSource::light_door());
+    let heavy = dist_to_s(Source::paper());
+    let light = dist_to_s(Source::light_door());
     assert!(
         light > heavy + 0.05,
         "light-door optimum {light} m from S, heavy {heavy} m"
@@ -92,7 +92,7 @@ fn singular_location_of_any_arm_is_stretched_at_both_ends() {
     let dir = std::env::temp_dir().join(format!("door-opt-remarks-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("uneven.toml");
-    let text = include_str!("../params/paper.toml")
+    let text = door::params::PAPER_TOML
         .replacen("l1 = 0.5 ", "l1 = 0.6 ", 1)
         .replacen("l2 = 0.5 ", "l2 = 0.35", 1)
         .replacen("c2 = 0.25", "c2 = 0.15", 1)

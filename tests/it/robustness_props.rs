@@ -5,13 +5,13 @@ use std::path::Path;
 
 use proptest::prelude::*;
 
-use door::generated_model::GeneratedModel;
-use door::history::history;
-use door::model::ModelSource;
-use door::optimizer::{Optimizer, Options};
-use door::reach::Reachability;
+use door::base::history::history;
+use door::base::{BaseSolver, Options};
+use door::dynamics::generated::GeneratedModel;
+use door::dynamics::reach::Reachability;
+use door::params::Source;
 
-const PAPER: &str = include_str!("../params/paper.toml");
+const PAPER: &str = door::params::PAPER_TOML;
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(400))]
@@ -19,7 +19,7 @@ proptest! {
     #[test]
     fn loader_never_panics_on_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
         let text = String::from_utf8_lossy(&bytes);
-        let _ = codegen::params::parse(&text, Path::new("fuzz.toml"));
+        let _ = door::params::parse(&text, Path::new("fuzz.toml"));
     }
 
     #[test]
@@ -27,7 +27,7 @@ proptest! {
         let at = cut.min(PAPER.len());
         let at = (0..=at).rev().find(|&i| PAPER.is_char_boundary(i)).unwrap_or(0);
         let text = format!("{}{}{}", &PAPER[..at], insert, &PAPER[at..]);
-        match codegen::params::parse(&text, Path::new("fuzz.toml")) {
+        match door::params::parse(&text, Path::new("fuzz.toml")) {
             Ok(p) => {
                 prop_assert!(p.mechanism.values().iter().all(|v| v.is_finite() && *v > 0.0));
             }
@@ -45,7 +45,7 @@ proptest! {
     ]) {
         for line in ["l1 = 0.5 ", "mass = 32.1", "segments = 4", "runtime = []"] {
             let text = PAPER.replacen(line, &format!("{key} = {value}"), 1);
-            let _ = codegen::params::parse(&text, Path::new("fuzz.toml"));
+            let _ = door::params::parse(&text, Path::new("fuzz.toml"));
         }
     }
 }
@@ -57,9 +57,9 @@ proptest! {
     /// status, with a finite cost or none, and finite histories.
     #[test]
     fn solves_never_report_nan(x in -1.3f64..0.3, y in -1.3f64..0.3, near_s in any::<bool>(), d in 0.0f64..1e-3) {
-        let f = ModelSource::paper().file;
+        let f = Source::paper().file;
         let model = GeneratedModel::for_mechanism(&f.mechanism);
-        let opt = Optimizer::new(&model, &f.mechanism, &f.task, Options::default());
+        let opt = BaseSolver::new(&model, &f.mechanism, &f.task, Options::default());
         let base = if near_s {
             let s = Reachability::new(&f.mechanism, &f.task).singular_location().unwrap();
             [s[0] + d, s[1] + d * (x - 0.5)]

@@ -2,20 +2,20 @@
 //! histories are finite, and their values at t = 0 and t = T, one-sided
 //! limits through (21), agree with the regular formulas just inside (0, T).
 
+use door::base::history::{history, sample_at};
+use door::base::{BaseSolver, Options};
+use door::dynamics::generated::GeneratedModel;
+use door::dynamics::handwritten::Handwritten;
+use door::dynamics::reach::Reachability;
 use door::dynamics::Dynamics;
-use door::generated_model::GeneratedModel;
-use door::handwritten::Handwritten;
-use door::history::{history, sample_at};
-use door::model::ModelSource;
-use door::optimizer::{Optimizer, Options};
-use door::reach::Reachability;
+use door::params::Source;
 
 fn check<D: Dynamics>(d: &D) {
-    let f = ModelSource::paper().file;
+    let f = Source::paper().file;
     let s = Reachability::new(&f.mechanism, &f.task)
         .singular_location()
         .unwrap();
-    let opt = Optimizer::new(d, &f.mechanism, &f.task, Options::default());
+    let opt = BaseSolver::new(d, &f.mechanism, &f.task, Options::default());
     let r = opt.solve_at(s, None);
     assert_eq!(r.status.label(), "singular");
     let rep = r.report.expect("the rest-enforced solve at S");
@@ -56,11 +56,11 @@ fn check<D: Dynamics>(d: &D) {
 #[test]
 fn generated_histories_at_s_are_finite_and_continuous() {
     check(&GeneratedModel::for_mechanism(
-        &ModelSource::paper().file.mechanism,
+        &Source::paper().file.mechanism,
     ));
 }
 
 #[test]
 fn handwritten_histories_at_s_are_finite_and_continuous() {
-    check(&Handwritten::new(ModelSource::paper().file.mechanism));
+    check(&Handwritten::new(Source::paper().file.mechanism));
 }
