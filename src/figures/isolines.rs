@@ -4,7 +4,7 @@
 use contour::ContourBuilder;
 
 /// A polyline in data coordinates.
-pub(crate) type Polyline = Vec<(f64, f64)>;
+pub type Polyline = Vec<(f64, f64)>;
 
 /// Isolines of `field[iy][ix]` at each of `levels`, mapped onto the nodes
 /// `x`, `y` (increasing, possibly non-uniform). `None` samples are holes.
@@ -13,7 +13,7 @@ pub(crate) type Polyline = Vec<(f64, f64)>;
 /// holes; so holes are filled with a value above every level and each
 /// segment is kept only if both its ends lie on grid edges whose two
 /// samples are real. What survives depends on real samples alone.
-pub(crate) fn isolines(
+pub fn isolines(
     x: &[f64],
     y: &[f64],
     field: &[Vec<Option<f64>>],
@@ -96,42 +96,4 @@ fn interp(nodes: &[f64], f: f64) -> f64 {
     let i = (f.floor().max(0.0) as usize).min(nodes.len() - 2);
     let s = f - i as f64;
     nodes[i] + (nodes[i + 1] - nodes[i]) * s
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A cone v = r around the centre of a 9×9 grid: the level-2 isoline
-    /// is the circle of radius 2, and a hole on the right removes its
-    /// right-hand part only.
-    #[test]
-    fn circle_with_hole() {
-        let g: Vec<f64> = (0..9).map(|i| i as f64 - 4.0).collect();
-        let cone = |hole: bool| -> Vec<Vec<Option<f64>>> {
-            g.iter()
-                .map(|&y| {
-                    g.iter()
-                        .map(|&x| (!(hole && x >= 3.0)).then(|| (x * x + y * y).sqrt()))
-                        .collect()
-                })
-                .collect()
-        };
-        let full = isolines(&g, &g, &cone(false), &[2.0]);
-        let pts: Vec<_> = full[0].1.iter().flatten().collect();
-        assert!(pts.len() >= 8);
-        for &&(x, y) in &pts {
-            let r = (x * x + y * y).sqrt();
-            assert!((r - 2.0).abs() < 0.25, "point ({x}, {y}) has r = {r}");
-        }
-        // A hole at x >= 3 is outside the circle: nothing changes.
-        let holed = isolines(&g, &g, &cone(true), &[2.0]);
-        let n_holed: usize = holed[0].1.iter().map(Vec::len).sum();
-        let n_full: usize = full[0].1.iter().map(Vec::len).sum();
-        assert_eq!(n_full, n_holed);
-        // Level 3.5 reaches x = 3.5, next to the hole: that part is dropped.
-        let near = isolines(&g, &g, &cone(true), &[3.5]);
-        assert!(near[0].1.iter().flatten().all(|&(x, _)| x <= 3.0 + 1e-9));
-        assert!(!near[0].1.is_empty());
-    }
 }

@@ -5,7 +5,7 @@ mod contour_map;
 pub mod data;
 mod font;
 mod history;
-mod isolines;
+pub mod isolines;
 mod mechanism;
 mod motion;
 mod render;

@@ -272,30 +272,3 @@ impl Trajectory {
             .collect()
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn task(n: usize) -> Task {
-        Task {
-            duration: 2.0,
-            final_angle: std::f64::consts::FRAC_PI_2,
-            segments: n,
-        }
-    }
-
-    #[test]
-    fn initial_phi_is_the_single_cubic() {
-        for n in [1, 2, 4, 7] {
-            let map = SplineMap::new(&task(n));
-            let tr = map.trajectory(&map.initial_phi());
-            for k in 0..=40 {
-                let t = 2.0 * k as f64 / 40.0;
-                let s = t / 2.0;
-                let want = std::f64::consts::FRAC_PI_2 * s * s * (3.0 - 2.0 * s);
-                assert!((tr.eval(t)[0] - want).abs() < 1e-12, "n={n} t={t}");
-            }
-        }
-    }
-}

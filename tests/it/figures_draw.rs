@@ -408,3 +408,41 @@ fn bad_data_is_refused_with_the_stem() {
     let err = draw_cost_map(&ok, &out_dir("figures_bad2"), "../escape").unwrap_err();
     assert!(matches!(err, FigureError::InvalidData { .. }));
 }
+
+// Moved from the unit tests of src/figures/isolines.rs.
+mod unit {
+    use door::figures::isolines::isolines;
+
+    /// A cone v = r around the centre of a 9×9 grid: the level-2 isoline
+    /// is the circle of radius 2, and a hole on the right removes its
+    /// right-hand part only.
+    #[test]
+    fn circle_with_hole() {
+        let g: Vec<f64> = (0..9).map(|i| i as f64 - 4.0).collect();
+        let cone = |hole: bool| -> Vec<Vec<Option<f64>>> {
+            g.iter()
+                .map(|&y| {
+                    g.iter()
+                        .map(|&x| (!(hole && x >= 3.0)).then(|| (x * x + y * y).sqrt()))
+                        .collect()
+                })
+                .collect()
+        };
+        let full = isolines(&g, &g, &cone(false), &[2.0]);
+        let pts: Vec<_> = full[0].1.iter().flatten().collect();
+        assert!(pts.len() >= 8);
+        for &&(x, y) in &pts {
+            let r = (x * x + y * y).sqrt();
+            assert!((r - 2.0).abs() < 0.25, "point ({x}, {y}) has r = {r}");
+        }
+        // A hole at x >= 3 is outside the circle: nothing changes.
+        let holed = isolines(&g, &g, &cone(true), &[2.0]);
+        let n_holed: usize = holed[0].1.iter().map(Vec::len).sum();
+        let n_full: usize = full[0].1.iter().map(Vec::len).sum();
+        assert_eq!(n_full, n_holed);
+        // Level 3.5 reaches x = 3.5, next to the hole: that part is dropped.
+        let near = isolines(&g, &g, &cone(true), &[3.5]);
+        assert!(near[0].1.iter().flatten().all(|&(x, _)| x <= 3.0 + 1e-9));
+        assert!(!near[0].1.is_empty());
+    }
+}

@@ -67,3 +67,25 @@ fn min_max_is_exact_and_no_perturbation_beats_it() {
         assert!(am.feasible_start(&mm, &y0, 0.999 * mm.accel).is_none());
     }
 }
+
+// Moved from the unit tests of src/limits/accel.rs.
+mod unit {
+    use door::limits::accel::piece_max;
+
+    #[test]
+    fn piece_max_finds_interior_extrema() {
+        // p = s(1 − s) − 0.1: max |p| at s = 1/2 (0.15) beats the ends (0.1).
+        let m = piece_max(&[-0.1, 1.0, -1.0, 0.0]);
+        assert!((m.value - 0.15).abs() < 1e-15 && (m.s - 0.5).abs() < 1e-15);
+        // A cubic with both critical points inside; dense check.
+        let a = [0.2, -3.0, 6.5, -3.8];
+        let m = piece_max(&a);
+        let dense = (0..=100_000)
+            .map(|k| {
+                let s = k as f64 / 100_000.0;
+                (a[0] + s * (a[1] + s * (a[2] + s * a[3]))).abs()
+            })
+            .fold(0.0, f64::max);
+        assert!(m.value >= dense - 1e-14 && m.value - dense < 1e-9);
+    }
+}

@@ -4,6 +4,11 @@
 //! that the baseline's acos-based inverse kinematics loses no accuracy,
 //! and a result that cancels (τ = k g with gᵀK ≪ |g||K|, or the baseline's
 //! Rθ̇ = p⁽⁴⁾ − …) is judged against the size of the terms it cancels.
+//! A partial derivative goes once more through θ's dependence on the
+//! state and the base, ∂θ/∂x = J⁻¹ ∂p/∂x, so it is judged with one more
+//! factor of cond(J) (about 1/sin θ2): near sin θ2 = 0.2 both evaluators'
+//! partials carry ~5e−13 relative rounding error of opposite signs (seen
+//! against a 50-digit mpmath evaluation of the same formulas).
 
 use door::dynamics::generated::GeneratedModel;
 use door::dynamics::handwritten::Handwritten;
@@ -103,9 +108,17 @@ fn compare(m: &Mechanism, gen: &GeneratedModel, s: [f64; 3], theta: [f64; 2]) {
     let mean = 0.5 * (a00 + a11);
     let sigma_min = (mean - (0.25 * (a00 - a11).powi(2) + a01 * a01).sqrt()).sqrt();
     let s_force = (norm(&v.tau) + norm(&k)) / sigma_min;
-    // A cancelling result is as ill-conditioned in its derivatives.
-    let kappa_tau = (s_tau / norm(&v.tau)).max(1.0);
-    let kappa_force = (s_force / norm(&v.force)).max(1.0);
+    // A cancelling result is as ill-conditioned in its derivatives, and
+    // they pass through J⁻¹ once more.
+    let cond_j = {
+        let (a, b, c, d) = (jac[0][0], jac[0][1], jac[1][0], jac[1][1]);
+        let fro2 = a * a + b * b + c * c + d * d;
+        // σmax/σmin of a 2×2 matrix from its Frobenius norm and determinant.
+        let disc = (fro2 * fro2 - 4.0 * det * det).max(0.0).sqrt();
+        ((fro2 + disc) / (fro2 - disc).max(f64::MIN_POSITIVE)).sqrt()
+    };
+    let kappa_tau = (s_tau / norm(&v.tau)).max(1.0) * cond_j;
+    let kappa_force = (s_force / norm(&v.force)).max(1.0) * cond_j;
 
     check("θ̇", &g.value.theta_d, &v.theta_d, 0.0, &ctx);
     check("θ̈", &g.value.theta_dd, &v.theta_dd, s_theta_dd, &ctx);

@@ -27,6 +27,8 @@ mod optim_gradient;
 mod optim_paper;
 mod optim_quadrature;
 mod optim_spline;
+mod reach;
 mod remarks_physics;
 mod robustness_props;
+mod search_grid;
 mod singular_histories;

@@ -102,3 +102,49 @@ fn cost_converges_to_1e_minus_9_regular_and_near_s() {
         }
     }
 }
+
+// Moved from the unit tests of src/motion/quadrature.rs.
+mod unit {
+    use door::motion::quadrature::{gauss_legendre, Grading, Rule};
+
+    #[test]
+    fn gauss_legendre_integrates_polynomials_exactly() {
+        for m in 1..=20 {
+            let (x, w) = gauss_legendre(m);
+            for deg in 0..(2 * m) {
+                let got: f64 = x.iter().zip(&w).map(|(x, w)| w * x.powi(deg as i32)).sum();
+                let want = if deg % 2 == 1 {
+                    0.0
+                } else {
+                    2.0 / (deg as f64 + 1.0)
+                };
+                assert!(
+                    (got - want).abs() < 1e-13,
+                    "m={m} deg={deg}: {got} vs {want}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn graded_rule_is_sorted_inside_and_sums_to_t() {
+        let g = Grading {
+            levels: 12,
+            ratio: 0.2,
+            nodes: 6,
+        };
+        for n in [1, 2, 4] {
+            for (s, e) in [(Some(g), None), (None, Some(g)), (Some(g), Some(g))] {
+                let r = Rule::graded(2.0, n, 5, s, e);
+                assert!(r.t.windows(2).all(|p| p[0] < p[1]));
+                assert!(r.t[0] > 0.0 && *r.t.last().unwrap() < 2.0);
+                assert!(r.t[0] < 1e-6 || s.is_none());
+                let sum: f64 = r.w.iter().sum();
+                assert!((sum - 2.0).abs() < 1e-13);
+                // t³ exactly.
+                let i3: f64 = r.t.iter().zip(&r.w).map(|(t, w)| w * t * t * t).sum();
+                assert!((i3 - 4.0).abs() < 1e-12);
+            }
+        }
+    }
+}
