@@ -1,9 +1,9 @@
 //! Snapshots of the emitted code for tiny expressions: straight-line
 //! `let`s in arena order, shared nodes computed once, constants inlined.
 
-use codegen::emit;
-use codegen::expr::Arena;
-use codegen::model::{Arg, Function};
+use door_codegen::emit;
+use door_codegen::expr::Arena;
+use door_codegen::module::{Arg, Function, Ret};
 
 fn emit_one(text: &[&str], dims: Vec<usize>) -> String {
     emit_with(text, dims, "&[f64; 2]")
@@ -23,7 +23,7 @@ fn emit_with(text: &[&str], dims: Vec<usize>, ty: &'static str) -> String {
             ty,
             vars: vec![(x, "v[0]".to_owned()), (y, "v[1]".to_owned())],
         }],
-        dims,
+        ret: Ret::Array(dims),
         outputs,
         batched: ty.contains("Lanes"),
     };
@@ -47,7 +47,9 @@ pub fn f(v: &[f64; 2]) -> f64 {
 }
 
 #[test]
-fn batched_functions_work_lane_wise_with_splatted_constants() {
+fn batched_functions_loop_the_scalar_code_over_the_lanes() {
+    // Parameters and constants are shared; the batched input is read at
+    // lane l; LLVM vectorises the whole loop body.
     let got = emit_with(
         &["(* 2 (sin x))", "(/ 1 (powi y 2))"],
         vec![2],
@@ -57,11 +59,18 @@ fn batched_functions_work_lane_wise_with_splatted_constants() {
 /// Doc.
 #[inline(always)]
 pub fn f(v: &[math::Lanes; 2]) -> [math::Lanes; 2] {
-    let v0 = math::Lanes::sin(v[0]);
-    let v1 = math::Lanes::splat(2.0) * v0;
-    let v2 = v[1] * v[1];
-    let v3 = math::Lanes::splat(1.0) / v2;
-    [v1, v3]
+    let mut out = [[0.0; math::LANES]; 2];
+    for l in 0..math::LANES {
+        let v0 = math::sin(v[0].0[l]);
+        let v1 = 2.0 * v0;
+        let v2 = v[1].0[l] * v[1].0[l];
+        let v3 = 1.0 / v2;
+        let lane = [v1, v3];
+        for (o, v) in out.iter_mut().zip(lane) {
+            o[l] = v;
+        }
+    }
+    [math::Lanes(out[0]), math::Lanes(out[1])]
 }
 ";
     assert_eq!(got, want);

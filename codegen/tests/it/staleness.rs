@@ -5,8 +5,8 @@
 use std::path::Path;
 use std::process::Command;
 
-use codegen::emit::REGENERATE;
-use codegen::generate::{generate_default, opcounts_markdown, workspace_root};
+use door_codegen::emit::REGENERATE;
+use door_codegen::generate::{generate_default, opcounts_markdown, workspace_root};
 
 #[test]
 fn checked_in_files_are_up_to_date() {
@@ -53,7 +53,7 @@ fn generation_is_deterministic_in_process() {
 
 fn run_into(dir: &Path) {
     let _ = std::fs::remove_dir_all(dir);
-    let status = Command::new(env!("CARGO_BIN_EXE_codegen"))
+    let status = Command::new(env!("CARGO_BIN_EXE_door-codegen"))
         .arg("--out")
         .arg(dir)
         .output()
