@@ -9,17 +9,17 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 
-use codegen::params::ParamsFile;
-use door::cost::{Cost, NodeMaps};
-use door::dynamics::{Base, DoorState, Dynamics, Sample};
-use door::generated_model::GeneratedModel;
-use door::grid::{solve_grid, GridOptions};
-use door::handwritten::Handwritten;
-use door::optimizer::{Optimizer, Options};
-use door::reach::{Reach, Reachability};
+use door::base::{BaseSolver, Options};
+use door::cost::Cost;
+use door::dynamics::generated::GeneratedModel;
+use door::dynamics::handwritten::Handwritten;
+use door::dynamics::reach::{Reach, Reachability};
+use door::dynamics::{Base, DoorState, Dynamics, Kernel, Sample};
+use door::motion::{NodeMaps, RestEnds, SplineMap, Subspace};
+use door::params::ParamsFile;
 use door::reproduce::COARSE;
-use door::solver::Coordinates;
-use door::spline::{RestEnds, SplineMap, Subspace};
+use door::search::{solve_grid, GridOptions};
+use door::solve::Coordinates;
 
 /// The paper's fine-grid optimum (Sec. V).
 const OPTIMUM: Base = [-0.911, -0.911];
@@ -27,7 +27,7 @@ const OPTIMUM: Base = [-0.911, -0.911];
 const STATE: DoorState = [0.8, 1.1, -0.4];
 
 fn paper() -> ParamsFile {
-    codegen::params::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("params/paper.toml"))
+    door::params::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("params/paper.toml"))
         .expect("params/paper.toml")
 }
 
@@ -59,19 +59,19 @@ fn kernels(c: &mut Criterion) {
     let x = [STATE[0], STATE[1], STATE[2], OPTIMUM[0], OPTIMUM[1]];
 
     let mut g = c.benchmark_group("kernel");
-    g.bench_function("generated", |b| b.iter(|| gen.kernel(black_box(&x))));
+    g.bench_function("generated", |b| b.iter(|| gen.model().kernel(black_box(&x))));
     g.bench_function("handwritten", |b| {
         b.iter(|| hand.sample(black_box(&STATE), black_box(&OPTIMUM)))
     });
     // τ and F only: θ is never formed, so no atan2 (the full kernel spends
     // about 40 % of its time in its two atan2 calls).
     g.bench_function("generated_torque_force", |b| {
-        b.iter(|| gen.torque_force(black_box(&x)))
+        b.iter(|| gen.model().torque_force(black_box(&x)))
     });
     g.finish();
 
     let mut g = c.benchmark_group("kernel_grad");
-    g.bench_function("generated", |b| b.iter(|| gen.kernel_grad(black_box(&x))));
+    g.bench_function("generated", |b| b.iter(|| gen.model().kernel_grad(black_box(&x))));
     // Forward-mode dual numbers measured faster than central differences
     // (see BENCHMARKS.md), so they are the hand-written side.
     g.bench_function("handwritten", |b| {
@@ -82,7 +82,7 @@ fn kernels(c: &mut Criterion) {
     });
     // What the optimiser's hot loop calls: τ and ∂τ/∂(φ, φ̇, φ̈) only.
     g.bench_function("generated_torque_state", |b| {
-        b.iter(|| gen.torque_grad_state(black_box(&x)))
+        b.iter(|| gen.model().torque_grad_state(black_box(&x)))
     });
     g.finish();
 }
@@ -110,7 +110,7 @@ fn at_optimum<D: Dynamics>(d: &D, p: &ParamsFile) -> AtOptimum {
         .rule(map.duration(), map.segments(), margins, interior)
         .expect("a rule within the cap");
     let maps = NodeMaps::new(&map, &free, &rule);
-    let opt = Optimizer::new(d, &p.mechanism, &p.task, opts);
+    let opt = BaseSolver::new(d, &p.mechanism, &p.task, opts);
     let rep = opt.solve_at(OPTIMUM, None).report.expect("a solve");
     let coords = Coordinates {
         n_knots: free.n_knots(),
@@ -129,10 +129,11 @@ fn at_optimum<D: Dynamics>(d: &D, p: &ParamsFile) -> AtOptimum {
 fn cost_grad_one<D: Dynamics>(c: &mut Criterion, name: &str, d: &D, p: &ParamsFile) {
     let at = at_optimum(d, p);
     let cost = Cost {
-        dynamics: d,
+        kernel: d,
         base: OPTIMUM,
         maps: &at.maps,
         window: at.window,
+        limit: None,
     };
     let mut grad = vec![0.0; at.y.len()];
     let mut g = c.benchmark_group("cost_grad");
@@ -153,7 +154,7 @@ fn cost_grad(c: &mut Criterion) {
 }
 
 fn solve_one<D: Dynamics>(c: &mut Criterion, name: &str, d: &D, p: &ParamsFile) {
-    let opt = Optimizer::new(d, &p.mechanism, &p.task, Options::default());
+    let opt = BaseSolver::new(d, &p.mechanism, &p.task, Options::default());
     let mut g = c.benchmark_group("solve");
     g.bench_function(name, |b| b.iter(|| opt.solve_at(black_box(OPTIMUM), None)));
     g.finish();
@@ -163,7 +164,7 @@ fn solves(c: &mut Criterion) {
     let p = paper();
     let gen = GeneratedModel::for_mechanism(&p.mechanism);
     let hand = Handwritten::new(p.mechanism);
-    let r = Optimizer::new(&gen, &p.mechanism, &p.task, Options::default()).solve_at(OPTIMUM, None);
+    let r = BaseSolver::new(&gen, &p.mechanism, &p.task, Options::default()).solve_at(OPTIMUM, None);
     if let Some(rep) = &r.report {
         eprintln!(
             "solve: {} iterations, {} model passes, J = {:?}, {:?}",
@@ -177,7 +178,7 @@ fn solves(c: &mut Criterion) {
 fn grid(c: &mut Criterion) {
     let p = paper();
     let gen = GeneratedModel::for_mechanism(&p.mechanism);
-    let opt = Optimizer::new(&gen, &p.mechanism, &p.task, Options::default());
+    let opt = BaseSolver::new(&gen, &p.mechanism, &p.task, Options::default());
     let mut g = c.benchmark_group("grid");
     g.sample_size(10);
     g.measurement_time(Duration::from_secs(5));
