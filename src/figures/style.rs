@@ -30,25 +30,10 @@ pub(crate) const PALETTE: [RGBColor; 6] = [
     RGBColor(140, 86, 75),
 ];
 
-/// Viridis, sampled at nine evenly spaced points; `u` in [0, 1].
+/// Viridis (plotters' `ViridisRGB`, matplotlib's default map); `u` in [0, 1].
 pub(crate) fn viridis(u: f64) -> RGBColor {
-    const V: [(f64, f64, f64); 9] = [
-        (68.0, 1.0, 84.0),
-        (71.0, 44.0, 122.0),
-        (59.0, 81.0, 139.0),
-        (44.0, 113.0, 142.0),
-        (33.0, 144.0, 141.0),
-        (39.0, 173.0, 129.0),
-        (92.0, 200.0, 99.0),
-        (170.0, 220.0, 50.0),
-        (253.0, 231.0, 37.0),
-    ];
-    let s = u.clamp(0.0, 1.0) * (V.len() - 1) as f64;
-    let i = (s.floor() as usize).min(V.len() - 2);
-    let f = s - i as f64;
-    let mix = |a: f64, b: f64| (a + (b - a) * f).round() as u8;
-    let (a, b) = (V[i], V[i + 1]);
-    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+    use plotters::style::colors::colormaps::{ColorMap, ViridisRGB};
+    ViridisRGB.get_color_normalized(u.clamp(0.0, 1.0), 0.0, 1.0)
 }
 
 /// About `n` round tick values (1, 2 or 5 times a power of ten) in [lo, hi].
