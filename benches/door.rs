@@ -59,7 +59,9 @@ fn kernels(c: &mut Criterion) {
     let x = [STATE[0], STATE[1], STATE[2], OPTIMUM[0], OPTIMUM[1]];
 
     let mut g = c.benchmark_group("kernel");
-    g.bench_function("generated", |b| b.iter(|| gen.model().kernel(black_box(&x))));
+    g.bench_function("generated", |b| {
+        b.iter(|| gen.model().kernel(black_box(&x)))
+    });
     g.bench_function("handwritten", |b| {
         b.iter(|| hand.sample(black_box(&STATE), black_box(&OPTIMUM)))
     });
@@ -71,7 +73,9 @@ fn kernels(c: &mut Criterion) {
     g.finish();
 
     let mut g = c.benchmark_group("kernel_grad");
-    g.bench_function("generated", |b| b.iter(|| gen.model().kernel_grad(black_box(&x))));
+    g.bench_function("generated", |b| {
+        b.iter(|| gen.model().kernel_grad(black_box(&x)))
+    });
     // Forward-mode dual numbers measured faster than central differences
     // (see BENCHMARKS.md), so they are the hand-written side.
     g.bench_function("handwritten", |b| {
@@ -164,7 +168,8 @@ fn solves(c: &mut Criterion) {
     let p = paper();
     let gen = GeneratedModel::for_mechanism(&p.mechanism);
     let hand = Handwritten::new(p.mechanism);
-    let r = BaseSolver::new(&gen, &p.mechanism, &p.task, Options::default()).solve_at(OPTIMUM, None);
+    let r =
+        BaseSolver::new(&gen, &p.mechanism, &p.task, Options::default()).solve_at(OPTIMUM, None);
     if let Some(rep) = &r.report {
         eprintln!(
             "solve: {} iterations, {} model passes, J = {:?}, {:?}",

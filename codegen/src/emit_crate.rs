@@ -184,12 +184,14 @@ fn method(f: &Function, all: &[&Module]) -> TokenStream {
     }
     let wide = [("avx2", "avx2"), ("avx512", "avx512f")].map(|(suffix, feature)| {
         let name = format_ident!("{}_{}", f.name, suffix);
-        let doc = format!(
-            " [`Model::{}`] compiled for {feature}: call it only where the CPU has it.",
-            f.name
-        );
+        let safety = format!(" The CPU must have {feature} (`is_x86_feature_detected!`).");
+        let doc = format!(" [`Model::{}`] compiled for {feature}.", f.name);
         quote! {
             #[doc = #doc]
+            #[doc = ""]
+            #[doc = " # Safety"]
+            #[doc = ""]
+            #[doc = #safety]
             #[cfg(target_arch = "x86_64")]
             #[target_feature(enable = #feature)]
             pub fn #name(&self, #(#params),*) -> #ret #body

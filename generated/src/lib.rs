@@ -345,7 +345,11 @@ impl Model {
             Model::Generic(p) => generic::torque_grad_state_lanes(p, x),
         }
     }
-    /// [`Model::torque_grad_state_lanes`] compiled for avx2: call it only where the CPU has it.
+    /// [`Model::torque_grad_state_lanes`] compiled for avx2.
+    ///
+    /// # Safety
+    ///
+    /// The CPU must have avx2 (`is_x86_feature_detected!`).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     pub fn torque_grad_state_lanes_avx2(
@@ -358,7 +362,11 @@ impl Model {
             Model::Generic(p) => generic::torque_grad_state_lanes(p, x),
         }
     }
-    /// [`Model::torque_grad_state_lanes`] compiled for avx512f: call it only where the CPU has it.
+    /// [`Model::torque_grad_state_lanes`] compiled for avx512f.
+    ///
+    /// # Safety
+    ///
+    /// The CPU must have avx512f (`is_x86_feature_detected!`).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f")]
     pub fn torque_grad_state_lanes_avx512(
@@ -388,7 +396,11 @@ impl Model {
             Model::Generic(p) => generic::limit_terms_lanes(p, x),
         }
     }
-    /// [`Model::limit_terms_lanes`] compiled for avx2: call it only where the CPU has it.
+    /// [`Model::limit_terms_lanes`] compiled for avx2.
+    ///
+    /// # Safety
+    ///
+    /// The CPU must have avx2 (`is_x86_feature_detected!`).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
     pub fn limit_terms_lanes_avx2(
@@ -401,7 +413,11 @@ impl Model {
             Model::Generic(p) => generic::limit_terms_lanes(p, x),
         }
     }
-    /// [`Model::limit_terms_lanes`] compiled for avx512f: call it only where the CPU has it.
+    /// [`Model::limit_terms_lanes`] compiled for avx512f.
+    ///
+    /// # Safety
+    ///
+    /// The CPU must have avx512f (`is_x86_feature_detected!`).
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f")]
     pub fn limit_terms_lanes_avx512(

@@ -34,9 +34,12 @@ pub struct NoStep {
     pub evaluations: usize,
 }
 
+/// A function that may have no value at a point.
+type Partial<'f> = &'f mut dyn FnMut(&[f64]) -> Option<f64>;
+
 /// f along the line, for argmin: +∞ where f has no value.
 struct Line<'f> {
-    f: RefCell<&'f mut dyn FnMut(&[f64]) -> Option<f64>>,
+    f: RefCell<Partial<'f>>,
     evaluations: Cell<usize>,
 }
 

@@ -4,6 +4,8 @@
 //! Usage: `embed [PHI PHI_D PHI_DD X_B Y_B [DOOR_MASS]]`; without
 //! arguments it uses a mid-motion state and the file's door mass.
 
+// The file holds every evaluator and output struct; this example uses one.
+#[allow(dead_code)]
 mod my_arm {
     include!(concat!(env!("OUT_DIR"), "/my_arm.rs"));
 }
