@@ -105,7 +105,6 @@ impl AccelMap {
     pub fn new(map: &SplineMap, sub: &Subspace) -> Self {
         let n = map.segments();
         let dim = sub.dim();
-        let np = map.n_params();
         let h2 = map.step() * map.step();
         // φ̈ = (2ĉ2 + 6ĉ3 s + 12ĉ4 s² + 20ĉ5 s³)/h².
         let factor = [2.0, 6.0, 12.0, 20.0];
@@ -113,18 +112,8 @@ impl AccelMap {
         let mut off = vec![0.0; 4 * n];
         for i in 0..n {
             for (k, f) in factor.iter().enumerate() {
-                let (lrow, lc) = map.row(i, k + 2);
                 let dst = &mut lin[(4 * i + k) * dim..(4 * i + k + 1) * dim];
-                let mut c = lc;
-                for (r, &l) in lrow.iter().enumerate().take(np) {
-                    if l != 0.0 {
-                        let (prow, p0) = sub.row(r);
-                        for (d, p) in dst.iter_mut().zip(prow) {
-                            *d += l * p;
-                        }
-                        c += l * p0;
-                    }
-                }
+                let c = sub.coefficient(map, i, k + 2, dst);
                 dst.iter_mut().for_each(|d| *d *= f / h2);
                 off[4 * i + k] = c * f / h2;
             }

@@ -24,25 +24,13 @@ impl NodeMaps {
     pub fn new(map: &SplineMap, sub: &Subspace, rule: &Rule) -> Self {
         let dim = sub.dim();
         let n = map.segments();
-        let np = map.n_params();
         // Per piece: coefficient k as an affine function of y (Q_i = L_i P).
         let mut q = vec![0.0; n * 6 * dim];
         let mut q0 = vec![0.0; n * 6];
         for i in 0..n {
             for k in 0..=DEGREE {
-                let (lrow, lc) = map.row(i, k);
                 let dst = &mut q[(i * 6 + k) * dim..(i * 6 + k + 1) * dim];
-                let mut c = lc;
-                for (r, &l) in lrow.iter().enumerate().take(np) {
-                    if l != 0.0 {
-                        let (prow, p0) = sub.row(r);
-                        for (d, p) in dst.iter_mut().zip(prow) {
-                            *d += l * p;
-                        }
-                        c += l * p0;
-                    }
-                }
-                q0[i * 6 + k] = c;
+                q0[i * 6 + k] = sub.coefficient(map, i, k, dst);
             }
         }
         let h = map.step();

@@ -188,6 +188,24 @@ impl Subspace {
         (&self.p[r * self.dim..(r + 1) * self.dim], self.p0[r])
     }
 
+    /// Coefficient k of piece i as an affine function of y, row (L_i P)_k:
+    /// adds its y-coefficients to `dst` (length `dim`, usually zeroed) and
+    /// returns its constant.
+    pub fn coefficient(&self, map: &SplineMap, piece: usize, k: usize, dst: &mut [f64]) -> f64 {
+        let (lrow, lc) = map.row(piece, k);
+        let mut c = lc;
+        for (r, &l) in lrow.iter().enumerate().take(map.n_params()) {
+            if l != 0.0 {
+                let (prow, p0) = self.row(r);
+                for (d, p) in dst.iter_mut().zip(prow) {
+                    *d += l * p;
+                }
+                c += l * p0;
+            }
+        }
+        c
+    }
+
     /// The point of the subspace nearest (in ê, f̂) to Φ̂ with the given
     /// knots: y = [knots; Nᵀ(ef − ef_p)]. Used to start from the cubic.
     pub fn project(&self, phi_hat: &[f64]) -> Vec<f64> {
