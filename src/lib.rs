@@ -22,5 +22,6 @@ pub mod reproduce;
 pub mod search;
 pub mod singular;
 pub mod solve;
+pub mod text;
 
 pub use door_params as params;

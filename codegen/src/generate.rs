@@ -28,17 +28,19 @@ pub enum GenerateError {
         name: String,
         problem: String,
     },
-    #[error("{dir}: cannot list params files: {source}")]
+    // The io errors are not `source`s: the message already carries them,
+    // and a source would print twice in an error chain.
+    #[error("{dir}: cannot list params files: {reason}")]
     ListDir {
         dir: PathBuf,
-        source: std::io::Error,
+        reason: std::io::Error,
     },
     #[error("{dir}: no params files (*.toml)")]
     NoParams { dir: PathBuf },
-    #[error("{path}: cannot write: {source}")]
+    #[error("{path}: cannot write: {reason}")]
     Write {
         path: PathBuf,
-        source: std::io::Error,
+        reason: std::io::Error,
     },
 }
 
@@ -80,9 +82,9 @@ pub fn workspace_root() -> PathBuf {
 /// `Cargo.toml`, sorted by file name.
 pub fn default_params() -> Result<Vec<PathBuf>, GenerateError> {
     let dir = workspace_root().join("params");
-    let entries = std::fs::read_dir(&dir).map_err(|source| GenerateError::ListDir {
+    let entries = std::fs::read_dir(&dir).map_err(|reason| GenerateError::ListDir {
         dir: dir.clone(),
-        source,
+        reason,
     })?;
     let mut files: Vec<PathBuf> = entries
         .filter_map(|e| e.ok().map(|e| e.path()))

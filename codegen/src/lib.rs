@@ -70,9 +70,9 @@ pub fn generate(
     let out = out_dir.as_ref().join(format!("{name}.rs"));
     // Unchanged output keeps its mtime, so dependants do not rebuild.
     if std::fs::read_to_string(&out).ok().as_deref() != Some(text.as_str()) {
-        std::fs::write(&out, text).map_err(|source| GenerateError::Write {
+        std::fs::write(&out, text).map_err(|reason| GenerateError::Write {
             path: out.clone(),
-            source,
+            reason,
         })?;
     }
     Ok(out)

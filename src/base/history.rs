@@ -90,32 +90,127 @@ fn history_with<D: Dynamics>(
     samples: usize,
     fmax: Option<f64>,
 ) -> Vec<Instant> {
-    let limit = fmax.map(|f| ForceLimit::new(f, d.lengths(), d.hinge_inertia()));
+    let at = Instants::new(d, traj, base, duration, fmax);
     let samples = samples.max(2);
     (0..samples)
-        .map(|k| {
-            let t = duration * k as f64 / (samples - 1) as f64;
-            let e = traj.eval(t);
-            let phi = [e[0], e[1], e[2]];
-            let mut s = sample_at(d, traj, base, duration, t);
-            if let Some(l) = &limit {
-                let u = lever(&d.jacobian(&s.theta), phi[0]);
-                let (lim, excess) = l.apply_value(phi[0], &s, u, d.door_load(&phi));
-                s = lim;
-                if excess > 0.0 {
-                    s.tau = [f64::NAN; 2];
-                    s.force = [f64::NAN; 2];
-                }
-            }
-            let finite = |v: [f64; 2]| v.iter().all(|x| x.is_finite()).then_some(v);
-            Instant {
-                t,
-                phi,
-                tau: finite(s.tau),
-                force: finite(s.force),
-            }
-        })
+        .map(|k| at.at(duration * k as f64 / (samples - 1) as f64))
         .collect()
+}
+
+/// The history at any instant (the free or force-limited sample).
+pub struct Instants<'a, D: Dynamics> {
+    d: &'a D,
+    traj: &'a Trajectory,
+    base: Base,
+    duration: f64,
+    limit: Option<ForceLimit>,
+}
+
+impl<'a, D: Dynamics> Instants<'a, D> {
+    pub fn new(
+        d: &'a D,
+        traj: &'a Trajectory,
+        base: Base,
+        duration: f64,
+        fmax: Option<f64>,
+    ) -> Self {
+        let limit = fmax.map(|f| ForceLimit::new(f, d.lengths(), d.hinge_inertia()));
+        Instants {
+            d,
+            traj,
+            base,
+            duration,
+            limit,
+        }
+    }
+
+    /// The instant t ∈ [0, T].
+    pub fn at(&self, t: f64) -> Instant {
+        let d = self.d;
+        let e = self.traj.eval(t);
+        let phi = [e[0], e[1], e[2]];
+        let mut s = sample_at(d, self.traj, self.base, self.duration, t);
+        if let Some(l) = &self.limit {
+            let u = lever(&d.jacobian(&s.theta), phi[0]);
+            let (lim, excess) = l.apply_value(phi[0], &s, u, d.door_load(&phi));
+            s = lim;
+            if excess > 0.0 {
+                s.tau = [f64::NAN; 2];
+                s.force = [f64::NAN; 2];
+            }
+        }
+        let finite = |v: [f64; 2]| v.iter().all(|x| x.is_finite()).then_some(v);
+        Instant {
+            t,
+            phi,
+            tau: finite(s.tau),
+            force: finite(s.force),
+        }
+    }
+
+    /// [`peaks`] of `h` (a history of this motion on a uniform grid),
+    /// each refined to the true maximum in t by golden-section search over
+    /// the two sample intervals around it, so that it does not depend on
+    /// the number of samples.
+    pub fn refined_peaks(&self, h: &[Instant]) -> Peaks {
+        let coarse = peaks(h);
+        let dt = if h.len() > 1 { h[1].t - h[0].t } else { 0.0 };
+        let refine = |peak: Option<(f64, f64)>, f: &dyn Fn(&Instant) -> Option<f64>| {
+            let (v0, t0) = peak?;
+            let (lo, hi) = ((t0 - dt).max(0.0), (t0 + dt).min(self.duration));
+            let g = |t: f64| f(&self.at(t)).unwrap_or(f64::NEG_INFINITY);
+            let (t, v) = golden_max(&g, lo, hi);
+            Some(if v > v0 { (v, t) } else { (v0, t0) })
+        };
+        let norm = |i: &Instant| i.force.map(|f| f[0].hypot(f[1]));
+        let joint = |k: usize| move |i: &Instant| i.tau.map(|t| t[k].abs());
+        let joints = [
+            refine(coarse.joints[0], &joint(0)),
+            refine(coarse.joints[1], &joint(1)),
+        ];
+        let torque = match (joints[0], joints[1]) {
+            (Some(a), Some(b)) => Some(if b.0 > a.0 { b } else { a }),
+            (a, b) => a.or(b),
+        };
+        Peaks {
+            force: refine(coarse.force, &norm),
+            torque,
+            joints,
+        }
+    }
+}
+
+/// The maximiser of `f` on [lo, hi] (unimodal there) and its value.
+fn golden_max(f: &dyn Fn(f64) -> f64, lo: f64, hi: f64) -> (f64, f64) {
+    let r = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut a, mut b) = (lo, hi);
+    let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
+    let (mut fc, mut fd) = (f(c), f(d));
+    for _ in 0..80 {
+        if fc > fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - r * (b - a);
+            fc = f(c);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + r * (b - a);
+            fd = f(d);
+        }
+        if b - a < 1e-12 * (1.0 + hi.abs()) {
+            break;
+        }
+    }
+    // The ends too: a peak at t = 0 or T is not interior.
+    [(c, fc), (d, fd), (lo, f(lo)), (hi, f(hi))]
+        .into_iter()
+        .fold(
+            (c, f64::NEG_INFINITY),
+            |best, p| if p.1 > best.1 { p } else { best },
+        )
 }
 
 /// Peaks over a history: max ‖F‖, max |τ_i|, and where.
@@ -123,28 +218,39 @@ fn history_with<D: Dynamics>(
 pub struct Peaks {
     /// max ‖F‖ [N] and its time.
     pub force: Option<(f64, f64)>,
-    /// max over i and t of |τ_i| [N m] and its time.
+    /// max over i and t of |τ_i| [N m] (the largest joint torque) and its time.
     pub torque: Option<(f64, f64)>,
+    /// max over t of |τ_1| and of |τ_2| [N m], and their times.
+    pub joints: [Option<(f64, f64)>; 2],
 }
 
+/// The peaks among the samples of a history.
 pub fn peaks(h: &[Instant]) -> Peaks {
     let mut force: Option<(f64, f64)> = None;
-    let mut torque: Option<(f64, f64)> = None;
+    let mut joints: [Option<(f64, f64)>; 2] = [None; 2];
+    let more = |m: &mut Option<(f64, f64)>, v: f64, t: f64| {
+        if m.is_none_or(|(b, _)| v > b) {
+            *m = Some((v, t));
+        }
+    };
     for i in h {
         if let Some(f) = i.force {
-            let n = f[0].hypot(f[1]);
-            if force.is_none_or(|(m, _)| n > m) {
-                force = Some((n, i.t));
-            }
+            more(&mut force, f[0].hypot(f[1]), i.t);
         }
         if let Some(t) = i.tau {
-            let n = t[0].abs().max(t[1].abs());
-            if torque.is_none_or(|(m, _)| n > m) {
-                torque = Some((n, i.t));
-            }
+            more(&mut joints[0], t[0].abs(), i.t);
+            more(&mut joints[1], t[1].abs(), i.t);
         }
     }
-    Peaks { force, torque }
+    let torque = match (joints[0], joints[1]) {
+        (Some(a), Some(b)) => Some(if b.0 > a.0 { b } else { a }),
+        (a, b) => a.or(b),
+    };
+    Peaks {
+        force,
+        torque,
+        joints,
+    }
 }
 
 /// CSV text: t, φ, φ̇, φ̈, τ1, τ2, F1, F2; an empty field where no finite

@@ -350,7 +350,7 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
                             interior * self.reach.reach_max(),
                             self.opts.quad.max_nodes_per_segment
                         );
-                        return result(PointStatus::Failed { reason }, None, None, 0);
+                        return result(PointStatus::Unresolved { reason }, None, None, 0);
                     }
                 };
                 let maps = own.as_ref().unwrap_or(&self.regular);

@@ -1,6 +1,5 @@
 //! Per-base-location outcome: `ok | unreachable | singular | infeasible |
-//! failed`, each
-//! with a reason. Costs travel as `Option<f64>` beside the status, never as
+//! unresolved | failed`, each with a reason. Costs travel as `Option<f64>` beside the status, never as
 //! NaN or infinity.
 
 use std::fmt;
@@ -26,19 +25,24 @@ pub enum PointStatus {
     /// would do. Feasibility depends on the motion only, so this holds at
     /// every reachable base alike.
     Infeasible { reason: String, min_fmax: f64 },
+    /// Not attempted: resolving the motion here would need more quadrature
+    /// nodes than the cap (the knob passes very near the arm's reach limit
+    /// mid-motion). Not a solver failure.
+    Unresolved { reason: String },
     /// The solver did not converge (iteration limit, line-search failure...),
     /// or the result failed its checks.
     Failed { reason: String },
 }
 
 impl PointStatus {
-    /// "ok", "unreachable", "singular", "infeasible" or "failed".
+    /// "ok", "unreachable", "singular", "infeasible", "unresolved" or "failed".
     pub fn label(&self) -> &'static str {
         match self {
             PointStatus::Ok => "ok",
             PointStatus::Unreachable { .. } => "unreachable",
             PointStatus::Singular { .. } => "singular",
             PointStatus::Infeasible { .. } => "infeasible",
+            PointStatus::Unresolved { .. } => "unresolved",
             PointStatus::Failed { .. } => "failed",
         }
     }
@@ -50,6 +54,7 @@ impl PointStatus {
             PointStatus::Unreachable { reason }
             | PointStatus::Singular { reason, .. }
             | PointStatus::Infeasible { reason, .. }
+            | PointStatus::Unresolved { reason }
             | PointStatus::Failed { reason } => Some(reason),
         }
     }

@@ -28,12 +28,12 @@ pub struct Common {
     /// Mechanism and task file (TOML); default: the paper's, built in.
     #[arg(long, global = true, value_name = "FILE")]
     pub params: Option<PathBuf>,
-    /// Door-angle spline: quintic (the paper's) or cubic (Remark 4).
-    #[arg(long, global = true, value_enum, default_value_t = SplineArg::Quintic)]
-    pub spline: SplineArg,
-    /// Dynamics implementation.
-    #[arg(long, global = true, value_enum, default_value_t = EvaluatorArg::Generated)]
-    pub evaluator: EvaluatorArg,
+    /// Door-angle spline: quintic (the paper's, the default) or cubic (Remark 4).
+    #[arg(long, global = true, value_enum)]
+    pub spline: Option<SplineArg>,
+    /// Dynamics implementation [default: generated].
+    #[arg(long, global = true, value_enum)]
+    pub evaluator: Option<EvaluatorArg>,
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -69,16 +69,21 @@ pub struct OptimizeArgs {
     pub base: String,
     /// Hand-force limit ‖F‖ ≤ F_max [N] (Sec. VII).
     #[arg(long, value_name = "NEWTONS", allow_hyphen_values = true)]
-    pub fmax: Option<f64>,
+    pub fmax: Option<String>,
     /// Print one JSON object instead of text.
     #[arg(long)]
     pub json: bool,
-    /// Write time histories t, φ, φ̇, φ̈, τ1, τ2, F1, F2 to FILE.
+    /// Write time histories t, φ, φ̇, φ̈, τ1, τ2, F1, F2 to FILE (its
+    /// folder must exist).
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
-    /// Samples of the CSV's uniform time grid (t = 0 and t = T included).
+    /// Samples of the CSV's uniform time grid (t = 0 and t = T included),
+    /// 2 to 100001 (more needs --yes).
     #[arg(long, default_value_t = 201)]
     pub samples: usize,
+    /// Write even a very long CSV.
+    #[arg(long)]
+    pub yes: bool,
 }
 
 #[derive(Args, Debug)]
@@ -91,23 +96,25 @@ pub struct GridArgs {
     pub y: String,
     /// Grid step Δ [m].
     #[arg(long, value_name = "D", allow_hyphen_values = true)]
-    pub step: f64,
+    pub step: String,
     /// Refine the best grid point continuously (to 1e-6 m).
     #[arg(long)]
     pub refine: bool,
     /// Hand-force limit ‖F‖ ≤ F_max [N] (Sec. VII).
     #[arg(long, value_name = "NEWTONS", allow_hyphen_values = true)]
-    pub fmax: Option<f64>,
+    pub fmax: Option<String>,
     /// Print exactly one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
-    /// Run even a grid estimated to take very long.
+    /// Run even a grid with over a million points or estimated to take
+    /// over ten minutes.
     #[arg(long)]
     pub yes: bool,
 }
 
 #[derive(Args, Debug)]
 pub struct SingularArgs {
+    /// Print one JSON object instead of text.
     #[arg(long)]
     pub json: bool,
 }
@@ -128,11 +135,15 @@ pub struct PlotArgs {
 
 /// Parses "MIN:MAX".
 pub fn parse_range(s: &str, what: &str) -> Result<(f64, f64), String> {
-    let (a, b) = s
-        .split_once(':')
-        .ok_or_else(|| format!("--{what} {s:?}: expected MIN:MAX, e.g. -1:0"))?;
+    let parts: Vec<&str> = s.split(':').collect();
+    if parts.len() != 2 {
+        return Err(format!(
+            "--{what} {s:?}: expected MIN:MAX, two numbers and one colon (e.g. -1:0), got {} part(s)",
+            parts.len()
+        ));
+    }
     let num = |t: &str| finite(t, s, what);
-    let (lo, hi) = (num(a)?, num(b)?);
+    let (lo, hi) = (num(parts[0])?, num(parts[1])?);
     if lo > hi {
         return Err(format!("--{what} {s:?}: MIN {lo} is greater than MAX {hi}"));
     }
@@ -141,18 +152,30 @@ pub fn parse_range(s: &str, what: &str) -> Result<(f64, f64), String> {
 
 /// Parses "X,Y".
 pub fn parse_point(s: &str, what: &str) -> Result<[f64; 2], String> {
-    let (a, b) = s
-        .split_once(',')
-        .ok_or_else(|| format!("--{what} {s:?}: expected X,Y, e.g. -0.9,-0.9"))?;
+    let parts: Vec<&str> = s.split(',').collect();
+    if parts.len() != 2 {
+        return Err(format!(
+            "--{what} {s:?}: expected X,Y, two numbers (e.g. -0.9,-0.9), got {} number(s)",
+            parts.len()
+        ));
+    }
     let num = |t: &str| finite(t, s, what);
-    Ok([num(a)?, num(b)?])
+    Ok([num(parts[0])?, num(parts[1])?])
+}
+
+/// Parses one number given alone as an option's value.
+pub fn parse_number(s: &str, what: &str) -> Result<f64, String> {
+    finite(s, s, what)
 }
 
 /// One finite number of an option's value `s`, or an error naming it.
 fn finite(t: &str, s: &str, what: &str) -> Result<f64, String> {
-    t.trim()
-        .parse::<f64>()
-        .ok()
-        .filter(|v| v.is_finite())
-        .ok_or_else(|| format!("--{what} {s:?}: {t:?} is not a finite number"))
+    match t.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(v) if v.is_nan() => Err(format!("--{what} {s:?}: {t:?} is not a number")),
+        Ok(_) => Err(format!(
+            "--{what} {s:?}: {t:?} is not a finite number (beyond ±1.8e308)"
+        )),
+        Err(_) => Err(format!("--{what} {s:?}: {t:?} is not a finite number")),
+    }
 }

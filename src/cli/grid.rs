@@ -1,40 +1,53 @@
 //! `door-opt grid`: the base-location grid search (Sec. IV-B), optionally
 //! refined continuously from its best point.
+//!
+//! The grid is counted before anything is allocated, refused when it is
+//! very large or slow unless `--yes`, and solved in chunks of rows whose
+//! points are printed (JSON) or counted (text) as they come, so memory
+//! stays bounded whatever the grid's size.
 
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
 use std::time::Instant;
 
 use anyhow::anyhow;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
-use door::base::BaseSolver;
-use door::dynamics::{Dynamics, Kernel};
-use door::search::{refine, solve_grid, GridOptions, GridSpec, RefineOptions};
+use door::base::{BaseResult, BaseSolver, PointStatus};
+use door::dynamics::Dynamics;
+use door::search::{refine, solve_rows, GridOptions, GridSpec, GridSummary, RefineOptions};
 
-use super::args::{parse_range, Common, GridArgs};
-use super::common::{check_fmax, runtime, usage, CmdResult, Setup};
+use super::args::{parse_number, parse_range, Common, GridArgs};
+use super::common::{check_fmax, num, runtime, usage, CmdResult, Setup};
+use super::optimize::merge;
 
 /// Grids estimated to run longer than this need `--yes`.
 const LONG_RUN_S: f64 = 600.0;
+/// Grids with more points than this need `--yes`.
+pub const LARGE_GRID: usize = 1_000_000;
 
 pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
     let x = parse_range(&a.x, "x").map_err(|e| usage(anyhow!(e)))?;
     let y = parse_range(&a.y, "y").map_err(|e| usage(anyhow!(e)))?;
-    let fmax = check_fmax(a.fmax)?;
-    let spec = GridSpec { x, y, step: a.step };
+    let step = parse_number(&a.step, "step").map_err(|e| usage(anyhow!(e)))?;
+    let fmax = check_fmax(a.fmax.as_deref())?;
+    let spec = GridSpec { x, y, step };
     let n = spec.count().map_err(usage)?;
     let mut setup = Setup::new(c)?;
     setup.options.fmax = fmax;
     let file = &setup.source.file;
     door::with_evaluator!(&setup.evaluator, d => {
         let opt = BaseSolver::new(d, &file.mechanism, &file.task, setup.options);
-        let points = spec.points().map_err(usage)?;
         if !a.yes {
-            let est = estimate_seconds(&opt, &points);
-            if est > LONG_RUN_S {
+            let est = estimate_seconds(&opt, &spec, n);
+            if est > LONG_RUN_S || n > LARGE_GRID {
+                let size = if n > LARGE_GRID {
+                    format!(", more than the {LARGE_GRID} allowed without --yes,")
+                } else {
+                    String::new()
+                };
                 return Err(usage(anyhow!(
-                    "this grid has {n} points and would take about {} on this machine; \
+                    "this grid has {n} points{size} and would take about {} on this machine; \
                      use a coarser --step or a smaller region, or pass --yes to run it anyway",
                     human(est)
                 )));
@@ -43,86 +56,148 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
         let bar = progress_bar(n as u64);
         let tick = || bar.inc(1);
         let start = Instant::now();
-        let g = solve_grid(&opt, &spec, &GridOptions::default(), Some(&tick)).map_err(usage)?;
+        let mut summary = GridSummary::default();
+        let mut lowest_rest: Option<(f64, [f64; 2])> = None;
+        let stdout = std::io::stdout();
+        let mut out = std::io::BufWriter::new(stdout.lock());
+        let mut first = true;
+        if a.json {
+            let _ = write!(out, "{{\"points\":[");
+        }
+        solve_rows(&opt, &spec, &GridOptions::default(), Some(&tick), |_, row| {
+            for p in &row {
+                summary.add(p);
+                if let PointStatus::Singular { rest_cost: Some(c), .. } = &p.status {
+                    if lowest_rest.is_none_or(|(b, _)| *c < b) {
+                        lowest_rest = Some((*c, p.base()));
+                    }
+                }
+                if a.json {
+                    let sep = if first { "" } else { "," };
+                    first = false;
+                    let _ = write!(out, "{sep}{}", point_json(p));
+                }
+            }
+        })
+        .map_err(usage)?;
         bar.finish_and_clear();
-        let refined = match (a.refine, g.best()) {
+        let best = summary.best.clone();
+        let refined = match (a.refine, &best) {
             (true, Some(b)) => refine(&opt, b, &RefineOptions::default()).ok(),
             _ => None,
         };
         let elapsed = start.elapsed().as_secs_f64();
-        let best = g.best();
+        let counts: serde_json::Map<String, serde_json::Value> = summary
+            .counts
+            .iter()
+            .map(|(l, k)| ((*l).to_owned(), json!(k)))
+            .collect();
         if a.json {
-            let pts: Vec<_> = g
-                .points
-                .iter()
-                .map(|p| {
-                    json!({"x": p.x, "y": p.y, "cost": p.cost, "status": p.status.label(),
-                           "reason": p.status.reason()})
-                })
-                .collect();
-            let v = json!({
-                "best": best.map(|b| json!({"x": b.x, "y": b.y, "cost": b.cost})),
+            let mut v = setup.run_json();
+            merge(&mut v, json!({
+                "best": best.as_ref().map(|b| json!({"x": b.x, "y": b.y, "cost": b.cost})),
                 "refined": refined.as_ref().map(|r| json!({
                     "x": r.x, "y": r.y, "cost": r.cost, "iterations": r.iterations,
                     "stop": r.stop, "grad_norm": r.grad_norm})),
-                "points": pts,
-                "params": setup.source.origin,
-                "evaluator": d.name(),
-                "fmax": fmax,
+                "lowest_rest_cost": lowest_rest.map(|(c, b)| json!({"x": b[0], "y": b[1], "rest_cost": c})),
+                "counts": counts,
                 "min_fmax": opt.min_fmax(),
+                "grid": {"x": [x.0, x.1], "y": [y.0, y.1], "step": step, "points": n},
                 "elapsed_s": elapsed,
-            });
-            println!("{v}");
+            }));
+            // The points came first; the rest of the object follows.
+            let rest = v.to_string();
+            let _ = write!(out, "],{}", &rest[1..]);
+            let _ = writeln!(out);
         } else {
-            let count = |label: &str| g.points.iter().filter(|p| p.status.label() == label).count();
-            println!("{}", setup.describe());
+            let _ = writeln!(out, "{}", setup.describe());
             if let Some(f) = fmax {
-                println!(
+                let _ = writeln!(
+                    out,
                     "force limit: |F| <= F_max = {f} N (the smallest feasible F_max for these \
                      splines is {:.4} N)",
                     opt.min_fmax().unwrap_or(f64::NAN)
                 );
             }
-            println!(
-                "grid x {}:{} y {}:{} step {}: {n} points ({} ok, {} unreachable, {} singular, {} infeasible, {} failed) in {elapsed:.3} s",
-                x.0, x.1, y.0, y.1, a.step,
-                count("ok"), count("unreachable"), count("singular"), count("infeasible"),
-                count("failed")
+            let listed: Vec<String> = ["ok", "unreachable", "singular", "infeasible", "unresolved", "failed"]
+                .iter()
+                .map(|l| format!("{} {l}", summary.count(l)))
+                .collect();
+            let _ = writeln!(
+                out,
+                "grid x {}:{} y {}:{} step {}: {n} points ({}) in {elapsed:.3} s",
+                num(x.0), num(x.1), num(y.0), num(y.1), num(step), listed.join(", ")
             );
-            match best {
-                Some(b) => println!(
-                    "best grid point: ({:.4}, {:.4}) m, J = {:.6} N^2 m^2 s",
-                    b.x, b.y, b.cost.unwrap_or(f64::NAN)
-                ),
-                None => println!("best grid point: none (no point could be solved)"),
+            match &best {
+                Some(b) => {
+                    let _ = writeln!(
+                        out,
+                        "best grid point: ({:.4}, {:.4}) m, J = {:.6} N^2 m^2 s",
+                        b.x, b.y, b.cost.unwrap_or(f64::NAN)
+                    );
+                }
+                None => {
+                    let _ = writeln!(out, "best grid point: none (no point could be solved)");
+                }
+            }
+            if let Some((c, b)) = lowest_rest {
+                let _ = writeln!(
+                    out,
+                    "lowest rest-enforced cost at a singular point: J = {c:.6} N^2 m^2 s at \
+                     ({:.4}, {:.4}) m (never a candidate optimum)",
+                    b[0], b[1]
+                );
             }
             if let Some(r) = &refined {
-                println!(
-                    "refined optimum: ({:.7}, {:.7}) m, J = {:.6} N^2 m^2 s ({} iterations, stop: {:?})",
+                let _ = writeln!(
+                    out,
+                    "refined optimum: ({:.7}, {:.7}) m, J = {:.6} N^2 m^2 s ({} iterations, stop: {})",
                     r.x, r.y, r.cost, r.iterations, r.stop
                 );
             } else if a.refine {
-                println!("refined optimum: none");
+                let _ = writeln!(out, "refined optimum: none");
             }
         }
-        if let Some(p) = g.points.iter().find(|p| p.status.label() == "infeasible") {
-            if best.is_none() {
-                return Err(runtime(anyhow!("infeasible at every usable base: {}", p.status)));
-            }
-        }
-        if g.points.iter().all(|p| p.status.label() == "unreachable") {
-            return Err(usage(anyhow!(
-                "no base location in x {}:{} y {}:{} can reach the knob's whole path",
-                x.0, x.1, y.0, y.1
-            )));
-        }
-        if best.is_none() {
-            return Err(runtime(anyhow!(
-                "no grid point could be solved: every point is unreachable, singular or failed"
-            )));
-        }
-        Ok(())
+        let _ = out.flush();
+        drop(out);
+        exit_status(&summary, &spec)
     })
+}
+
+/// One grid rule for the exit code: 0 when the grid has a best point; 2
+/// when no point can reach the knob (the region is bad input); 1 otherwise.
+fn exit_status(summary: &GridSummary, spec: &GridSpec) -> CmdResult {
+    if summary.best.is_some() {
+        return Ok(());
+    }
+    if summary.count("unreachable") == summary.total() {
+        return Err(usage(anyhow!(
+            "no base location of the grid x {}:{} y {}:{} at step {} can reach the knob's whole \
+             path",
+            num(spec.x.0),
+            num(spec.x.1),
+            num(spec.y.0),
+            num(spec.y.1),
+            num(spec.step)
+        )));
+    }
+    if summary.count("infeasible") > 0 {
+        return Err(runtime(anyhow!(
+            "infeasible at every usable base: no motion of these splines meets the limits"
+        )));
+    }
+    Err(runtime(anyhow!(
+        "no grid point could be solved: every point is unreachable, singular, unresolved or failed"
+    )))
+}
+
+fn point_json(p: &BaseResult) -> serde_json::Value {
+    let rest_cost = match &p.status {
+        PointStatus::Singular { rest_cost, .. } => *rest_cost,
+        _ => None,
+    };
+    json!({"x": p.x, "y": p.y, "cost": p.cost, "status": p.status.label(),
+           "reason": p.status.reason(), "rest_cost": rest_cost})
 }
 
 fn progress_bar(n: u64) -> ProgressBar {
@@ -136,24 +211,31 @@ fn progress_bar(n: u64) -> ProgressBar {
     bar
 }
 
-/// Seconds the whole grid would take, from a few timed solves.
-fn estimate_seconds<D: Dynamics>(opt: &BaseSolver<'_, D>, points: &[[f64; 2]]) -> f64 {
-    if points.len() <= 2000 {
+/// Seconds the whole grid would take, from a few timed solves spread over
+/// it (no point list is built).
+fn estimate_seconds<D: Dynamics>(opt: &BaseSolver<'_, D>, spec: &GridSpec, n: usize) -> f64 {
+    if n <= 2000 {
         return 0.0;
     }
+    let Ok((nx, ny)) = spec.shape() else {
+        return 0.0;
+    };
     let probes = 8;
     let start = Instant::now();
     for k in 0..probes {
-        opt.solve_at(points[k * (points.len() - 1) / (probes - 1)], None);
+        let flat = k * (n - 1) / (probes - 1);
+        opt.solve_at(spec.point(flat % nx, (flat / nx).min(ny - 1)), None);
     }
     let per = start.elapsed().as_secs_f64() / probes as f64;
-    per * points.len() as f64 / rayon::current_num_threads() as f64
+    per * n as f64 / rayon::current_num_threads() as f64
 }
 
 fn human(s: f64) -> String {
     if s > 3600.0 {
         format!("{:.1} hours", s / 3600.0)
-    } else {
+    } else if s >= 60.0 {
         format!("{:.0} minutes", s / 60.0)
+    } else {
+        format!("{s:.0} seconds")
     }
 }

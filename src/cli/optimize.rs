@@ -3,18 +3,32 @@
 use anyhow::{anyhow, Context};
 use serde_json::json;
 
-use door::base::history::{history, history_limited, peaks, to_csv};
-use door::base::{BaseSolver, PointStatus};
-use door::dynamics::Kernel;
+use door::base::history::{history, history_limited, to_csv, Instants};
+use door::base::{BaseResult, BaseSolver, PointStatus};
+use door::dynamics::Dynamics;
 
 use super::args::{parse_point, Common, OptimizeArgs};
-use super::common::{check_fmax, runtime, usage, CmdResult, Setup};
+use super::common::{check_fmax, check_output_file, num, runtime, usage, CmdResult, Setup};
+
+/// Samples a CSV may have without --yes (about 15 MB).
+pub const MAX_SAMPLES: usize = 100_001;
 
 pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
     let base = parse_point(&a.base, "base").map_err(|e| usage(anyhow!(e)))?;
-    let fmax = check_fmax(a.fmax)?;
+    let fmax = check_fmax(a.fmax.as_deref())?;
     if a.samples < 2 {
         return Err(usage(anyhow!("--samples {}: need at least 2", a.samples)));
+    }
+    if a.samples > MAX_SAMPLES && !a.yes {
+        return Err(usage(anyhow!(
+            "--samples {}: more than {MAX_SAMPLES} would write a CSV of about {} MB; \
+             pass --yes to write it anyway",
+            a.samples,
+            a.samples * 150 / 1_000_000
+        )));
+    }
+    if let Some(path) = &a.csv {
+        check_output_file(path, "csv")?;
     }
     let mut setup = Setup::new(c)?;
     setup.options.fmax = fmax;
@@ -22,44 +36,50 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
     door::with_evaluator!(&setup.evaluator, d => {
         let opt = BaseSolver::new(d, &file.mechanism, &file.task, setup.options);
         let r = opt.solve_at(base, None);
-        let report = r.report.as_ref();
-        // With a limit the histories show the limited τ and F the cost used.
-        let hist = report.map(|rep| {
-            let traj = opt.trajectory(&rep.phi);
-            let t = file.task.duration;
-            match fmax {
-                Some(f) => history_limited(d, &traj, base, t, a.samples, f),
-                None => history(d, &traj, base, t, a.samples),
+        let motion = Motion::of(&opt, d, &r, fmax, a.samples);
+        let csv = match (&a.csv, &motion) {
+            (Some(path), Ok(m)) => {
+                door::io::write_atomic(path, to_csv(&m.history).as_bytes())
+                    .with_context(|| format!("writing {}", path.display()))
+                    .map_err(runtime)?;
+                Some(path.display().to_string())
             }
-        });
-        let pk = hist.as_deref().map(peaks);
-        if let (Some(path), Some(h)) = (&a.csv, &hist) {
-            door::io::write_atomic(path, to_csv(h).as_bytes())
-                .with_context(|| format!("writing {}", path.display()))
-                .map_err(runtime)?;
-        }
+            _ => None,
+        };
+        let no_motion = motion.as_ref().err().cloned();
+        let m = motion.ok();
+        let report = r.report.as_ref();
+        let rest_cost = match &r.status {
+            PointStatus::Singular { rest_cost, .. } => *rest_cost,
+            _ => None,
+        };
+        let pk = m.as_ref().map(|m| m.peaks);
         if a.json {
-            let v = json!({
+            let mut v = setup.run_json();
+            let fields = json!({
                 "base": {"x": base[0], "y": base[1]},
-                "params": setup.source.origin,
-                "evaluator": d.name(),
                 "status": r.status.label(),
                 "reason": r.status.reason(),
-                "fmax": fmax,
                 "min_fmax": opt.min_fmax(),
                 "cost": r.cost,
+                "rest_cost": rest_cost,
                 "phi": report.map(|rep| &rep.phi),
                 "iterations": report.map(|rep| rep.iterations),
                 "cost_evals": report.map(|rep| rep.cost_evals),
                 "grad_evals": report.map(|rep| rep.grad_evals),
                 "stop": report.map(|rep| &rep.stop),
-                "peak_force": pk.and_then(|p| p.force).map(|f| f.0),
-                "peak_torque": pk.and_then(|p| p.torque).map(|f| f.0),
-                "csv": a.csv.as_ref().map(|p| p.display().to_string()),
+                "peak_force_norm": pk.and_then(|p| p.force).map(|f| f.0),
+                "peak_force_norm_t": pk.and_then(|p| p.force).map(|f| f.1),
+                "peak_joint_torque": pk.and_then(|p| p.torque).map(|f| f.0),
+                "peak_joint_torque_t": pk.and_then(|p| p.torque).map(|f| f.1),
+                "peak_torque": pk.map(|p| p.joints.map(|j| j.map(|j| j.0))),
+                "csv": csv,
+                "csv_note": a.csv.as_ref().and(no_motion.as_ref()),
             });
+            merge(&mut v, fields);
             println!("{v}");
         } else {
-            println!("base ({}, {}) m", base[0], base[1]);
+            println!("base ({}, {}) m", num(base[0]), num(base[1]));
             println!("{}", setup.describe());
             if let Some(f) = fmax {
                 println!(
@@ -72,38 +92,106 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
             if let Some(cost) = r.cost {
                 println!("cost J = {cost:.6} N^2 m^2 s");
             }
-            if let Some(rep) = report {
-                let phi: Vec<String> = rep.phi.iter().map(|v| format!("{v:.6}")).collect();
-                println!("Phi = [{}]", phi.join(", "));
+            if let Some(rc) = rest_cost {
                 println!(
-                    "iterations: {} (cost evaluations {}, gradient evaluations {}); stop: {}",
-                    rep.iterations,
-                    rep.cost_evals,
-                    rep.grad_evals,
-                    serde_json::to_value(&rep.stop).map(|v| v.to_string()).unwrap_or_default()
+                    "rest-enforced cost J = {rc:.6} N^2 m^2 s (phi'' = phi''' = 0 at the singular \
+                     end(s): the only motion there without an impulse; never a candidate optimum)"
+                );
+            }
+            if let Some(rep) = report {
+                println!("Phi = {}", phi_text(&rep.phi, file.task.segments, setup.spline_name()));
+                println!(
+                    "iterations: {} (cost and gradient evaluations {}); stop: {}",
+                    rep.iterations, rep.cost_evals, rep.stop
                 );
             }
             if let Some(p) = pk {
                 if let Some((f, t)) = p.force {
-                    println!("peak |F| = {f:.4} N at t = {t:.3} s");
+                    println!("peak ||F|| = {f:.4} N at t = {t:.4} s");
                 }
-                if let Some((m, t)) = p.torque {
-                    println!("peak |tau| = {m:.4} N m at t = {t:.3} s");
+                for (k, j) in p.joints.iter().enumerate() {
+                    if let Some((v, t)) = j {
+                        println!("peak |tau{}| = {v:.4} N m at t = {t:.4} s", k + 1);
+                    }
                 }
             }
-            if let Some(path) = &a.csv {
-                println!("time histories written to {}", path.display());
+            match (&a.csv, &csv, &no_motion) {
+                (Some(_), Some(path), _) => println!("time histories written to {path}"),
+                (Some(path), None, Some(why)) => {
+                    println!("no time histories written to {}: {why}", path.display())
+                }
+                _ => {}
             }
         }
         match &r.status {
+            PointStatus::Ok => Ok(()),
             // A base out of reach is bad input, not a failed run.
             PointStatus::Unreachable { .. } => {
-                return Err(usage(anyhow!("--base {}: {}", a.base, r.status)));
+                Err(usage(anyhow!("--base {}: {}", a.base, r.status)))
             }
-            PointStatus::Singular { .. } => {}
-            s if r.cost.is_none() => return Err(runtime(anyhow!("no solution at this base: {s}"))),
-            _ => {}
+            s => Err(runtime(anyhow!("no optimum at this base: {s}"))),
         }
-        Ok(())
     })
+}
+
+/// A solved motion's time histories and peaks.
+struct Motion {
+    history: Vec<door::base::history::Instant>,
+    peaks: door::base::history::Peaks,
+}
+
+impl Motion {
+    /// The motion of an `ok` solve, or of the rest-enforced solve at a
+    /// singular base; else why there is none.
+    fn of<D: Dynamics>(
+        opt: &BaseSolver<'_, D>,
+        d: &D,
+        r: &BaseResult,
+        fmax: Option<f64>,
+        samples: usize,
+    ) -> Result<Motion, String> {
+        let solved = match &r.status {
+            PointStatus::Ok => true,
+            PointStatus::Singular { rest_cost, .. } => rest_cost.is_some(),
+            _ => false,
+        };
+        let rep = match (&r.report, solved) {
+            (Some(rep), true) => rep,
+            _ => return Err(format!("there is no solved motion ({})", r.status.label())),
+        };
+        let traj = opt.trajectory(&rep.phi);
+        let t = opt.spline().duration();
+        let history = match fmax {
+            Some(f) => history_limited(d, &traj, r.base(), t, samples, f),
+            None => history(d, &traj, r.base(), t, samples),
+        };
+        let peaks = Instants::new(d, &traj, r.base(), t, fmax).refined_peaks(&history);
+        Ok(Motion { history, peaks })
+    }
+}
+
+/// Φ as text: for cubic splines only the knots (e_i = f_i = 0).
+pub fn phi_text(phi: &[f64], segments: usize, spline: &str) -> String {
+    let show = |v: &[f64]| {
+        v.iter()
+            .map(|x| format!("{x:.6}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let knots = segments.saturating_sub(1).min(phi.len());
+    if spline == "cubic" {
+        format!(
+            "[{}] (knots phi_1..phi_{knots}; e_i = f_i = 0 for cubic splines)",
+            show(&phi[..knots])
+        )
+    } else {
+        format!("[{}]", show(phi))
+    }
+}
+
+/// Adds the fields of `extra` (an object) to `v` (an object).
+pub fn merge(v: &mut serde_json::Value, extra: serde_json::Value) {
+    if let (Some(a), serde_json::Value::Object(b)) = (v.as_object_mut(), extra) {
+        a.extend(b);
+    }
 }

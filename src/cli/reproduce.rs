@@ -2,20 +2,16 @@
 
 use anyhow::Context;
 
-use door::dynamics::evaluator::EvaluatorKind;
 use door::io::write_atomic;
 use door::reproduce::{reproduce, summary::to_markdown};
 
-use super::args::{Common, EvaluatorArg, ReproduceArgs};
+use super::args::{Common, ReproduceArgs};
 use super::common::{runtime, CmdResult, Setup};
 
 pub fn run(c: &Common, a: &ReproduceArgs) -> CmdResult {
     let setup = Setup::new(c)?;
-    let kind = match c.evaluator {
-        EvaluatorArg::Generated => EvaluatorKind::Generated,
-        EvaluatorArg::Handwritten => EvaluatorKind::Handwritten,
-    };
-    let r = reproduce(kind, &setup.source, setup.options);
+    let kind = super::common::evaluator_kind(c);
+    let r = reproduce(kind, setup.options);
     let dir = &a.out;
     let write = |name: &str, bytes: Vec<u8>| {
         let path = dir.join(name);

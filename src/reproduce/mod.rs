@@ -2,6 +2,7 @@
 //! the summary and the data of every figure.
 
 pub mod figure_data;
+pub mod rows;
 pub mod summary;
 
 use std::time::Instant as Clock;
@@ -12,9 +13,11 @@ use crate::dynamics::{Base, Dynamics};
 use crate::figures::FigureSet;
 use door_params::Source;
 
-use crate::base::history::{history, history_limited, peaks, Instant};
+use crate::base::history::{history, history_limited, Instant, Instants, Peaks};
 use crate::base::{BaseResult, BaseSolver, Options};
-use crate::dynamics::evaluator::{Evaluator, EvaluatorKind};
+use crate::dynamics::evaluator::EvaluatorKind;
+use crate::dynamics::generated::GeneratedModel;
+use crate::dynamics::handwritten::Handwritten;
 use crate::dynamics::reach::Reachability;
 use crate::motion::{SplineKind, Trajectory};
 use crate::search::{fine_spec, refine, solve_grid, GridOptions, GridResult, GridSpec};
@@ -22,7 +25,8 @@ use crate::search::{RefineOptions, Refined};
 use crate::singular::{singular_report, SingularReport};
 
 use figure_data::{cost_map, door_angle, forces, poses, torques};
-use summary::{Row, Summary};
+use rows::{summary_rows, Results, PAPER_BASE};
+use summary::Summary;
 
 /// The coarse grid of Sec. V (MODEL.md): [−1, 0]² at Δ = 0.05.
 pub const COARSE: GridSpec = GridSpec {
@@ -46,6 +50,9 @@ pub const FMAX_FINE_HALF_WIDTH: f64 = 0.005;
 const SAMPLES: usize = 401;
 /// Distances from S along the diagonal for the Remark 4 table [m].
 pub const APPROACH: [f64; 8] = [0.05, 0.02, 0.01, 0.005, 0.002, 0.001, 5e-4, 2e-4];
+/// Distances from S along the diagonal where the quintic optimum's cost
+/// rises again [m].
+pub const VERY_NEAR_S: [f64; 2] = [1e-6, 1e-8];
 
 /// Coarse grid, fine grid around its optimum, refinement from the fine one.
 #[derive(Serialize)]
@@ -153,13 +160,6 @@ fn search_limited<D: Dynamics>(opt: &BaseSolver<'_, D>, fmax: f64) -> ForceLimit
     r
 }
 
-fn grid_command(prefix: &str, s: &GridSpec, suffix: &str) -> String {
-    format!(
-        "door-opt {prefix}grid --x={:.3}:{:.3} --y={:.3}:{:.3} --step {}{suffix}",
-        s.x.0, s.x.1, s.y.0, s.y.1, s.step
-    )
-}
-
 /// Costs of the quintic and cubic optima as the base approaches S.
 #[derive(Serialize)]
 pub struct Approach {
@@ -187,58 +187,6 @@ fn fmt_point(p: Base) -> String {
     format!("({:.4}, {:.4})", p[0], p[1])
 }
 
-/// The `door-opt grid` command for exactly this grid.
-fn fine_command(prefix: &str, s: &GridSpec) -> String {
-    format!(
-        "door-opt {prefix}grid --x={:.3}:{:.3} --y={:.3}:{:.3} --step {}",
-        s.x.0, s.x.1, s.y.0, s.y.1, s.step
-    )
-}
-
-const COARSE_CMD: &str = "grid --x=-1:0 --y=-1:0 --step 0.05";
-
-/// Rows for one search: coarse optimum, fine optimum and cost.
-fn search_rows(rows: &mut Vec<Row>, sec: &str, prefix: &str, s: &Search, paper: [Option<&str>; 3]) {
-    if let Some(b) = s.coarse.best() {
-        rows.push(
-            Row::new(
-                sec,
-                "coarse-grid optimum (x_b, y_b) [m]",
-                paper[0],
-                fmt_point(b.base()),
-                format!("door-opt {prefix}{COARSE_CMD}"),
-            )
-            .values(b.base()),
-        );
-    }
-    if let Some((g, f)) = s.fine.as_ref().and_then(|g| g.best().map(|f| (g, f))) {
-        rows.push(
-            Row::new(
-                sec,
-                "fine-grid optimum (x_b, y_b) [m]",
-                paper[1],
-                fmt_point(f.base()),
-                fine_command(prefix, &g.spec),
-            )
-            .values(f.base()),
-        );
-        if let Some(c) = f.cost {
-            let mut row = Row::new(
-                sec,
-                "J at the fine-grid optimum [N²m²s]",
-                paper[2],
-                format!("{c:.4}"),
-                fine_command(prefix, &g.spec),
-            )
-            .values([c]);
-            if let Some(p) = paper[2].and_then(|p| p.parse::<f64>().ok()) {
-                row = row.compared(c, p);
-            }
-            rows.push(row);
-        }
-    }
-}
-
 /// Solved motion histories at a grid optimum.
 fn histories_at<D: Dynamics>(
     opt: &BaseSolver<'_, D>,
@@ -254,17 +202,13 @@ fn histories_at<D: Dynamics>(
 fn run<D: Dynamics, L: Dynamics>(
     paper_d: &D,
     light_d: &L,
+    printed_i1: &D,
     src: &Source,
     base_opts: Options,
 ) -> Reproduction {
     let clock = Clock::now();
     let f = &src.file;
     let light = Source::light_door();
-    let prefix = if src.is_builtin() {
-        String::new()
-    } else {
-        format!("--params {} ", src.origin)
-    };
     let quintic = BaseSolver::new(
         paper_d,
         &f.mechanism,
@@ -310,138 +254,19 @@ fn run<D: Dynamics, L: Dynamics>(
     let force_s = search_limited(&limited, FMAX);
     let singular = singular_report(paper_d, &f.mechanism, &f.task);
 
-    let mut rows = Vec::new();
-    search_rows(
-        &mut rows,
-        "Sec. V",
-        &prefix,
-        &paper,
-        [Some("(-0.9, -0.9)"), Some("(-0.911, -0.911)"), Some("6.58")],
-    );
-    if let (Some(r), Some(g)) = (&paper.refined, &paper.fine) {
-        rows.push(
-            Row::new(
-                "Sec. V",
-                "refined optimum (x_b, y_b) [m], J [N²m²s]",
-                None,
-                format!("({:.6}, {:.6}), J = {:.4}", r.x, r.y, r.cost),
-                format!("{} --refine", fine_command(&prefix, &g.spec)),
-            )
-            .values([r.x, r.y, r.cost]),
-        );
-    }
-    if let Some(s) = s_loc {
-        rows.push(
-            Row::new(
-                "Sec. V / Fig. 6",
-                "singular location S [m]",
-                Some("(-0.9114, -0.9114)"),
-                format!("({:.6}, {:.6})", s[0], s[1]),
-                format!("door-opt {prefix}singular"),
-            )
-            .compared(s[0], -0.9114)
-            .values(s),
-        );
-    }
-
     let mut figures = FigureSet::default();
     let duration = f.task.duration;
     let opt_hist = paper
         .best()
         .and_then(|b| histories_at(&quintic, b, duration).map(|(t, h)| (b.clone(), t, h)));
     // Sec. VII: its optimum and the histories there with the limit.
-    let fsuffix = format!(" --fmax {FMAX}");
     let limited_hist = force_s.best().and_then(|b| {
         let rep = b.report.as_ref()?;
         let traj = limited.trajectory(&rep.phi);
         let h = history_limited(paper_d, &traj, b.base(), duration, SAMPLES, FMAX);
         Some((b.clone(), h))
     });
-    if let Some(b) = force_s.coarse.best() {
-        rows.push(
-            Row::new(
-                "Sec. VII",
-                &format!("coarse-grid optimum (x_b, y_b) with F_max = {FMAX} N [m]"),
-                None,
-                fmt_point(b.base()),
-                format!("door-opt {prefix}{COARSE_CMD}{fsuffix}"),
-            )
-            .values(b.base()),
-        );
-    }
-    let last_grid = force_s.fine.as_ref().or(force_s.medium.as_ref());
-    if let (Some(g), Some(b)) = (last_grid, force_s.best()) {
-        let cmd = grid_command(&prefix, &g.spec, &fsuffix);
-        rows.push(
-            Row::new(
-                "Sec. VII",
-                &format!("grid optimum (x_b, y_b) with F_max = {FMAX} N [m]"),
-                None,
-                fmt_point(b.base()),
-                cmd.clone(),
-            )
-            .values(b.base()),
-        );
-        if let Some(c) = b.cost {
-            rows.push(
-                Row::new(
-                    "Sec. VII",
-                    &format!("J with F_max = {FMAX} N, at that optimum [N²m²s]"),
-                    None,
-                    format!("{c:.4}"),
-                    cmd,
-                )
-                .values([c]),
-            );
-        }
-    }
-    if let (Some(pk), Some(b)) = (force_s.peak_force, force_s.best()) {
-        rows.push(
-            Row::new(
-                "Sec. VII",
-                &format!("peak ‖F‖ with the limit F_max = {FMAX} N, at its optimum [N]"),
-                None,
-                format!(
-                    "{pk:.6} (checked at {} instants)",
-                    crate::base::VERIFY_SAMPLES
-                ),
-                format!(
-                    "door-opt {prefix}optimize --base={:.3},{:.3}{fsuffix}",
-                    b.x, b.y
-                ),
-            )
-            .values([pk]),
-        );
-    }
-    if let (Some(m), Some(b)) = (force_s.min_fmax, force_s.best()) {
-        rows.push(
-            Row::new(
-                "Sec. VII",
-                "smallest F_max any quintic motion allows (n = 4) [N]",
-                None,
-                format!("{m:.4}"),
-                format!(
-                    "door-opt {prefix}optimize --base={:.3},{:.3}{fsuffix}",
-                    b.x, b.y
-                ),
-            )
-            .values([m]),
-        );
-    }
     if let Some((b, traj, h)) = &opt_hist {
-        let pk = peaks(h);
-        if let Some((fpk, t)) = pk.force {
-            rows.push(
-                Row::new(
-                    "Sec. VII",
-                    "peak ‖F‖ without the limit, at the Sec. V optimum [N]",
-                    None,
-                    format!("{fpk:.3} at t = {t:.3} s"),
-                    format!("door-opt {prefix}optimize --base={:.3},{:.3}", b.x, b.y),
-                )
-                .values([fpk, t]),
-            );
-        }
         figures.histories.push((
             "fig4_door_angle".into(),
             door_angle("Door motion at the optimum (Fig. 4)", h, None, ""),
@@ -484,13 +309,6 @@ fn run<D: Dynamics, L: Dynamics>(
         ));
     }
 
-    search_rows(
-        &mut rows,
-        "Remark 4 (cubic)",
-        &format!("{prefix}--spline cubic "),
-        &cubic_s,
-        [None, None, None],
-    );
     let approach: Vec<Approach> = s_loc
         .map(|s| {
             APPROACH
@@ -507,93 +325,60 @@ fn run<D: Dynamics, L: Dynamics>(
                 .collect()
         })
         .unwrap_or_default();
-    if let (Some(first), Some(last)) = (approach.first(), approach.last()) {
-        let show = |v: Option<f64>| v.map_or("none".to_owned(), |c| format!("{c:.3}"));
-        rows.push(
-            Row::new(
-                "Remark 4 (cubic)",
-                "J cubic / quintic as the base nears S (distance d from S)",
-                None,
-                format!(
-                    "d = {}: {} / {}; d = {}: {} / {}",
-                    first.distance,
-                    show(first.cubic),
-                    show(first.quintic),
-                    last.distance,
-                    show(last.cubic),
-                    show(last.quintic)
-                ),
-                format!(
-                    "door-opt {prefix}--spline cubic optimize --base={:.6},{:.6}",
-                    last.base[0], last.base[1]
-                ),
-            )
-            .values(
-                approach
-                    .iter()
-                    .flat_map(|a| [a.cubic, a.quintic])
-                    .flatten()
-                    .collect::<Vec<f64>>(),
-            ),
-        );
-    }
-    search_rows(
-        &mut rows,
-        "Remark 5 (light door)",
-        "--params params/light-door.toml ",
-        &light_s,
-        [None, None, None],
+    // Very near S, and at S with rest enforced (Sec. VI-A).
+    let near_s: Vec<(f64, Base, Option<f64>)> = s_loc
+        .map(|s| {
+            VERY_NEAR_S
+                .iter()
+                .map(|&d| {
+                    let b = [s[0] + d / 2f64.sqrt(), s[1] + d / 2f64.sqrt()];
+                    (d, b, quintic.solve_at(b, None).cost)
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let rest_at_s = s_loc.and_then(|s| match quintic.solve_at(s, None).status {
+        crate::base::PointStatus::Singular { rest_cost, .. } => rest_cost,
+        _ => None,
+    });
+    let printed = BaseSolver::new(
+        printed_i1,
+        &printed_i1_mechanism(&f.mechanism),
+        &f.task,
+        Options {
+            kind: SplineKind::Quintic,
+            ..base_opts
+        },
     );
-    if let (Some(s), Some(b), Some(g)) = (s_loc, light_s.best(), &light_s.fine) {
-        let dist = (b.x - s[0]).hypot(b.y - s[1]);
-        rows.push(
-            Row::new(
-                "Remark 5 (light door)",
-                "distance of the light-door optimum from S [m]",
-                None,
-                format!("{dist:.4}"),
-                fine_command("--params params/light-door.toml ", &g.spec),
-            )
-            .values([dist]),
-        );
-    }
-
-    let v = &singular.vi_a;
-    rows.push(
-        Row::new(
-            "Sec. VI-A",
-            "e_θ1ᵀ(ṗ_e, p̈_e, p_e⁽⁴⁾) at θ2 = 0, θ̇ = 0, bounded τ",
-            Some("(0, 0, ≠ 0)"),
-            format!(
-                "({:.1e}, {:.1e}, {:.4})",
-                v.along_velocity, v.along_acceleration, v.along_fourth
-            ),
-            format!("door-opt {prefix}singular"),
-        )
-        // The two zeros are rounding noise; tests/degenerate_vi_a.rs checks them.
-        .values([v.along_fourth]),
-    );
-    if let (Some(a), Some(z)) = (singular.energy.first(), singular.energy.last()) {
-        rows.push(
-            Row::new(
-                "Sec. VI-B",
-                "W_J2/W_J1 for m̂3 from small to large",
-                Some("grows with m̂3"),
-                format!(
-                    "{:.3} at {} kg … {:.1} at {} kg",
-                    a.ratio, a.hand_mass, z.ratio, z.hand_mass
-                ),
-                format!("door-opt {prefix}singular"),
-            )
-            .values(
-                singular
-                    .energy
-                    .iter()
-                    .map(|r| r.ratio)
-                    .collect::<Vec<f64>>(),
-            ),
-        );
-    }
+    let printed_j = printed.solve_at(PAPER_BASE, None).cost;
+    let refined_peaks =
+        |opt: &BaseSolver<'_, D>, b: &BaseResult, fmax: Option<f64>| -> Option<Peaks> {
+            let rep = b.report.as_ref()?;
+            let traj = opt.trajectory(&rep.phi);
+            let h = match fmax {
+                Some(fm) => history_limited(paper_d, &traj, b.base(), duration, SAMPLES, fm),
+                None => history(paper_d, &traj, b.base(), duration, SAMPLES),
+            };
+            Some(Instants::new(paper_d, &traj, b.base(), duration, fmax).refined_peaks(&h))
+        };
+    let free_peaks = paper.best().and_then(|b| refined_peaks(&quintic, b, None));
+    let limited_peaks = force_s
+        .best()
+        .and_then(|b| refined_peaks(&limited, b, Some(FMAX)));
+    let rows = summary_rows(&Results {
+        paper: &paper,
+        cubic: &cubic_s,
+        light: &light_s,
+        force: &force_s,
+        approach: &approach,
+        singular: &singular,
+        s: s_loc,
+        free_peaks,
+        limited_peaks,
+        near_s: &near_s,
+        rest_at_s,
+        printed_i1: printed_j,
+    });
 
     // Figures of the grids and of the mechanism at S.
     if let Some(m) = cost_map(
@@ -668,12 +453,33 @@ fn run<D: Dynamics, L: Dynamics>(
     }
 }
 
-/// Runs every experiment with the chosen evaluator.
-pub fn reproduce(kind: EvaluatorKind, src: &Source, opts: Options) -> Reproduction {
-    let main = Evaluator::new(kind, &src.file.mechanism);
-    let light = Evaluator::new(kind, &Source::light_door().file.mechanism);
-    crate::with_evaluator!(&main, d => match &light {
-        Evaluator::Generated(l) => run(d, l, src, opts),
-        Evaluator::Handwritten(l) => run(d, l, src, opts),
-    })
+/// The paper's mechanism with link 1's inertia as the paper prints it,
+/// 0.130 kg m² (MODEL.md fixes the uniform rod's 0.129).
+pub fn printed_i1_mechanism(m: &door_params::Mechanism) -> door_params::Mechanism {
+    door_params::Mechanism { i1: 0.130, ..*m }
+}
+
+/// Runs every experiment of the paper (its model, and the light door of
+/// Remark 5) with the chosen evaluator.
+pub fn reproduce(kind: EvaluatorKind, opts: Options) -> Reproduction {
+    let src = Source::paper();
+    let m = src.file.mechanism;
+    let light = Source::light_door().file.mechanism;
+    let printed = printed_i1_mechanism(&m);
+    match kind {
+        EvaluatorKind::Generated => run(
+            &GeneratedModel::for_mechanism(&m),
+            &GeneratedModel::for_mechanism(&light),
+            &GeneratedModel::for_mechanism(&printed),
+            &src,
+            opts,
+        ),
+        EvaluatorKind::Handwritten => run(
+            &Handwritten::new(m),
+            &Handwritten::new(light),
+            &Handwritten::new(printed),
+            &src,
+            opts,
+        ),
+    }
 }

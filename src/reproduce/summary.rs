@@ -20,6 +20,18 @@ pub struct Row {
     /// The numbers behind `ours` at full precision, for the golden test.
     #[serde(default)]
     pub values: Vec<f64>,
+    /// How to get `values[k]` from the CLI, for k < `checks.len()` (later
+    /// values, if any, are derived from these and other rows).
+    #[serde(default)]
+    pub checks: Vec<Check>,
+}
+
+/// Where a number comes from: a `door-opt` command and the JSON pointer of
+/// the number in that command's `--json` output.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Check {
+    pub command: String,
+    pub pointer: String,
 }
 
 impl Row {
@@ -38,7 +50,17 @@ impl Row {
             command,
             rel_diff: None,
             values: Vec::new(),
+            checks: Vec::new(),
         }
+    }
+
+    /// The next values come from `command`'s JSON at these pointers.
+    pub fn checked(mut self, command: &str, pointers: &[&str]) -> Row {
+        self.checks.extend(pointers.iter().map(|p| Check {
+            command: command.to_owned(),
+            pointer: (*p).to_owned(),
+        }));
+        self
     }
 
     /// Attaches the full-precision numbers behind `ours`.
@@ -63,26 +85,33 @@ pub struct Summary {
     pub elapsed_s: f64,
 }
 
-/// The summary as a Markdown table.
+/// The summary as Markdown: a line on the run, then [`table`].
 pub fn to_markdown(s: &Summary) -> String {
-    let mut out = format!(
-        "# door-opt reproduce\n\nparams: {}; evaluator: {}; {:.2} s\n\n",
-        s.params, s.evaluator, s.elapsed_s
-    );
-    out +=
-        "| section | quantity | paper | ours | rel. diff | command |\n|---|---|---|---|---|---|\n";
+    format!(
+        "# door-opt reproduce\n\nparams: {}; evaluator: {}; {:.2} s\n\n{}",
+        s.params,
+        s.evaluator,
+        s.elapsed_s,
+        table(s)
+    )
+}
+
+/// The results table, exactly as README.md shows it between its
+/// `<!-- results-table -->` markers.
+pub fn table(s: &Summary) -> String {
+    let mut out =
+        "| section | quantity | paper | ours | command |\n|---|---|---|---|---|\n".to_owned();
     for r in &s.rows {
         let diff = r
             .rel_diff
-            .map(|d| format!("{:.2} %", 100.0 * d))
+            .map(|d| format!(" ({:.2} % off)", 100.0 * d))
             .unwrap_or_default();
         out += &format!(
-            "| {} | {} | {} | {} | {} | `{}` |\n",
+            "| {} | {} | {} | {}{diff} | `{}` |\n",
             r.section,
             r.quantity,
             r.paper.as_deref().unwrap_or("—"),
             r.ours,
-            diff,
             r.command
         );
     }

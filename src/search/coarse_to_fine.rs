@@ -6,12 +6,14 @@ use crate::dynamics::{Base, Dynamics};
 use super::grid::{solve_grid, GridError, GridOptions, GridResult, GridSpec, Progress};
 
 /// The fine grid around a point: [c − w, c + w]² at step δ, with the
-/// window's corners on multiples of δ from the centre.
+/// window's corners on multiples of δ from the centre, rounded to 1e−12 m
+/// as grid points are (so a command can name them as they print).
 pub fn fine_spec(center: Base, half_width: f64, step: f64) -> GridSpec {
     let k = (half_width / step + 1e-9).floor();
+    let r = |v: f64| (v * 1e12).round() / 1e12;
     GridSpec {
-        x: (center[0] - k * step, center[0] + k * step),
-        y: (center[1] - k * step, center[1] + k * step),
+        x: (r(center[0] - k * step), r(center[0] + k * step)),
+        y: (r(center[1] - k * step), r(center[1] + k * step)),
         step,
     }
 }

@@ -9,6 +9,7 @@ use rayon::prelude::*;
 
 use crate::base::{BaseResult, BaseSolver};
 use crate::dynamics::{Base, Dynamics};
+use crate::text::num;
 
 /// A rectangular grid [x_min, x_max] × [y_min, y_max] with step Δ.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
@@ -18,37 +19,101 @@ pub struct GridSpec {
     pub step: f64,
 }
 
+/// The finest grid step [m]: grid coordinates are rounded to 1e−12 m.
+pub const MIN_STEP: f64 = 1e-9;
+/// The most points along one axis: a row is solved, and held, at once.
+pub const MAX_AXIS_POINTS: usize = 100_000;
+
 /// Why a grid cannot be built.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum GridError {
-    #[error("the grid step must be a positive finite number, got {0}")]
+    #[error("the grid step must be a positive finite number of metres, got {}", num(*.0))]
     Step(f64),
-    #[error("the {axis} range {lo}:{hi} is empty or not finite (need min ≤ max)")]
+    #[error(
+        "the grid step {} m is below {MIN_STEP:e} m, finer than grid coordinates are kept",
+        num(*.0)
+    )]
+    StepTooFine(f64),
+    #[error(
+        "the {axis} range {}:{} is empty or not finite (need min ≤ max)",
+        num(*lo),
+        num(*hi)
+    )]
     Range { axis: char, lo: f64, hi: f64 },
+    #[error(
+        "the grid step {} m is larger than the {axis} range {}:{} ({} m wide): \
+         the grid would hold only {axis} = {}",
+        num(*step), num(*lo), num(*hi), num(*width), num(*lo)
+    )]
+    StepExceedsRange {
+        axis: char,
+        lo: f64,
+        hi: f64,
+        width: f64,
+        step: f64,
+    },
+    #[error(
+        "the {axis} range {}:{} at step {} m has {points:.3e} points, more than \
+         {MAX_AXIS_POINTS} along one axis: use a larger --step or a smaller range",
+        num(*lo), num(*hi), num(*step)
+    )]
+    TooManyAlongAxis {
+        axis: char,
+        lo: f64,
+        hi: f64,
+        step: f64,
+        points: f64,
+    },
 }
 
 impl GridSpec {
-    fn axis(lo: f64, hi: f64, step: f64) -> usize {
-        ((hi - lo) / step + 1e-9).floor() as usize + 1
+    /// Points along one axis, counted in f64 so that no step overflows.
+    fn axis_count(lo: f64, hi: f64, step: f64) -> f64 {
+        ((hi - lo) / step + 1e-9).floor() + 1.0
     }
 
-    /// Checks the spec; returns (columns, rows).
+    /// Checks the spec; returns (columns, rows). Counts before anything is
+    /// allocated, so an absurd step is refused, not attempted.
     pub fn shape(&self) -> Result<(usize, usize), GridError> {
-        if !(self.step.is_finite() && self.step > 0.0) {
-            return Err(GridError::Step(self.step));
+        let step = self.step;
+        if !(step.is_finite() && step > 0.0) {
+            return Err(GridError::Step(step));
         }
-        for (axis, (lo, hi)) in [('x', self.x), ('y', self.y)] {
+        if step < MIN_STEP {
+            return Err(GridError::StepTooFine(step));
+        }
+        let mut shape = [0usize; 2];
+        for (slot, (axis, (lo, hi))) in shape.iter_mut().zip([('x', self.x), ('y', self.y)]) {
             if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
                 return Err(GridError::Range { axis, lo, hi });
             }
+            let width = hi - lo;
+            if width > 0.0 && step > width * (1.0 + 1e-9) {
+                return Err(GridError::StepExceedsRange {
+                    axis,
+                    lo,
+                    hi,
+                    width,
+                    step,
+                });
+            }
+            let points = Self::axis_count(lo, hi, step);
+            // Also refuses a NaN count.
+            if points.is_nan() || points > MAX_AXIS_POINTS as f64 {
+                return Err(GridError::TooManyAlongAxis {
+                    axis,
+                    lo,
+                    hi,
+                    step,
+                    points,
+                });
+            }
+            *slot = points as usize;
         }
-        Ok((
-            Self::axis(self.x.0, self.x.1, self.step),
-            Self::axis(self.y.0, self.y.1, self.step),
-        ))
+        Ok((shape[0], shape[1]))
     }
 
-    /// The number of points.
+    /// The number of points (at most `MAX_AXIS_POINTS`², no overflow).
     pub fn count(&self) -> Result<usize, GridError> {
         self.shape().map(|(a, b)| a * b)
     }
@@ -60,7 +125,8 @@ impl GridSpec {
         [at(self.x.0, i), at(self.y.0, j)]
     }
 
-    /// All points, row by row (y outer, x inner).
+    /// All points, row by row (y outer, x inner). Allocates them all: the
+    /// CLI counts and streams instead ([`solve_rows`]).
     pub fn points(&self) -> Result<Vec<Base>, GridError> {
         let (nx, ny) = self.shape()?;
         Ok((0..ny)
@@ -103,41 +169,114 @@ impl Default for GridOptions {
 /// A progress callback: called once per finished point, from any thread.
 pub type Progress<'p> = &'p (dyn Fn() + Sync);
 
-/// Solves every point of the grid.
+/// One row of the grid, each solve warm-started from its left neighbour.
+fn solve_row<D: Dynamics>(
+    opt: &BaseSolver<'_, D>,
+    spec: &GridSpec,
+    gopts: &GridOptions,
+    progress: Option<Progress<'_>>,
+    j: usize,
+    nx: usize,
+) -> Vec<BaseResult> {
+    let mut row: Vec<BaseResult> = Vec::with_capacity(nx);
+    for i in 0..nx {
+        let warm = match row.last() {
+            Some(prev) if gopts.warm_start && prev.status.is_ok() => {
+                prev.report.as_ref().map(|rep| rep.x.clone())
+            }
+            _ => None,
+        };
+        let r = opt.solve_at(spec.point(i, j), warm.as_deref());
+        if let Some(p) = progress {
+            p();
+        }
+        row.push(r);
+    }
+    row
+}
+
+/// Solves the grid in chunks of rows (the rows of a chunk in parallel) and
+/// hands each row to `on_row(j, row)` in order, so memory holds one chunk
+/// whatever the grid's size. Results do not depend on the chunking.
+pub fn solve_rows<D: Dynamics>(
+    opt: &BaseSolver<'_, D>,
+    spec: &GridSpec,
+    gopts: &GridOptions,
+    progress: Option<Progress<'_>>,
+    mut on_row: impl FnMut(usize, Vec<BaseResult>),
+) -> Result<(), GridError> {
+    let (nx, ny) = spec.shape()?;
+    let chunk = 4 * rayon::current_num_threads().max(1);
+    for start in (0..ny).step_by(chunk) {
+        let rows: Vec<Vec<BaseResult>> = (start..(start + chunk).min(ny))
+            .into_par_iter()
+            .map(|j| solve_row(opt, spec, gopts, progress, j, nx))
+            .collect();
+        for (k, row) in rows.into_iter().enumerate() {
+            on_row(start + k, row);
+        }
+    }
+    Ok(())
+}
+
+/// Solves every point of the grid and keeps them all.
 pub fn solve_grid<D: Dynamics>(
     opt: &BaseSolver<'_, D>,
     spec: &GridSpec,
     gopts: &GridOptions,
     progress: Option<Progress<'_>>,
 ) -> Result<GridResult, GridError> {
-    let (nx, ny) = spec.shape()?;
-    let rows: Vec<Vec<BaseResult>> = (0..ny)
-        .into_par_iter()
-        .map(|j| {
-            let mut row: Vec<BaseResult> = Vec::with_capacity(nx);
-            for i in 0..nx {
-                let warm = match row.last() {
-                    Some(prev) if gopts.warm_start && prev.status.is_ok() => {
-                        prev.report.as_ref().map(|rep| rep.x.clone())
-                    }
-                    _ => None,
-                };
-                let r = opt.solve_at(spec.point(i, j), warm.as_deref());
-                if let Some(p) = progress {
-                    p();
-                }
-                row.push(r);
-            }
-            row
-        })
-        .collect();
-    let points: Vec<BaseResult> = rows.into_iter().flatten().collect();
+    let mut points = Vec::with_capacity(spec.count()?);
+    solve_rows(opt, spec, gopts, progress, |_, row| points.extend(row))?;
     let best = best_index(&points);
     Ok(GridResult {
         spec: *spec,
         points,
         best,
     })
+}
+
+/// What a grid found without keeping its points: status counts and the
+/// best `ok` point.
+#[derive(Clone, Debug, Default)]
+pub struct GridSummary {
+    /// Points per status label, in the order first seen.
+    pub counts: Vec<(&'static str, usize)>,
+    pub best: Option<BaseResult>,
+}
+
+impl GridSummary {
+    /// Adds one point; ties keep the earlier best.
+    pub fn add(&mut self, p: &BaseResult) {
+        let label = p.status.label();
+        match self.counts.iter_mut().find(|(l, _)| *l == label) {
+            Some((_, n)) => *n += 1,
+            None => self.counts.push((label, 1)),
+        }
+        if let (true, Some(c)) = (p.status.is_ok(), p.cost) {
+            if self
+                .best
+                .as_ref()
+                .and_then(|b| b.cost)
+                .is_none_or(|b| c < b)
+            {
+                self.best = Some(p.clone());
+            }
+        }
+    }
+
+    /// Points with this status label.
+    pub fn count(&self, label: &str) -> usize {
+        self.counts
+            .iter()
+            .find(|(l, _)| *l == label)
+            .map_or(0, |(_, n)| *n)
+    }
+
+    /// All points.
+    pub fn total(&self) -> usize {
+        self.counts.iter().map(|(_, n)| n).sum()
+    }
 }
 
 /// The lowest-cost `ok` point; ties go to the earlier point.

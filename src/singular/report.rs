@@ -54,7 +54,7 @@ pub fn to_text(r: &SingularReport) -> String {
     let mut s = String::new();
     match (r.location, r.theta_start, r.theta_end) {
         (Some(l), Some(a), Some(b)) => {
-            s += &format!("singular location S = ({:.6}, {:.6}) m\n", l[0], l[1]);
+            s += &format!("singular location S = ({}, {}) m\n", l[0], l[1]);
             s += &format!(
                 "  arm stretched at t = 0 (theta1 = {:.4} rad) and at t = T (theta1 = {:.4} rad)\n",
                 a[0], b[0]

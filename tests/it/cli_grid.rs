@@ -14,7 +14,15 @@ fn check_points(g: &Value) {
     for p in g["points"].as_array().unwrap() {
         let status = p["status"].as_str().unwrap();
         assert!(
-            ["ok", "unreachable", "singular", "failed", "infeasible"].contains(&status),
+            [
+                "ok",
+                "unreachable",
+                "singular",
+                "failed",
+                "infeasible",
+                "unresolved"
+            ]
+            .contains(&status),
             "{p}"
         );
         assert_eq!(p["cost"].is_number(), status == "ok", "{p}");
@@ -121,8 +129,8 @@ fn optimize_reports_what_an_engineer_needs() {
     ]);
     for key in [
         "cost",
-        "peak_force",
-        "peak_torque",
+        "peak_force_norm",
+        "peak_joint_torque",
         "iterations",
         "cost_evals",
         "grad_evals",

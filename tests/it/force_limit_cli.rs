@@ -13,7 +13,7 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 /// Every number in a JSON value is finite (serde_json has no NaN, but a
-/// value could still be absurd), and every status is one of the five.
+/// value could still be absurd), and every status is one of the six.
 fn check_json(v: &serde_json::Value) {
     match v {
         serde_json::Value::Number(n) => assert!(n.as_f64().unwrap().is_finite()),
@@ -21,7 +21,15 @@ fn check_json(v: &serde_json::Value) {
         serde_json::Value::Object(m) => {
             if let Some(s) = m.get("status").and_then(|s| s.as_str()) {
                 assert!(
-                    ["ok", "unreachable", "singular", "failed", "infeasible"].contains(&s),
+                    [
+                        "ok",
+                        "unreachable",
+                        "singular",
+                        "failed",
+                        "infeasible",
+                        "unresolved"
+                    ]
+                    .contains(&s),
                     "{s}"
                 );
             }

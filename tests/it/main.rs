@@ -6,6 +6,7 @@ mod support;
 
 mod cli_errors;
 mod cli_grid;
+mod cli_newcomer;
 mod cli_reproduce;
 mod degenerate_vi_a;
 mod energy_vi_b;

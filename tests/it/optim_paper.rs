@@ -77,7 +77,11 @@ fn section_v_coarse_and_fine_grids() {
     let count = |l: &str| c.points.iter().filter(|p| p.status.label() == l).count();
     assert!(count("unreachable") > 0 && count("ok") > 300);
     assert_eq!(
-        count("ok") + count("unreachable") + count("singular") + count("failed"),
+        count("ok")
+            + count("unreachable")
+            + count("singular")
+            + count("unresolved")
+            + count("failed"),
         441
     );
 }
