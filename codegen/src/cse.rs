@@ -40,7 +40,12 @@ impl OpCounts {
                     c.divs = 1.0;
                 }
             }
-            Node::Sin(_) | Node::Cos(_) | Node::Sqrt(_) | Node::Atan2(..) | Node::Acos(_) => {
+            Node::Sin(_)
+            | Node::Cos(_)
+            | Node::Sqrt(_)
+            | Node::Atan2(..)
+            | Node::Acos(_)
+            | Node::Tanh(_) => {
                 c.transcendental = 1.0
             }
             Node::Const(_)

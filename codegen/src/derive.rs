@@ -14,12 +14,12 @@ use std::collections::BTreeSet;
 
 use crate::diff::Seeds;
 use crate::expr::{Arena, Id};
-use door_params::MECHANISM_KEYS;
+use door_params::{MECHANISM_KEYS, N_PARAMS};
 
 /// The variables of the derivation.
 pub struct Symbols {
     /// Mechanism parameters, in `MECHANISM_KEYS` order, named "arm.l1", ….
-    pub params: [Id; 12],
+    pub params: [Id; N_PARAMS],
     /// `theta[k][j]`: the k-th time derivative of θ_{j+1}, k = 0..=4.
     pub theta: [[Id; 2]; 5],
     /// sin θ_j, cos θ_j.
@@ -105,6 +105,14 @@ pub struct Derived {
     pub fourth_derivative_terms: [[Id; 2]; 3],
     /// I_door + m_door c_door².
     pub hinge_inertia: Id,
+    /// V(φ) = preload·φ + ½·stiffness·φ², the closer's spring potential.
+    pub door_potential: Id,
+    /// D(φ̇) = ½(damping + viscous)·φ̇², the closer's and hinge's Rayleigh
+    /// dissipation function.
+    pub dissipation: Id,
+    /// K₃ = I_hinge φ̈ + ∂V/∂φ + ∂D/∂φ̇ + coulomb·tanh(φ̇/smoothing): the door
+    /// row of K in (11), in φ, φ̇, φ̈.
+    pub door_load: Id,
 }
 
 /// The derivation's working state: the arena and the seeds.
@@ -371,6 +379,35 @@ impl<'a> Deriver<'a> {
         let parallel = self.a.mul(md, cd2);
         let hinge_inertia = self.a.add(id, parallel);
 
+        // The door row: Lagrange's equation of the door with the closer's
+        // spring V and the Rayleigh dissipation D, plus the dry friction.
+        let [phi, phi_d, phi_dd, _] = self.sym.phi;
+        let preload = p(&self, "door.closer.preload");
+        let stiffness = p(&self, "door.closer.stiffness");
+        let damping = p(&self, "door.closer.damping");
+        let viscous = p(&self, "door.friction_viscous");
+        let coulomb = p(&self, "door.friction_coulomb");
+        let smoothing = p(&self, "door.friction_smoothing");
+        let half = self.a.constant(0.5);
+        let lin = self.a.mul(preload, phi);
+        let phi2 = self.a.mul(phi, phi);
+        let k_phi2 = self.a.mul(stiffness, phi2);
+        let quad = self.a.mul(half, k_phi2);
+        let door_potential = self.a.add(lin, quad);
+        let c = self.a.add(damping, viscous);
+        let phid2 = self.a.mul(phi_d, phi_d);
+        let c_phid2 = self.a.mul(c, phid2);
+        let dissipation = self.a.mul(half, c_phid2);
+        let seeds = self.seeds_phi();
+        let dv = self.a.derivative(&[door_potential], &seeds)[0];
+        let dd = self.a.diff(&[dissipation], phi_d)[0];
+        let rate = self.a.div(phi_d, smoothing);
+        let th = self.a.tanh(rate);
+        let dry = self.a.mul(coulomb, th);
+        let inertial = self.a.mul(hinge_inertia, phi_dd);
+        let sum = self.a.sum([inertial, dv, dd, dry]);
+        let door_load = self.normal(sum);
+
         Derived {
             sym: self.sym,
             knob,
@@ -387,6 +424,9 @@ impl<'a> Deriver<'a> {
             bias,
             fourth_derivative_terms: [term1, term2, term3],
             hinge_inertia,
+            door_potential,
+            dissipation,
+            door_load,
         }
     }
 }

@@ -101,6 +101,14 @@ impl Arena {
                     let q = self.div(da, s);
                     self.neg(q)
                 }
+                Node::Tanh(a) => {
+                    // d tanh a = (1 − tanh² a) da.
+                    let da = dd(&d, a);
+                    let one = self.constant(1.0);
+                    let t2 = self.powi(id, 2);
+                    let r = self.sub(one, t2);
+                    self.mul(r, da)
+                }
                 Node::Min(a, b) | Node::Max(a, b) => {
                     let (da, db) = (dd(&d, a), dd(&d, b));
                     self.select_derivative(self.node(id), a, b, da, db)

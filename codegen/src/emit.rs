@@ -136,6 +136,7 @@ pub fn function(a: &Arena, f: &Function) -> TokenStream {
             Node::Cos(x) => call("cos", &[o(x)]),
             Node::Sqrt(x) => call("sqrt", &[o(x)]),
             Node::Acos(x) => call("acos", &[o(x)]),
+            Node::Tanh(x) => call("tanh", &[o(x)]),
             Node::Atan2(y, x) => call("atan2", &[o(y), o(x)]),
             Node::Min(x, y) => {
                 let (x, y) = (o(x), o(y));
@@ -503,6 +504,12 @@ pub fn describe(key: &str) -> &'static str {
         "door.mass" => "door mass [kg]",
         "door.com" => "door centre of mass, from the hinge [m]",
         "door.inertia" => "door inertia about its centre of mass [kg m²]",
+        "door.closer.preload" => "door closer's closing moment at φ = 0 [N m]",
+        "door.closer.stiffness" => "door closer's spring rate [N m/rad]",
+        "door.closer.damping" => "door closer's damping [N m s/rad]",
+        "door.friction_viscous" => "hinge viscous friction [N m s/rad]",
+        "door.friction_coulomb" => "hinge dry friction [N m]",
+        "door.friction_smoothing" => "φ̇ over which the dry friction turns on [rad/s]",
         _ => "mechanism parameter",
     }
 }

@@ -65,6 +65,7 @@ pub fn lib(folded: &[&Module], generic: &Module) -> String {
     });
     let generic_variant = variant(&generic.name);
     let keys = MECHANISM_KEYS.iter().map(|(s, k)| format!("{s}.{k}"));
+    let n_params = proc_macro2::Literal::usize_unsuffixed(MECHANISM_KEYS.len());
     let methods = generic.functions.iter().map(|f| method(f, &all));
     let structs = layout::ALL.iter().map(|l| struct_definition(l));
     let inputs = crate::kernel::INPUTS;
@@ -85,7 +86,7 @@ pub fn lib(folded: &[&Module], generic: &Module) -> String {
 
         /// Every mechanism parameter as "section.key", in the order of the
         /// `values` arrays below.
-        pub const KEYS: [&str; 12] = [#(#keys),*];
+        pub const KEYS: [&str; #n_params] = [#(#keys),*];
 
         /// The kernels' input x, in order: x = [φ, φ̇, φ̈, x_b, y_b].
         pub const INPUTS: [&str; 5] = [#(#inputs),*];
@@ -99,27 +100,27 @@ pub fn lib(folded: &[&Module], generic: &Module) -> String {
             #(#variants)*
         }
 
-        fn value(values: &[f64; 12], key: &str) -> f64 {
+        fn value(values: &[f64; #n_params], key: &str) -> f64 {
             KEYS.iter()
                 .zip(values)
                 .find(|(k, _)| **k == key)
                 .map_or(f64::NAN, |(_, v)| *v)
         }
 
-        fn matches(folded: &[(&str, f64)], values: &[f64; 12]) -> bool {
+        fn matches(folded: &[(&str, f64)], values: &[f64; #n_params]) -> bool {
             folded.iter().all(|&(k, v)| value(values, k) == v)
         }
 
         impl Model {
             /// The first folded model whose folded parameters all equal
             /// `values` (in [`KEYS`] order) exactly, else `generic`.
-            pub fn select(values: &[f64; 12]) -> Model {
+            pub fn select(values: &[f64; #n_params]) -> Model {
                 #(#selects)*
                 Model::generic(values)
             }
 
             /// The `generic` model with `values` (in [`KEYS`] order).
-            pub fn generic(values: &[f64; 12]) -> Model {
+            pub fn generic(values: &[f64; #n_params]) -> Model {
                 Model::#generic_variant(generic::Params::from_fn(|k| value(values, k)))
             }
 

@@ -47,6 +47,8 @@ pub enum Node {
     /// atan2(y, x).
     Atan2(Id, Id),
     Acos(Id),
+    /// tanh, for the smoothed dry friction of the door's hinge.
+    Tanh(Id),
     Min(Id, Id),
     Max(Id, Id),
     /// f64::signum: +1 for +0 and positive, −1 for −0 and negative. Only
@@ -65,6 +67,7 @@ impl Node {
             | Node::Cos(a)
             | Node::Sqrt(a)
             | Node::Acos(a)
+            | Node::Tanh(a)
             | Node::Sign(a) => (Some(a), None),
             Node::Add(a, b)
             | Node::Sub(a, b)
@@ -210,6 +213,7 @@ impl Arena {
             Node::Sqrt(a) => ("sqrt", vec![a]),
             Node::Atan2(a, b) => ("atan2", vec![a, b]),
             Node::Acos(a) => ("acos", vec![a]),
+            Node::Tanh(a) => ("tanh", vec![a]),
             Node::Min(a, b) => ("min", vec![a, b]),
             Node::Max(a, b) => ("max", vec![a, b]),
             Node::Sign(a) => ("sign", vec![a]),
@@ -277,6 +281,7 @@ impl Arena {
             ("sqrt", &[a]) => self.sqrt(a),
             ("atan2", &[a, b]) => self.atan2(a, b),
             ("acos", &[a]) => self.acos(a),
+            ("tanh", &[a]) => self.tanh(a),
             ("min", &[a, b]) => self.min(a, b),
             ("max", &[a, b]) => self.max(a, b),
             ("sign", &[a]) => self.sign(a),

@@ -139,7 +139,7 @@ pub fn build(a: &mut Arena, d: &Derived) -> Kernel {
         let pq = a.add(p, q);
         k[i] = a.add(pq, h[i]);
     }
-    k[2] = a.mul(d.hinge_inertia, phi_dd);
+    k[2] = d.door_load;
 
     // τ = k_τ [g1, g2] with k_τ = gᵀK / (g1² + g2²) (18)–(19).
     let g = a.substitute(&d.null_vector, &atoms);

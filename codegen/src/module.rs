@@ -90,7 +90,7 @@ pub fn build(name: &str, source: Option<&str>, folding: Folding) -> Module {
     let mut p_vars = Vec::new();
     for (i, (sec, key)) in MECHANISM_KEYS.iter().enumerate() {
         let full = format!("{sec}.{key}");
-        let field = format!("{sec}_{key}");
+        let field = format!("{sec}_{key}").replace('.', "_");
         let var = d.sym.params[i];
         let keep = match &folding {
             Folding::Generic => true,

@@ -272,6 +272,13 @@ impl Arena {
         self.intern(Node::Acos(a))
     }
 
+    pub fn tanh(&mut self, a: Id) -> Id {
+        if let Some(x) = self.as_const(a) {
+            return self.constant(x.tanh());
+        }
+        self.intern(Node::Tanh(a))
+    }
+
     pub fn min(&mut self, a: Id, b: Id) -> Id {
         if let (Some(x), Some(y)) = (self.as_const(a), self.as_const(b)) {
             return self.constant(x.min(y));
@@ -325,6 +332,7 @@ impl Arena {
             Node::Sqrt(a) => self.sqrt(map(a)),
             Node::Atan2(a, b) => self.atan2(map(a), map(b)),
             Node::Acos(a) => self.acos(map(a)),
+            Node::Tanh(a) => self.tanh(map(a)),
             Node::Min(a, b) => self.min(map(a), map(b)),
             Node::Max(a, b) => self.max(map(a), map(b)),
             Node::Sign(a) => self.sign(map(a)),

@@ -26,7 +26,7 @@ pub mod generic;
 
 /// Every mechanism parameter as "section.key", in the order of the
 /// `values` arrays below.
-pub const KEYS: [&str; 12] = [
+pub const KEYS: [&str; 18] = [
     "arm.l1",
     "arm.l2",
     "arm.m1",
@@ -39,6 +39,12 @@ pub const KEYS: [&str; 12] = [
     "door.mass",
     "door.com",
     "door.inertia",
+    "door.closer.preload",
+    "door.closer.stiffness",
+    "door.closer.damping",
+    "door.friction_viscous",
+    "door.friction_coulomb",
+    "door.friction_smoothing",
 ];
 
 /// The kernels' input x, in order: x = [φ, φ̇, φ̈, x_b, y_b].
@@ -138,18 +144,18 @@ pub enum Model {
     Generic(generic::Params),
 }
 
-fn value(values: &[f64; 12], key: &str) -> f64 {
+fn value(values: &[f64; 18], key: &str) -> f64 {
     KEYS.iter().zip(values).find(|(k, _)| **k == key).map_or(f64::NAN, |(_, v)| *v)
 }
 
-fn matches(folded: &[(&str, f64)], values: &[f64; 12]) -> bool {
+fn matches(folded: &[(&str, f64)], values: &[f64; 18]) -> bool {
     folded.iter().all(|&(k, v)| value(values, k) == v)
 }
 
 impl Model {
     /// The first folded model whose folded parameters all equal
     /// `values` (in [`KEYS`] order) exactly, else `generic`.
-    pub fn select(values: &[f64; 12]) -> Model {
+    pub fn select(values: &[f64; 18]) -> Model {
         if matches(light_door::FOLDED, values) {
             return Model::LightDoor(light_door::Params::from_fn(|k| value(values, k)));
         }
@@ -159,7 +165,7 @@ impl Model {
         Model::generic(values)
     }
     /// The `generic` model with `values` (in [`KEYS`] order).
-    pub fn generic(values: &[f64; 12]) -> Model {
+    pub fn generic(values: &[f64; 18]) -> Model {
         Model::Generic(generic::Params::from_fn(|k| value(values, k)))
     }
     /// The module's name.

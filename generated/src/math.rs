@@ -12,7 +12,8 @@
 //!   use [`portable`], plain `core` arithmetic: sqrt by Newton's method
 //!   with a final residual correction, sin and cos by a three-part
 //!   Cody–Waite reduction by π/2 and Taylor polynomials on [−π/4, π/4],
-//!   atan2 by two argument halvings and a Taylor polynomial. Each is
+//!   atan2 by two argument halvings and a Taylor polynomial, tanh from
+//!   expm1 (a reduction by ln 2 and a Taylor polynomial). Each is
 //!   within a few ulps of std for the arguments met here (|angle| below
 //!   about 10⁵ rad); `tests/generated_math.rs` checks ≤ 1e−15 relative.
 
@@ -65,6 +66,19 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     #[cfg(not(feature = "std"))]
     {
         portable::atan2(y, x)
+    }
+}
+
+/// tanh x.
+#[inline]
+pub fn tanh(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        f64::tanh(x)
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        portable::tanh(x)
     }
 }
 
@@ -383,5 +397,50 @@ pub mod portable {
             return f64::NAN;
         }
         2.0 * atan2(sqrt(1.0 - x), sqrt(1.0 + x))
+    }
+
+    /// eˣ − 1 for |x| ≤ 40: x = k ln 2 + r with |r| ≤ ln 2 / 2, a Taylor
+    /// polynomial for eʳ − 1, then 2ᵏ(eʳ − 1) + (2ᵏ − 1), exact for k = 0
+    /// so that small x keep their relative accuracy.
+    pub fn expm1(x: f64) -> f64 {
+        const LN2_HI: f64 = 0.6931471803691238;
+        const LN2_LO: f64 = 1.9082149292705877e-10;
+        let x = x.clamp(-40.0, 40.0);
+        let k = (x * core::f64::consts::LOG2_E + ROUNDER) - ROUNDER;
+        let r = (x - k * LN2_HI) - k * LN2_LO;
+        // Σ_{n=1}^{14} rⁿ/n! by Horner.
+        let mut p = INV_FACTORIAL[14];
+        for c in INV_FACTORIAL[1..14].iter().rev() {
+            p = p * r + c;
+        }
+        let em1 = p * r;
+        let two_k = f64::from_bits(((k as i64 + 1023) as u64) << 52);
+        two_k * em1 + (two_k - 1.0)
+    }
+
+    /// 1/n! for n = 0..=14.
+    const INV_FACTORIAL: [f64; 15] = [
+        1.0,
+        1.0,
+        0.5,
+        1.0 / 6.0,
+        1.0 / 24.0,
+        1.0 / 120.0,
+        1.0 / 720.0,
+        1.0 / 5040.0,
+        1.0 / 40320.0,
+        1.0 / 362880.0,
+        1.0 / 3628800.0,
+        1.0 / 39916800.0,
+        1.0 / 479001600.0,
+        1.0 / 6227020800.0,
+        1.0 / 87178291200.0,
+    ];
+
+    /// tanh x = e / (e + 2) with e = e²ˣ − 1; saturates to ±1 beyond
+    /// |x| = 20, where tanh is 1 to double precision.
+    pub fn tanh(x: f64) -> f64 {
+        let e = expm1(2.0 * x.clamp(-20.0, 20.0));
+        e / (e + 2.0)
     }
 }

@@ -34,6 +34,19 @@ pub struct Mechanism {
     pub door_com: f64,
     /// Door inertia about its centre of mass.
     pub door_inertia: f64,
+    /// Door closer: closing moment at φ = 0 [N m] (spring potential
+    /// V = preload·φ + ½·stiffness·φ²).
+    pub closer_preload: f64,
+    /// Door closer spring rate [N m/rad].
+    pub closer_stiffness: f64,
+    /// Door closer damping [N m s/rad] (Rayleigh D = ½(damping + viscous)φ̇²).
+    pub closer_damping: f64,
+    /// Hinge viscous friction [N m s/rad].
+    pub friction_viscous: f64,
+    /// Hinge dry friction [N m], as coulomb·tanh(φ̇/smoothing).
+    pub friction_coulomb: f64,
+    /// The φ̇ [rad/s] over which the dry friction turns on (tanh scale).
+    pub friction_smoothing: f64,
 }
 
 /// The door-opening task: boundary conditions (1) and spline size.
@@ -112,8 +125,11 @@ impl Source {
 /// The largest accepted number of spline segments.
 pub const MAX_SEGMENTS: usize = 64;
 
+/// The number of mechanism parameters.
+pub const N_PARAMS: usize = 18;
+
 /// (section, key) of every mechanism parameter, in `Mechanism` field order.
-pub const MECHANISM_KEYS: [(&str, &str); 12] = [
+pub const MECHANISM_KEYS: [(&str, &str); N_PARAMS] = [
     ("arm", "l1"),
     ("arm", "l2"),
     ("arm", "m1"),
@@ -126,11 +142,20 @@ pub const MECHANISM_KEYS: [(&str, &str); 12] = [
     ("door", "mass"),
     ("door", "com"),
     ("door", "inertia"),
+    ("door.closer", "preload"),
+    ("door.closer", "stiffness"),
+    ("door.closer", "damping"),
+    ("door", "friction_viscous"),
+    ("door", "friction_coulomb"),
+    ("door", "friction_smoothing"),
 ];
+
+/// The default of `door.friction_smoothing` [rad/s].
+pub const DEFAULT_SMOOTHING: f64 = 0.05;
 
 impl Mechanism {
     /// Values in `MECHANISM_KEYS` order.
-    pub fn values(&self) -> [f64; 12] {
+    pub fn values(&self) -> [f64; N_PARAMS] {
         [
             self.l1,
             self.l2,
@@ -144,11 +169,17 @@ impl Mechanism {
             self.door_mass,
             self.door_com,
             self.door_inertia,
+            self.closer_preload,
+            self.closer_stiffness,
+            self.closer_damping,
+            self.friction_viscous,
+            self.friction_coulomb,
+            self.friction_smoothing,
         ]
     }
 
     /// Inverse of [`Mechanism::values`].
-    pub fn from_values(v: [f64; 12]) -> Self {
+    pub fn from_values(v: [f64; N_PARAMS]) -> Self {
         Mechanism {
             l1: v[0],
             l2: v[1],
@@ -162,7 +193,49 @@ impl Mechanism {
             door_mass: v[9],
             door_com: v[10],
             door_inertia: v[11],
+            closer_preload: v[12],
+            closer_stiffness: v[13],
+            closer_damping: v[14],
+            friction_viscous: v[15],
+            friction_coulomb: v[16],
+            friction_smoothing: v[17],
         }
+    }
+
+    /// Whether the door swings freely (the paper's assumption 1): no
+    /// closer and no friction.
+    pub fn door_is_free(&self) -> bool {
+        [
+            self.closer_preload,
+            self.closer_stiffness,
+            self.closer_damping,
+            self.friction_viscous,
+            self.friction_coulomb,
+        ]
+        .iter()
+        .all(|v| *v == 0.0)
+    }
+
+    /// The door model in words, e.g. "free door" or "closer (preload 20 N m,
+    /// stiffness 5 N m/rad, damping 3 N m s/rad), hinge friction (…)".
+    pub fn door_model(&self) -> String {
+        if self.door_is_free() {
+            return "free door (no closer, no friction)".to_owned();
+        }
+        let mut parts = Vec::new();
+        if self.closer_preload != 0.0 || self.closer_stiffness != 0.0 || self.closer_damping != 0.0 {
+            parts.push(format!(
+                "closer (preload {} N m, stiffness {} N m/rad, damping {} N m s/rad)",
+                self.closer_preload, self.closer_stiffness, self.closer_damping
+            ));
+        }
+        if self.friction_viscous != 0.0 || self.friction_coulomb != 0.0 {
+            parts.push(format!(
+                "hinge friction (viscous {} N m s/rad, dry {} N m over {} rad/s)",
+                self.friction_viscous, self.friction_coulomb, self.friction_smoothing
+            ));
+        }
+        parts.join(", ")
     }
 
     /// Door inertia about the hinge (parallel-axis theorem).

@@ -35,6 +35,30 @@ pub(crate) struct Door {
     pub mass: f64,
     pub com: f64,
     pub inertia: f64,
+    #[serde(default)]
+    pub friction_viscous: f64,
+    #[serde(default)]
+    pub friction_coulomb: f64,
+    #[serde(default = "smoothing")]
+    pub friction_smoothing: f64,
+    #[serde(default)]
+    pub closer: Closer,
+}
+
+fn smoothing() -> f64 {
+    crate::DEFAULT_SMOOTHING
+}
+
+/// `[door.closer]`: every key optional, 0 by default (a free door).
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct Closer {
+    #[serde(default)]
+    pub preload: f64,
+    #[serde(default)]
+    pub stiffness: f64,
+    #[serde(default)]
+    pub damping: f64,
 }
 
 #[derive(Deserialize)]

@@ -17,11 +17,35 @@ pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
         }
     }
     let (a, d) = (&raw.arm, &raw.door);
+    let c = &d.closer;
     let values = [
-        a.l1, a.l2, a.m1, a.m2, a.c1, a.c2, a.i1, a.i2, d.l3, d.mass, d.com, d.inertia,
+        a.l1,
+        a.l2,
+        a.m1,
+        a.m2,
+        a.c1,
+        a.c2,
+        a.i1,
+        a.i2,
+        d.l3,
+        d.mass,
+        d.com,
+        d.inertia,
+        c.preload,
+        c.stiffness,
+        c.damping,
+        d.friction_viscous,
+        d.friction_coulomb,
+        d.friction_smoothing,
     ];
-    for ((sec, key), v) in MECHANISM_KEYS.iter().zip(values) {
-        positive(&format!("{sec}.{key}"), v)?;
+    // The bodies need positive numbers; a closer or friction may be absent.
+    for (i, ((sec, key), v)) in MECHANISM_KEYS.iter().zip(values).enumerate() {
+        let field = format!("{sec}.{key}");
+        if i < 12 || *key == "friction_smoothing" {
+            positive(&field, v)?;
+        } else {
+            non_negative(&field, v)?;
+        }
     }
     let mechanism = Mechanism::from_values(values);
     for (field, com, len) in [
@@ -91,6 +115,20 @@ fn positive(field: &str, v: f64) -> Result<f64, Fault> {
     }
     if v <= 0.0 {
         return Err(Fault::value(field, v, "must be positive"));
+    }
+    Ok(v)
+}
+
+fn non_negative(field: &str, v: f64) -> Result<f64, Fault> {
+    if !v.is_finite() {
+        return Err(Fault::value(field, v, "must be a finite number"));
+    }
+    if v < 0.0 {
+        return Err(Fault::value(
+            field,
+            v,
+            "must be zero or positive (a closer pushes the door shut, friction resists motion)",
+        ));
     }
     Ok(v)
 }
@@ -166,6 +204,27 @@ mod tests {
         assert!(err(&p).contains("door"), "{}", err(&p));
         let p = PAPER.replacen("runtime = []", "runtime = [1]", 1);
         assert!(err(&p).contains("`codegen.runtime"), "{}", err(&p));
+    }
+
+    #[test]
+    fn the_closer_and_friction_are_optional_and_checked() {
+        let p = parse(PAPER, Path::new("x.toml")).unwrap();
+        assert!(p.mechanism.door_is_free());
+        assert_eq!(p.mechanism.friction_smoothing, crate::DEFAULT_SMOOTHING);
+        let with = PAPER.replacen(
+            "[task]",
+            "[door.closer]\npreload = 20.0\nstiffness = 4.0\n\n[task]",
+            1,
+        );
+        let m = parse(&with, Path::new("x.toml")).unwrap().mechanism;
+        assert_eq!((m.closer_preload, m.closer_stiffness, m.closer_damping), (20.0, 4.0, 0.0));
+        assert!(!m.door_is_free());
+        let bad = PAPER.replacen("[task]", "[door.closer]\npreload = -1.0\n\n[task]", 1);
+        assert!(err(&bad).contains("`door.closer.preload` = -1: must be zero or positive"));
+        let bad = PAPER.replacen("[task]", "[door.closer]\nspring = 1.0\n\n[task]", 1);
+        assert!(err(&bad).contains("unknown key `door.closer.spring`"), "{}", err(&bad));
+        let bad = PAPER.replacen("inertia = 2.51", "inertia = 2.51\nfriction_smoothing = 0.0", 1);
+        assert!(err(&bad).contains("`door.friction_smoothing` = 0: must be positive"));
     }
 
     #[test]

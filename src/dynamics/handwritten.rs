@@ -83,6 +83,16 @@ fn bias<T: RealField + Copy>(m: &Mechanism, th: &Vector2<T>, thd: &Vector2<T>) -
     )
 }
 
+/// K₃, the door row of K: inertia, the closer's spring (preload + stiffness
+/// φ), the closer's and hinge's viscous damping, and the smoothed dry
+/// friction coulomb·tanh(φ̇/smoothing).
+fn door_load<T: RealField + Copy>(m: &Mechanism, phi: T, phid: T, phidd: T) -> T {
+    let spring = c::<T>(m.closer_preload) + c::<T>(m.closer_stiffness) * phi;
+    let damping = c::<T>(m.closer_damping + m.friction_viscous) * phid;
+    let dry = c::<T>(m.friction_coulomb) * (phid / c::<T>(m.friction_smoothing)).tanh();
+    c::<T>(m.hinge_inertia()) * phidd + spring + damping + dry
+}
+
 /// E of (12): Eᵀ = [J, ∂Ψ/∂φ].
 fn constraint_matrix<T: RealField + Copy>(m: &Mechanism, jac: &Matrix2<T>, phi: T) -> Matrix3x2<T> {
     let l3 = c::<T>(m.l3);
@@ -156,7 +166,7 @@ fn solve<T: Angle>(m: &Mechanism, s: [T; 3], base: [T; 2]) -> Solved<T> {
     let e = constraint_matrix(m, &jac, phi);
     let g = null_vector(&e);
     let arm = mass_matrix(m, &theta) * theta_dd + bias(m, &theta, &theta_d);
-    let k_full = Vector3::new(arm[0], arm[1], c::<T>(m.hinge_inertia()) * phidd);
+    let k_full = Vector3::new(arm[0], arm[1], door_load(m, phi, phid, phidd));
     let k = g.dot(&k_full) / (g[0] * g[0] + g[1] * g[1]);
     let tau = Vector2::new(g[0], g[1]) * k;
     let rhs = Vector3::new(tau[0], tau[1], T::zero()) - k_full;
@@ -327,7 +337,7 @@ impl Mechanics for Handwritten {
     }
 
     fn door_load(&self, s: &DoorState) -> f64 {
-        self.m.hinge_inertia() * s[2]
+        door_load(&self.m, s[0], s[1], s[2])
     }
 }
 

@@ -5,7 +5,8 @@
 //! puts θ̈ = κc in the null space of J, c = (l2, −(l1 + l2)), and the part of
 //! (21) along e_θ1, which J cannot reach, gives
 //! e_θ1ᵀ p_e⁽⁴⁾ = e_θ1ᵀ(∂J/∂θ1 c1 + ∂J/∂θ2 c2)c · 3κ² with p_e⁽⁴⁾ = ∂p_e/∂φ φ⁽⁴⁾.
-//! The sign of κ keeps θ2 ≥ 0. τ and F then follow from (11), (18)–(19).
+//! The sign of κ keeps θ2 ≥ 0. τ and F then follow from (11), (18)–(19);
+//! a closer's moment at rest is held by F along the arm, at no torque.
 
 use crate::dynamics::{Base, Mechanics, Sample};
 
@@ -53,9 +54,12 @@ pub fn stretched_limit<D: Mechanics + ?Sized>(
         m[0][0] * theta_dd[0] + m[0][1] * theta_dd[1],
         m[1][0] * theta_dd[0] + m[1][1] * theta_dd[1],
     ];
-    // h = 0 at θ̇ = 0 and the door row is I φ̈ = 0.
+    // h = 0 at θ̇ = 0; the door row is K₃ at rest: the closer's moment
+    // (preload + stiffness·φ), 0 for a free door. It enters τ through g3 =
+    // det J, which vanishes here: the stretched arm holds it with no torque.
+    let door = d.door_load(&[phi, 0.0, 0.0]);
     let g = d.null_vector(&theta, phi);
-    let k = (g[0] * arm[0] + g[1] * arm[1]) / (g[0] * g[0] + g[1] * g[1]);
+    let k = (g[0] * arm[0] + g[1] * arm[1] + g[2] * door) / (g[0] * g[0] + g[1] * g[1]);
     let tau = [k * g[0], k * g[1]];
     // E F = [τ; 0] − K, solved by the normal equations as everywhere else.
     let (s1, c1) = th1.sin_cos();
@@ -63,7 +67,7 @@ pub fn stretched_limit<D: Mechanics + ?Sized>(
     let dpsi = [-l3 * sp, l3 * cp];
     let col = |i: usize| [jac[i][0], jac[i][1], dpsi[i]];
     let (a, b) = (col(0), col(1));
-    let rhs = [tau[0] - arm[0], tau[1] - arm[1], 0.0];
+    let rhs = [tau[0] - arm[0], tau[1] - arm[1], -door];
     let dot = |u: &[f64; 3], v: &[f64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
     let (aa, ab, bb) = (dot(&a, &a), dot(&a, &b), dot(&b, &b));
     let (ar, br) = (dot(&a, &rhs), dot(&b, &rhs));

@@ -33,6 +33,12 @@ proptest! {
     }
 
     #[test]
+    fn tanh_matches_std(x in -30.0f64..30.0, small in -1e-6f64..1e-6) {
+        close("tanh", x, portable::tanh(x), x.tanh(), 1e-15);
+        close("tanh", small, portable::tanh(small), small.tanh(), 1e-15);
+    }
+
+    #[test]
     fn atan2_and_acos_match_std(y in -10.0f64..10.0, x in -10.0f64..10.0, c in -1.0f64..=1.0) {
         close("atan2", y / x, portable::atan2(y, x), y.atan2(x), 1e-15);
         close("acos", c, portable::acos(c), c.acos(), 1e-15);

@@ -125,8 +125,10 @@ proptest! {
         values in prop::array::uniform12(0.01f64..5.0),
     ) {
         let mut models = vec![Model::select(&paper_values())];
-        // Any valid mechanism: centres of mass inside their links.
-        let mut v = values;
+        // Any valid mechanism: centres of mass inside their links (the
+        // door's closer and friction do not enter M).
+        let mut v = paper_values();
+        v[..12].copy_from_slice(&values);
         v[4] = v[4].min(v[0]);
         v[5] = v[5].min(v[1]);
         v[10] = v[10].min(v[8]);
@@ -182,14 +184,14 @@ proptest! {
     }
 }
 
-fn paper_values() -> [f64; 12] {
+fn paper_values() -> [f64; door::params::N_PARAMS] {
     std::array::from_fn(|i| {
         let key = generated::KEYS[i];
         paper::FOLDED.iter().find(|(k, _)| *k == key).unwrap().1
     })
 }
 
-fn value(values: &[f64; 12], key: &str) -> f64 {
+fn value(values: &[f64; door::params::N_PARAMS], key: &str) -> f64 {
     values[generated::KEYS.iter().position(|k| *k == key).unwrap()]
 }
 

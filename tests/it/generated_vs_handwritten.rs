@@ -184,15 +184,18 @@ fn state() -> impl Strategy<Value = ([f64; 3], [f64; 2])> {
         .prop_map(|(p, pd, pdd, t1, t2)| ([p, pd, pdd], [t1, t2]))
 }
 
-/// A random but valid mechanism (centres of mass inside their links).
+/// A random but valid mechanism (centres of mass inside their links), with
+/// a random door closer and hinge friction.
 fn random_mechanism() -> impl Strategy<Value = Mechanism> {
     (
         (0.2f64..1.0, 0.2f64..1.0, 0.3f64..1.0),
         (0.5f64..10.0, 0.5f64..10.0, 0.01f64..50.0),
         (0.05f64..0.95, 0.05f64..0.95, 0.05f64..0.95),
         (0.001f64..0.5, 0.001f64..0.5, 0.001f64..3.0),
+        (0.0f64..60.0, 0.0f64..20.0, 0.0f64..10.0),
+        (0.0f64..2.0, 0.0f64..3.0, 0.01f64..0.5),
     )
-        .prop_map(|((l1, l2, l3), (m1, m2, md), (f1, f2, fd), (i1, i2, id))| {
+        .prop_map(|((l1, l2, l3), (m1, m2, md), (f1, f2, fd), (i1, i2, id), closer, friction)| {
             Mechanism::from_values([
                 l1,
                 l2,
@@ -206,6 +209,12 @@ fn random_mechanism() -> impl Strategy<Value = Mechanism> {
                 md,
                 fd * l3,
                 id,
+                closer.0,
+                closer.1,
+                closer.2,
+                friction.0,
+                friction.1,
+                friction.2,
             ])
         })
 }

@@ -9,6 +9,7 @@ mod cli_grid;
 mod cli_newcomer;
 mod cli_reproduce;
 mod degenerate_vi_a;
+mod door_closer;
 mod energy_vi_b;
 mod figures_draw;
 mod force_limit_cli;

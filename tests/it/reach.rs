@@ -19,6 +19,7 @@ fn paper() -> Reachability {
         door_mass: 32.1,
         door_com: 0.25,
         door_inertia: 2.51,
+        ..door::params::Source::paper().file.mechanism
     };
     let task = Task {
         duration: 2.0,

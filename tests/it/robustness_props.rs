@@ -29,7 +29,11 @@ proptest! {
         let text = format!("{}{}{}", &PAPER[..at], insert, &PAPER[at..]);
         match door::params::parse(&text, Path::new("fuzz.toml")) {
             Ok(p) => {
-                prop_assert!(p.mechanism.values().iter().all(|v| v.is_finite() && *v > 0.0));
+                // The bodies' numbers and the friction's smoothing are
+                // positive; a closer and friction may be absent (zero).
+                let v = p.mechanism.values();
+                prop_assert!(v.iter().all(|v| v.is_finite() && *v >= 0.0));
+                prop_assert!(v[..12].iter().chain(&v[17..]).all(|v| *v > 0.0));
             }
             Err(e) => prop_assert!(e.to_string().starts_with("fuzz.toml: ")),
         }
