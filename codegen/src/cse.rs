@@ -45,9 +45,7 @@ impl OpCounts {
             | Node::Sqrt(_)
             | Node::Atan2(..)
             | Node::Acos(_)
-            | Node::Tanh(_) => {
-                c.transcendental = 1.0
-            }
+            | Node::Tanh(_) => c.transcendental = 1.0,
             Node::Const(_)
             | Node::Var(_)
             | Node::Neg(_)

@@ -12,6 +12,10 @@ extern crate std;
 #[rustfmt::skip]
 pub mod math;
 
+/// Folded from `params/door-closer.toml`.
+#[rustfmt::skip]
+pub mod door_closer;
+
 /// Folded from `params/light-door.toml`.
 #[rustfmt::skip]
 pub mod light_door;
@@ -136,6 +140,8 @@ pub struct FourthDerivativeTerms<T> {
 /// without trait objects.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Model {
+    /// [`door_closer`] with its runtime parameters.
+    DoorCloser(door_closer::Params),
     /// [`light_door`] with its runtime parameters.
     LightDoor(light_door::Params),
     /// [`paper`] with its runtime parameters.
@@ -156,6 +162,9 @@ impl Model {
     /// The first folded model whose folded parameters all equal
     /// `values` (in [`KEYS`] order) exactly, else `generic`.
     pub fn select(values: &[f64; 18]) -> Model {
+        if matches(door_closer::FOLDED, values) {
+            return Model::DoorCloser(door_closer::Params::from_fn(|k| value(values, k)));
+        }
         if matches(light_door::FOLDED, values) {
             return Model::LightDoor(light_door::Params::from_fn(|k| value(values, k)));
         }
@@ -171,6 +180,7 @@ impl Model {
     /// The module's name.
     pub fn module(&self) -> &'static str {
         match self {
+            Model::DoorCloser(_) => "door_closer",
             Model::LightDoor(_) => "light_door",
             Model::Paper(_) => "paper",
             Model::Generic(_) => "generic",
@@ -184,6 +194,7 @@ impl Model {
     #[inline]
     pub fn lengths(&self) -> [f64; 3] {
         match self {
+            Model::DoorCloser(p) => door_closer::lengths(p),
             Model::LightDoor(p) => light_door::lengths(p),
             Model::Paper(p) => paper::lengths(p),
             Model::Generic(p) => generic::lengths(p),
@@ -193,6 +204,7 @@ impl Model {
     #[inline]
     pub fn hinge_inertia(&self) -> f64 {
         match self {
+            Model::DoorCloser(p) => door_closer::hinge_inertia(p),
             Model::LightDoor(p) => light_door::hinge_inertia(p),
             Model::Paper(p) => paper::hinge_inertia(p),
             Model::Generic(p) => generic::hinge_inertia(p),
@@ -202,6 +214,7 @@ impl Model {
     #[inline]
     pub fn knob(&self, phi: f64) -> [f64; 2] {
         match self {
+            Model::DoorCloser(p) => door_closer::knob(p, phi),
             Model::LightDoor(p) => light_door::knob(p, phi),
             Model::Paper(p) => paper::knob(p, phi),
             Model::Generic(p) => generic::knob(p, phi),
@@ -211,6 +224,7 @@ impl Model {
     #[inline]
     pub fn forward_kinematics(&self, theta: &[f64; 2], base: &[f64; 2]) -> [f64; 2] {
         match self {
+            Model::DoorCloser(p) => door_closer::forward_kinematics(p, theta, base),
             Model::LightDoor(p) => light_door::forward_kinematics(p, theta, base),
             Model::Paper(p) => paper::forward_kinematics(p, theta, base),
             Model::Generic(p) => generic::forward_kinematics(p, theta, base),
@@ -220,6 +234,7 @@ impl Model {
     #[inline]
     pub fn constraint(&self, theta: &[f64; 2], phi: f64, base: &[f64; 2]) -> [f64; 2] {
         match self {
+            Model::DoorCloser(p) => door_closer::constraint(p, theta, phi, base),
             Model::LightDoor(p) => light_door::constraint(p, theta, phi, base),
             Model::Paper(p) => paper::constraint(p, theta, phi, base),
             Model::Generic(p) => generic::constraint(p, theta, phi, base),
@@ -229,6 +244,7 @@ impl Model {
     #[inline]
     pub fn jacobian(&self, theta: &[f64; 2]) -> [[f64; 2]; 2] {
         match self {
+            Model::DoorCloser(p) => door_closer::jacobian(p, theta),
             Model::LightDoor(p) => light_door::jacobian(p, theta),
             Model::Paper(p) => paper::jacobian(p, theta),
             Model::Generic(p) => generic::jacobian(p, theta),
@@ -238,6 +254,7 @@ impl Model {
     #[inline]
     pub fn jacobian_partials(&self, theta: &[f64; 2]) -> [[[f64; 2]; 2]; 2] {
         match self {
+            Model::DoorCloser(p) => door_closer::jacobian_partials(p, theta),
             Model::LightDoor(p) => light_door::jacobian_partials(p, theta),
             Model::Paper(p) => paper::jacobian_partials(p, theta),
             Model::Generic(p) => generic::jacobian_partials(p, theta),
@@ -251,6 +268,9 @@ impl Model {
         theta_d: &[f64; 2],
     ) -> [f64; 2] {
         match self {
+            Model::DoorCloser(p) => {
+                door_closer::jacobian_dot_theta_dot(p, theta, theta_d)
+            }
             Model::LightDoor(p) => light_door::jacobian_dot_theta_dot(p, theta, theta_d),
             Model::Paper(p) => paper::jacobian_dot_theta_dot(p, theta, theta_d),
             Model::Generic(p) => generic::jacobian_dot_theta_dot(p, theta, theta_d),
@@ -260,6 +280,7 @@ impl Model {
     #[inline]
     pub fn mass_matrix(&self, theta: &[f64; 2]) -> [[f64; 2]; 2] {
         match self {
+            Model::DoorCloser(p) => door_closer::mass_matrix(p, theta),
             Model::LightDoor(p) => light_door::mass_matrix(p, theta),
             Model::Paper(p) => paper::mass_matrix(p, theta),
             Model::Generic(p) => generic::mass_matrix(p, theta),
@@ -269,6 +290,7 @@ impl Model {
     #[inline]
     pub fn bias(&self, theta: &[f64; 2], theta_d: &[f64; 2]) -> [f64; 2] {
         match self {
+            Model::DoorCloser(p) => door_closer::bias(p, theta, theta_d),
             Model::LightDoor(p) => light_door::bias(p, theta, theta_d),
             Model::Paper(p) => paper::bias(p, theta, theta_d),
             Model::Generic(p) => generic::bias(p, theta, theta_d),
@@ -278,6 +300,7 @@ impl Model {
     #[inline]
     pub fn constraint_matrix(&self, theta: &[f64; 2], phi: f64) -> [[f64; 2]; 3] {
         match self {
+            Model::DoorCloser(p) => door_closer::constraint_matrix(p, theta, phi),
             Model::LightDoor(p) => light_door::constraint_matrix(p, theta, phi),
             Model::Paper(p) => paper::constraint_matrix(p, theta, phi),
             Model::Generic(p) => generic::constraint_matrix(p, theta, phi),
@@ -287,6 +310,7 @@ impl Model {
     #[inline]
     pub fn null_vector(&self, theta: &[f64; 2], phi: f64) -> [f64; 3] {
         match self {
+            Model::DoorCloser(p) => door_closer::null_vector(p, theta, phi),
             Model::LightDoor(p) => light_door::null_vector(p, theta, phi),
             Model::Paper(p) => paper::null_vector(p, theta, phi),
             Model::Generic(p) => generic::null_vector(p, theta, phi),
@@ -299,6 +323,7 @@ impl Model {
         theta: &[[f64; 2]; 5],
     ) -> FourthDerivativeTerms<f64> {
         match self {
+            Model::DoorCloser(p) => door_closer::fourth_derivative_terms(p, theta),
             Model::LightDoor(p) => light_door::fourth_derivative_terms(p, theta),
             Model::Paper(p) => paper::fourth_derivative_terms(p, theta),
             Model::Generic(p) => generic::fourth_derivative_terms(p, theta),
@@ -308,6 +333,7 @@ impl Model {
     #[inline]
     pub fn door_load(&self, s: &[f64; 3]) -> f64 {
         match self {
+            Model::DoorCloser(p) => door_closer::door_load(p, s),
             Model::LightDoor(p) => light_door::door_load(p, s),
             Model::Paper(p) => paper::door_load(p, s),
             Model::Generic(p) => generic::door_load(p, s),
@@ -317,6 +343,7 @@ impl Model {
     #[inline]
     pub fn kernel(&self, x: &[f64; 5]) -> Kernel<f64> {
         match self {
+            Model::DoorCloser(p) => door_closer::kernel(p, x),
             Model::LightDoor(p) => light_door::kernel(p, x),
             Model::Paper(p) => paper::kernel(p, x),
             Model::Generic(p) => generic::kernel(p, x),
@@ -326,6 +353,7 @@ impl Model {
     #[inline]
     pub fn torque_force(&self, x: &[f64; 5]) -> TorqueForce<f64> {
         match self {
+            Model::DoorCloser(p) => door_closer::torque_force(p, x),
             Model::LightDoor(p) => light_door::torque_force(p, x),
             Model::Paper(p) => paper::torque_force(p, x),
             Model::Generic(p) => generic::torque_force(p, x),
@@ -335,6 +363,7 @@ impl Model {
     #[inline]
     pub fn torque_grad_state(&self, x: &[f64; 5]) -> TorqueGrad<f64, 3> {
         match self {
+            Model::DoorCloser(p) => door_closer::torque_grad_state(p, x),
             Model::LightDoor(p) => light_door::torque_grad_state(p, x),
             Model::Paper(p) => paper::torque_grad_state(p, x),
             Model::Generic(p) => generic::torque_grad_state(p, x),
@@ -346,6 +375,7 @@ impl Model {
         x: &[math::Lanes; 5],
     ) -> TorqueGrad<math::Lanes, 3> {
         match self {
+            Model::DoorCloser(p) => door_closer::torque_grad_state_lanes(p, x),
             Model::LightDoor(p) => light_door::torque_grad_state_lanes(p, x),
             Model::Paper(p) => paper::torque_grad_state_lanes(p, x),
             Model::Generic(p) => generic::torque_grad_state_lanes(p, x),
@@ -363,6 +393,7 @@ impl Model {
         x: &[math::Lanes; 5],
     ) -> TorqueGrad<math::Lanes, 3> {
         match self {
+            Model::DoorCloser(p) => door_closer::torque_grad_state_lanes(p, x),
             Model::LightDoor(p) => light_door::torque_grad_state_lanes(p, x),
             Model::Paper(p) => paper::torque_grad_state_lanes(p, x),
             Model::Generic(p) => generic::torque_grad_state_lanes(p, x),
@@ -380,6 +411,7 @@ impl Model {
         x: &[math::Lanes; 5],
     ) -> TorqueGrad<math::Lanes, 3> {
         match self {
+            Model::DoorCloser(p) => door_closer::torque_grad_state_lanes(p, x),
             Model::LightDoor(p) => light_door::torque_grad_state_lanes(p, x),
             Model::Paper(p) => paper::torque_grad_state_lanes(p, x),
             Model::Generic(p) => generic::torque_grad_state_lanes(p, x),
@@ -389,6 +421,7 @@ impl Model {
     #[inline]
     pub fn limit_terms(&self, x: &[f64; 5]) -> LimitTerms<f64, 5> {
         match self {
+            Model::DoorCloser(p) => door_closer::limit_terms(p, x),
             Model::LightDoor(p) => light_door::limit_terms(p, x),
             Model::Paper(p) => paper::limit_terms(p, x),
             Model::Generic(p) => generic::limit_terms(p, x),
@@ -397,6 +430,7 @@ impl Model {
     /// `limit_terms` with partials w.r.t. [φ, φ̇, φ̈] only, for `math::LANES` samples at once, bit-identical lane by lane to the same terms computed one by one.
     pub fn limit_terms_lanes(&self, x: &[math::Lanes; 5]) -> LimitTerms<math::Lanes, 3> {
         match self {
+            Model::DoorCloser(p) => door_closer::limit_terms_lanes(p, x),
             Model::LightDoor(p) => light_door::limit_terms_lanes(p, x),
             Model::Paper(p) => paper::limit_terms_lanes(p, x),
             Model::Generic(p) => generic::limit_terms_lanes(p, x),
@@ -414,6 +448,7 @@ impl Model {
         x: &[math::Lanes; 5],
     ) -> LimitTerms<math::Lanes, 3> {
         match self {
+            Model::DoorCloser(p) => door_closer::limit_terms_lanes(p, x),
             Model::LightDoor(p) => light_door::limit_terms_lanes(p, x),
             Model::Paper(p) => paper::limit_terms_lanes(p, x),
             Model::Generic(p) => generic::limit_terms_lanes(p, x),
@@ -431,6 +466,7 @@ impl Model {
         x: &[math::Lanes; 5],
     ) -> LimitTerms<math::Lanes, 3> {
         match self {
+            Model::DoorCloser(p) => door_closer::limit_terms_lanes(p, x),
             Model::LightDoor(p) => light_door::limit_terms_lanes(p, x),
             Model::Paper(p) => paper::limit_terms_lanes(p, x),
             Model::Generic(p) => generic::limit_terms_lanes(p, x),
@@ -440,6 +476,7 @@ impl Model {
     #[inline]
     pub fn kernel_grad_state(&self, x: &[f64; 5]) -> KernelGrad<f64, 3> {
         match self {
+            Model::DoorCloser(p) => door_closer::kernel_grad_state(p, x),
             Model::LightDoor(p) => light_door::kernel_grad_state(p, x),
             Model::Paper(p) => paper::kernel_grad_state(p, x),
             Model::Generic(p) => generic::kernel_grad_state(p, x),
@@ -449,6 +486,7 @@ impl Model {
     #[inline]
     pub fn kernel_grad(&self, x: &[f64; 5]) -> KernelGrad<f64, 5> {
         match self {
+            Model::DoorCloser(p) => door_closer::kernel_grad(p, x),
             Model::LightDoor(p) => light_door::kernel_grad(p, x),
             Model::Paper(p) => paper::kernel_grad(p, x),
             Model::Generic(p) => generic::kernel_grad(p, x),

@@ -223,7 +223,8 @@ impl Mechanism {
             return "free door (no closer, no friction)".to_owned();
         }
         let mut parts = Vec::new();
-        if self.closer_preload != 0.0 || self.closer_stiffness != 0.0 || self.closer_damping != 0.0 {
+        if self.closer_preload != 0.0 || self.closer_stiffness != 0.0 || self.closer_damping != 0.0
+        {
             parts.push(format!(
                 "closer (preload {} N m, stiffness {} N m/rad, damping {} N m s/rad)",
                 self.closer_preload, self.closer_stiffness, self.closer_damping

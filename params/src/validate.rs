@@ -39,10 +39,14 @@ pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
         d.friction_smoothing,
     ];
     // The bodies need positive numbers; a closer or friction may be absent.
+    // The closer's spring rate may be negative (real closers' moment falls
+    // as the door opens), as long as it never pulls the door open (below).
     for (i, ((sec, key), v)) in MECHANISM_KEYS.iter().zip(values).enumerate() {
         let field = format!("{sec}.{key}");
         if i < 12 || *key == "friction_smoothing" {
             positive(&field, v)?;
+        } else if *key == "stiffness" {
+            finite(&field, v)?;
         } else {
             non_negative(&field, v)?;
         }
@@ -63,6 +67,17 @@ pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
     }
 
     let t = &raw.task;
+    let open = c.preload + c.stiffness * t.final_angle;
+    if open < 0.0 {
+        return Err(Fault::value(
+            "door.closer.stiffness",
+            c.stiffness,
+            format!(
+                "the closer's moment preload + stiffness·φ would be {open} N m at the final \
+                 angle: a closer may weaken as the door opens but never pull it open"
+            ),
+        ));
+    }
     positive("task.duration", t.duration)?;
     positive("task.final_angle", t.final_angle)?;
     if t.final_angle >= std::f64::consts::PI {
@@ -115,6 +130,13 @@ fn positive(field: &str, v: f64) -> Result<f64, Fault> {
     }
     if v <= 0.0 {
         return Err(Fault::value(field, v, "must be positive"));
+    }
+    Ok(v)
+}
+
+fn finite(field: &str, v: f64) -> Result<f64, Fault> {
+    if !v.is_finite() {
+        return Err(Fault::value(field, v, "must be a finite number"));
     }
     Ok(v)
 }
@@ -217,13 +239,46 @@ mod tests {
             1,
         );
         let m = parse(&with, Path::new("x.toml")).unwrap().mechanism;
-        assert_eq!((m.closer_preload, m.closer_stiffness, m.closer_damping), (20.0, 4.0, 0.0));
+        assert_eq!(
+            (m.closer_preload, m.closer_stiffness, m.closer_damping),
+            (20.0, 4.0, 0.0)
+        );
         assert!(!m.door_is_free());
         let bad = PAPER.replacen("[task]", "[door.closer]\npreload = -1.0\n\n[task]", 1);
         assert!(err(&bad).contains("`door.closer.preload` = -1: must be zero or positive"));
         let bad = PAPER.replacen("[task]", "[door.closer]\nspring = 1.0\n\n[task]", 1);
-        assert!(err(&bad).contains("unknown key `door.closer.spring`"), "{}", err(&bad));
-        let bad = PAPER.replacen("inertia = 2.51", "inertia = 2.51\nfriction_smoothing = 0.0", 1);
+        assert!(
+            err(&bad).contains("unknown key `door.closer.spring`"),
+            "{}",
+            err(&bad)
+        );
+        let weakening = PAPER.replacen(
+            "[task]",
+            "[door.closer]\npreload = 18.0\nstiffness = -7.0\n\n[task]",
+            1,
+        );
+        assert_eq!(
+            parse(&weakening, Path::new("x.toml"))
+                .unwrap()
+                .mechanism
+                .closer_stiffness,
+            -7.0
+        );
+        let pulling = PAPER.replacen(
+            "[task]",
+            "[door.closer]\npreload = 5.0\nstiffness = -7.0\n\n[task]",
+            1,
+        );
+        assert!(
+            err(&pulling).contains("never pull it open"),
+            "{}",
+            err(&pulling)
+        );
+        let bad = PAPER.replacen(
+            "inertia = 2.51",
+            "inertia = 2.51\nfriction_smoothing = 0.0",
+            1,
+        );
         assert!(err(&bad).contains("`door.friction_smoothing` = 0: must be positive"));
     }
 

@@ -4,11 +4,13 @@
 //! and the CLI use.
 //!
 //! With a force limit (Sec. VII) the cost applies it per node, the motion
-//! is constrained to max_t |φ̈| < F_max l3/I_h (base-independent, so its
-//! min–max motion and feasible start are computed once here), and every
-//! solution is checked on a dense uniform time grid.
+//! is constrained to |K₃(t)| < F_max l3 (base-independent, so its min–max
+//! motion and feasible start are computed once here), and every solution
+//! is checked on a dense uniform time grid. The door stop 0 ≤ φ ≤ φ_T is
+//! an active set of one: a solve that passes it is redone within it.
 
 pub mod history;
+mod starts;
 pub mod status;
 
 use door_params::{Mechanism, Task};
@@ -16,16 +18,17 @@ use door_params::{Mechanism, Task};
 use crate::cost::Cost;
 use crate::dynamics::reach::{Limit, Reach, Reachability, Where};
 use crate::dynamics::{Base, Dynamics};
-use crate::limits::accel::{accel_maxima, AccelMap};
 use crate::limits::force::lever;
 use crate::limits::minmax::MinMax;
-use crate::limits::ForceLimit;
+use crate::limits::path::{accel_maxima, quantity_maxima};
+use crate::limits::{check_door_stop, ForceLimit, PathBound};
 use crate::motion::{
     NodeMaps, QuadOptions, RestEnds, Rule, SplineError, SplineKind, SplineMap, Subspace, Trajectory,
 };
-use crate::solve::{solve, AccelBound, Coordinates, Setup, SolveReport, SolverOptions, StopReason};
+use crate::solve::{solve, Bounds, Coordinates, Setup, SolveReport, SolverOptions, StopReason};
 
 use history::sample_at;
+pub use starts::{AUTO_STARTS_WITH_CLOSER, MAX_STARTS, WARPS};
 pub use status::PointStatus;
 
 /// Everything that can be chosen about the optimisation.
@@ -42,6 +45,11 @@ pub struct Options {
     pub solve_singular: bool,
     /// The hand-force limit ‖F‖ ≤ F_max [N] of Sec. VII, if any.
     pub fmax: Option<f64>,
+    /// Keep 0 ≤ φ(t) ≤ φ_T (the door frame and the task's end).
+    pub door_stop: bool,
+    /// Starts per solve, 1 to [`MAX_STARTS`] (see [`starts`]); None: 1 for
+    /// a free door, [`AUTO_STARTS_WITH_CLOSER`] with a closer or friction.
+    pub starts: Option<usize>,
 }
 
 impl Default for Options {
@@ -53,6 +61,8 @@ impl Default for Options {
             singular_tol: crate::dynamics::reach::SINGULAR_TOL,
             solve_singular: true,
             fmax: None,
+            door_stop: true,
+            starts: None,
         }
     }
 }
@@ -91,46 +101,74 @@ pub struct BaseSolver<'a, D: Dynamics> {
     regular: NodeMaps,
     /// Rest at start, at end, at both.
     rest: [Result<Subspace, SplineError>; 3],
-    limits: Option<Limits>,
+    force: Option<ForceLimit>,
+    /// The dry friction the force bound keeps in reserve [N m].
+    coulomb: f64,
+    /// No closer, no friction (the paper's door).
+    free_door: bool,
+    /// The path bounds of the free subspace and of each rest subspace.
+    bounds: Feasibility,
+    rest_bounds: [Option<Feasibility>; 3],
 }
 
-/// The force limit's motion-only data.
-struct Limits {
-    force: ForceLimit,
-    /// A = F_max l3/I_h [rad/s²].
-    amax: f64,
-    free: Feasibility,
-    /// For each rest subspace that exists.
-    rest: [Option<Feasibility>; 3],
-}
-
-/// One subspace under |φ̈| < A.
-struct Feasibility {
-    accel: AccelMap,
+/// The force limit's motion-only data on one subspace.
+struct ForceBound {
+    bound: PathBound,
     min_max: MinMax,
-    /// Strictly feasible, as near the single cubic as the set allows;
-    /// None when even the min–max motion violates the limit.
+    /// Strictly within the force bound (and the door stop, when on), as
+    /// near the single cubic as the set allows; None when even the
+    /// min–max motion violates the limit.
     start: Option<Vec<f64>>,
 }
 
+/// The path bounds of one subspace.
+struct Feasibility {
+    force: Option<ForceBound>,
+    /// The door stop: the frame and the open end.
+    stop: Option<[PathBound; 2]>,
+    /// The single cubic in this subspace: the stop's strictly feasible
+    /// start.
+    cubic: Vec<f64>,
+}
+
 impl Feasibility {
-    fn new(map: &SplineMap, sub: &Subspace, amax: f64) -> Self {
-        let accel = AccelMap::new(map, sub);
+    fn new(
+        map: &SplineMap,
+        sub: &Subspace,
+        mech: &Mechanism,
+        force: Option<&ForceLimit>,
+        door_stop: bool,
+    ) -> Self {
         let cubic = sub.project(&map.scale(&map.initial_phi()));
-        let min_max = accel.min_max(&cubic);
-        let start = accel.feasible_start(&min_max, &cubic, amax);
-        Feasibility {
-            accel,
-            min_max,
-            start,
-        }
+        let stop = door_stop.then(|| PathBound::door_stop(map, sub));
+        let force = force.map(|f| {
+            let bound = PathBound::force(map, sub, mech, f.fmax, f.l3, f.hinge_inertia);
+            let mut min_max = bound.map.min_max(&cubic, &[]);
+            // Only when the least-force motion passes the stop does the
+            // min–max keep within it too.
+            if let Some(stop) = &stop {
+                let within = |y: &[f64]| stop.iter().all(|b| b.holds(y, 0.0));
+                if !within(&min_max.y) && within(&cubic) {
+                    min_max = bound.map.min_max(&cubic, stop);
+                }
+            }
+            let start = bound.map.feasible_start(&min_max, &cubic, bound.hi);
+            ForceBound {
+                bound,
+                min_max,
+                start,
+            }
+        });
+        Feasibility { force, stop, cubic }
     }
 }
 
 /// Uniform samples of the dense check of ‖F(t)‖ ≤ F_max (plus the exact
-/// maximisers of |φ̈|), and its relative slack.
+/// maximisers of |K₃|), and its relative slack.
 pub const VERIFY_SAMPLES: usize = 2001;
 pub const VERIFY_SLACK: f64 = 1e-9;
+/// Uniform samples of the dense check of the door stop.
+pub const STOP_SAMPLES: usize = 20001;
 
 /// A line gradient tolerance below which a line-search failure is just
 /// the rounding floor of a converged solve.
@@ -147,21 +185,13 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
             .map(|(start, end)| Subspace::new(&map, opts.kind, RestEnds { start, end }));
         let mut reach = Reachability::new(mech, task);
         reach.singular_tol = opts.singular_tol;
-        let limits = opts.fmax.map(|fmax| {
-            let force = ForceLimit::new(fmax, dynamics.lengths(), dynamics.hinge_inertia());
-            let amax = force.max_accel();
-            Limits {
-                force,
-                amax,
-                free: Feasibility::new(&map, &free, amax),
-                rest: std::array::from_fn(|k| {
-                    rest[k]
-                        .as_ref()
-                        .ok()
-                        .map(|sub| Feasibility::new(&map, sub, amax))
-                }),
-            }
-        });
+        let force = opts
+            .fmax
+            .map(|fmax| ForceLimit::new(fmax, dynamics.lengths(), dynamics.hinge_inertia()));
+        let feas =
+            |sub: &Subspace| Feasibility::new(&map, sub, mech, force.as_ref(), opts.door_stop);
+        let bounds = feas(&free);
+        let rest_bounds = std::array::from_fn(|k| rest[k].as_ref().ok().map(feas));
         BaseSolver {
             dynamics,
             opts,
@@ -170,82 +200,141 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
             free,
             regular,
             rest,
-            limits,
+            force,
+            coulomb: mech.friction_coulomb,
+            free_door: mech.door_is_free(),
+            bounds,
+            rest_bounds,
         }
     }
 
-    /// With a force limit: the smallest F_max [N] that any motion of the
-    /// spline family allows (the min–max motion's peak I_h|φ̈|/l3).
-    pub fn min_fmax(&self) -> Option<f64> {
-        self.limits
-            .as_ref()
-            .map(|l| l.force.force_for(l.free.min_max.accel))
+    /// The F_max [N] that a peak |K₃|/I_h of `accel` needs (the force bound
+    /// keeps the dry friction in reserve).
+    fn force_for(&self, f: &ForceLimit, accel: f64) -> f64 {
+        f.force_for(accel) + self.coulomb / f.l3
     }
 
-    /// The motion solve on one subspace, force-limited when asked.
-    fn run_solve(
+    /// With a force limit: the smallest F_max [N] that any motion of the
+    /// spline family allows (the min–max motion's peak |K₃|/l3; with dry
+    /// friction, an upper bound by at most friction_coulomb/l3).
+    pub fn min_fmax(&self) -> Option<f64> {
+        let f = self.force.as_ref()?;
+        let mm = &self.bounds.force.as_ref()?.min_max;
+        Some(self.force_for(f, mm.accel))
+    }
+
+    /// One motion solve from the cold start `cold` (y, strictly within the
+    /// door stop) or `warm`. A free door is solved without the stop and
+    /// again within it only if its motion passes it (its optima are
+    /// monotone); a door with a closer or friction, which wants to pass
+    /// it, is solved within it at once.
+    fn solve_from(
         &self,
         base: Base,
         setup: &Setup<'_>,
-        feas: Option<&Feasibility>,
+        feas: &Feasibility,
+        cold: &[f64],
         warm: Option<&[f64]>,
+        solver: &SolverOptions,
     ) -> SolveReport {
         let window = self.reach.phi_window(&base);
-        let bound = match (
-            &self.limits,
-            feas.and_then(|f| f.start.as_deref().map(|s| (f, s))),
-        ) {
-            (Some(l), Some((f, start))) => Some(AccelBound {
-                accel: &f.accel,
-                amax: l.amax,
-                start,
-            }),
-            _ => None,
+        let setup = Setup {
+            cold: Some(cold),
+            ..*setup
         };
-        solve(
-            self.dynamics,
-            base,
-            window,
-            setup,
-            &self.opts.solver,
-            warm,
-            bound,
+        let force = feas
+            .force
+            .as_ref()
+            .and_then(|f| f.start.as_deref().map(|s| (&f.bound, s)));
+        // A start strictly within the bounds: the cold one pulled towards
+        // the force bound's own feasible start (or the cubic) as far as it
+        // must be. The cubic is within the stop, and the force bound's
+        // start within both.
+        let stop = feas.stop.as_ref();
+        let mut all: Vec<&PathBound> = force.iter().map(|f| f.0).collect();
+        all.extend(stop.into_iter().flatten());
+        let pulled;
+        let (force, cold) = if cold == feas.cubic.as_slice() {
+            (force, cold)
+        } else {
+            let inside = force.map_or(feas.cubic.as_slice(), |f| f.1);
+            pulled = pull_inside(&all, cold, inside);
+            (
+                force.map(|(b, _)| (b, pulled.as_slice())),
+                pulled.as_slice(),
+            )
+        };
+        let go = |bounds: Option<Bounds<'_>>| {
+            solve(self.dynamics, base, window, &setup, solver, warm, bounds)
+        };
+        let stop_first = stop.is_some() && !self.free_door;
+        if !stop_first {
+            let first = go(force.map(|(b, start)| Bounds {
+                bounds: vec![b],
+                start,
+            }));
+            if stop.is_none() || self.door_stop_check(&first.phi).is_ok() {
+                return first;
+            }
+        }
+        let (mut bounds, start) = match force {
+            Some((b, start)) => (vec![b], start),
+            None => (Vec::new(), cold),
+        };
+        bounds.extend(stop.into_iter().flatten());
+        go(Some(Bounds { bounds, start }))
+    }
+
+    /// The dense check of the door stop: 0 ≤ φ ≤ φ_T (to 1e−9 rad) at
+    /// [`STOP_SAMPLES`] uniform instants and at every interior extreme.
+    pub fn door_stop_check(&self, phi: &[f64]) -> Result<(), String> {
+        let traj = self.map.trajectory(phi);
+        check_door_stop(
+            &traj,
+            self.map.duration(),
+            self.map.final_angle(),
+            STOP_SAMPLES,
         )
     }
 
     /// The dense check of a force-limited solution: ‖F(t)‖ ≤ F_max (within
     /// [`VERIFY_SLACK`]) at [`VERIFY_SAMPLES`] uniform instants and at every
-    /// piece's maximiser of |φ̈|. Ok(peak ‖F‖), or why not.
+    /// piece's maximiser of |K₃| (of |φ̈| for a free door). Ok(peak ‖F‖),
+    /// or why not.
     pub fn verify_force_limit(&self, base: Base, phi: &[f64]) -> Option<Result<f64, String>> {
-        let l = self.limits.as_ref()?;
+        let l = self.force.as_ref()?;
         let duration = self.map.duration();
         let traj = self.map.trajectory(phi);
         let n = VERIFY_SAMPLES.max(2);
+        let peaks = match self.bounds.force.as_ref().map(|f| f.bound.map.weights()) {
+            Some((w, c)) if w != [0.0, 0.0, 1.0] || c != 0.0 => {
+                quantity_maxima(&traj, duration, w, c)
+            }
+            _ => accel_maxima(&traj, duration),
+        };
         let times = (0..n)
             .map(|k| duration * k as f64 / (n - 1) as f64)
-            .chain(accel_maxima(&traj, duration).into_iter().map(|m| m.0));
+            .chain(peaks.into_iter().map(|m| m.0));
         let mut peak = 0.0f64;
         for t in times {
             let e = traj.eval(t);
             let s = [e[0], e[1], e[2]];
             let free = sample_at(self.dynamics, &traj, base, duration, t);
             let u = lever(&self.dynamics.jacobian(&free.theta), s[0]);
-            let (lim, _) = l
-                .force
-                .apply_value(s[0], &free, u, self.dynamics.door_load(&s));
+            let k3 = self.dynamics.door_load(&s);
+            let (lim, _) = l.apply_value(s[0], &free, u, k3);
             let f = lim.force[0].hypot(lim.force[1]);
             if !f.is_finite() {
                 return Some(Err(format!(
                     "the limited force is not finite at t = {t:.6} s"
                 )));
             }
-            if f > l.force.fmax * (1.0 + VERIFY_SLACK) {
+            if f > l.fmax * (1.0 + VERIFY_SLACK) {
                 return Some(Err(format!(
                     "the dense check found ‖F‖ = {f:.9} N > F_max = {} N at t = {t:.6} s \
-                     (|φ̈| = {:.9} rad/s², limit {:.9})",
-                    l.force.fmax,
-                    s[2].abs(),
-                    l.amax
+                     (|K₃|/l3 = {:.9} N)",
+                    l.fmax,
+                    k3.abs() / l.l3
                 )));
             }
             peak = peak.max(f);
@@ -253,24 +342,52 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
         Some(Ok(peak))
     }
 
+    /// None for a usable solution (converged, and verified against every
+    /// limit on dense instants), else why not.
+    fn verdict(&self, base: Base, rep: &SolveReport) -> Option<String> {
+        classify(rep)
+            .or_else(|| match self.verify_force_limit(base, &rep.phi) {
+                Some(Err(why)) => Some(why),
+                _ => None,
+            })
+            .or_else(|| {
+                self.opts
+                    .door_stop
+                    .then(|| self.door_stop_check(&rep.phi).err())
+                    .flatten()
+            })
+    }
+
     /// The `infeasible` status, where the limit rules out every motion.
     fn infeasible(&self) -> Option<PointStatus> {
-        let l = self.limits.as_ref()?;
-        if l.free.start.is_some() {
+        let l = self.force.as_ref()?;
+        let fb = self.bounds.force.as_ref()?;
+        if fb.start.is_some() {
             return None;
         }
-        let min_fmax = l.force.force_for(l.free.min_max.accel);
+        let min_fmax = self.force_for(l, fb.min_max.accel);
         let kind = match self.opts.kind {
             SplineKind::Quintic => "quintic",
             SplineKind::Cubic => "cubic",
         };
+        let needs = if self.coulomb == 0.0 && fb.bound.map.weights() == ([0.0, 0.0, 1.0], 0.0) {
+            format!(
+                "moving the door needs |F| ≥ I_h|φ̈|/l3, the smallest peak |φ̈| these splines \
+                 allow is {:.6} rad/s²",
+                fb.min_max.accel
+            )
+        } else {
+            format!(
+                "moving the door needs |F| ≥ |K₃|/l3 with the closer and friction, the smallest \
+                 peak |K₃| these splines allow is {:.6} N m",
+                fb.min_max.accel * l.hinge_inertia + self.coulomb
+            )
+        };
         let reason = format!(
-            "no {kind}-spline motion with n = {} keeps ‖F‖ ≤ F_max = {} N: moving the door \
-             needs |F| ≥ I_h|φ̈|/l3, the smallest peak |φ̈| these splines allow is {:.6} rad/s², \
+            "no {kind}-spline motion with n = {} keeps ‖F‖ ≤ F_max = {} N: {needs}, \
              so the smallest F_max that would do is {} N",
             self.map.segments(),
-            l.force.fmax,
-            l.free.min_max.accel,
+            l.fmax,
             round_up(min_fmax)
         );
         Some(PointStatus::Infeasible { reason, min_fmax })
@@ -310,6 +427,27 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
     /// Solves the motion at `base`, optionally warm-started from a
     /// neighbour's `report.x`. Never panics.
     pub fn solve_at(&self, base: Base, warm: Option<&[f64]>) -> BaseResult {
+        self.solve_at_with(base, warm, None)
+    }
+
+    /// Solves the motion at `base` from the one cold start `start` (y, in
+    /// the free subspace: e.g. [`BaseSolver::structured_start`]), instead
+    /// of the structured starts.
+    pub fn solve_at_from(&self, base: Base, start: &[f64]) -> BaseResult {
+        self.solve_at_with(base, None, Some(start))
+    }
+
+    /// Start `k` of a multi-start solve in the free subspace (y).
+    pub fn start_candidate(&self, k: usize) -> Vec<f64> {
+        starts::candidate(&self.map, &self.free, k).1
+    }
+
+    /// The free subspace's coordinates of Φ (physical units).
+    pub fn coordinates_of(&self, phi: &[f64]) -> Vec<f64> {
+        self.free.project(&self.map.scale(phi))
+    }
+
+    fn solve_at_with(&self, base: Base, warm: Option<&[f64]>, start: Option<&[f64]>) -> BaseResult {
         let result = |status, cost, report, nodes| BaseResult {
             x: base[0],
             y: base[1],
@@ -358,16 +496,19 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
                     map: &self.map,
                     sub: &self.free,
                     maps,
-                    limit: self.limits.as_ref().map(|l| &l.force),
+                    limit: self.force.as_ref(),
+                    cold: None,
                 };
-                let feas = self.limits.as_ref().map(|l| &l.free);
-                let rep = self.run_solve(base, &setup, feas, warm);
+                let (rep, verdict) = match start {
+                    Some(y) => {
+                        let solver = self.opts.solver;
+                        let rep = self.solve_from(base, &setup, &self.bounds, y, None, &solver);
+                        let verdict = self.verdict(base, &rep);
+                        (rep, verdict)
+                    }
+                    None => self.run_solve(base, &setup, &self.bounds, warm),
+                };
                 let nodes = maps.len();
-                let verdict =
-                    classify(&rep).or_else(|| match self.verify_force_limit(base, &rep.phi) {
-                        Some(Err(why)) => Some(why),
-                        _ => None,
-                    });
                 match verdict {
                     None => {
                         let cost = rep.cost;
@@ -443,13 +584,15 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
             self.map.segments(),
             q.near_nodes_per_segment,
         );
-        let feas = self.limits.as_ref().and_then(|l| l.rest[idx].as_ref());
-        if let (Some(l), Some(f)) = (&self.limits, feas) {
+        let feas = self.rest_bounds[idx]
+            .as_ref()
+            .expect("a rest subspace that exists has its bounds");
+        if let (Some(l), Some(f)) = (&self.force, &feas.force) {
             if f.start.is_none() {
                 reason.push_str(&format!(
                     "; no motion resting there keeps ‖F‖ ≤ F_max = {} N (that needs F_max ≥ {} N)",
-                    l.force.fmax,
-                    round_up(l.force.force_for(f.min_max.accel))
+                    l.fmax,
+                    round_up(self.force_for(l, f.min_max.accel))
                 ));
                 let status = PointStatus::Singular {
                     reason,
@@ -463,13 +606,10 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
             map: &self.map,
             sub,
             maps: &maps,
-            limit: self.limits.as_ref().map(|l| &l.force),
+            limit: self.force.as_ref(),
+            cold: None,
         };
-        let rep = self.run_solve(base, &setup, feas, None);
-        let verdict = classify(&rep).or_else(|| match self.verify_force_limit(base, &rep.phi) {
-            Some(Err(why)) => Some(why),
-            _ => None,
-        });
+        let (rep, verdict) = self.run_solve(base, &setup, feas, None);
         let rest_cost = match &verdict {
             None => rep.cost,
             Some(_) => None,
@@ -517,7 +657,7 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
             base,
             maps,
             window,
-            limit: self.limits.as_ref().map(|l| &l.force),
+            limit: self.force.as_ref(),
         }
         .base_partials(&y)
     }
@@ -547,4 +687,29 @@ fn classify(rep: &SolveReport) -> Option<String> {
         )),
         other => Some(other.to_string()),
     }
+}
+
+/// The point nearest `y` on the segment to `inside` (strictly within
+/// `bounds`) that is strictly within them too, with a little room.
+fn pull_inside(bounds: &[&PathBound], y: &[f64], inside: &[f64]) -> Vec<f64> {
+    let at = |lam: f64| -> Vec<f64> {
+        y.iter()
+            .zip(inside)
+            .map(|(a, b)| a + lam * (b - a))
+            .collect()
+    };
+    let ok = |v: &[f64]| bounds.iter().all(|b| b.holds(v, 1e-6));
+    if ok(y) {
+        return y.to_vec();
+    }
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if ok(&at(mid)) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    at(hi)
 }

@@ -67,9 +67,8 @@ pub struct OptimizeArgs {
     /// Base location X,Y in metres, e.g. --base -0.911,-0.911.
     #[arg(long, value_name = "X,Y", allow_hyphen_values = true)]
     pub base: String,
-    /// Hand-force limit ‖F‖ ≤ F_max [N] (Sec. VII).
-    #[arg(long, value_name = "NEWTONS", allow_hyphen_values = true)]
-    pub fmax: Option<String>,
+    #[command(flatten)]
+    pub solve: SolveArgs,
     /// Print one JSON object instead of text.
     #[arg(long)]
     pub json: bool,
@@ -86,6 +85,21 @@ pub struct OptimizeArgs {
     pub yes: bool,
 }
 
+/// Limits and solver choices `optimize` and `grid` share.
+#[derive(Args, Debug, Clone)]
+pub struct SolveArgs {
+    /// Hand-force limit ‖F‖ ≤ F_max [N] (Sec. VII).
+    #[arg(long, value_name = "NEWTONS", allow_hyphen_values = true)]
+    pub fmax: Option<String>,
+    /// Starts per motion solve, 1 to 64 [default: 1 for a free door, 8
+    /// with a closer or friction]: each solved, the best usable end kept.
+    #[arg(long, value_name = "N")]
+    pub starts: Option<String>,
+    /// Let the door pass its frame (φ < 0) and overshoot φ_T: no door stop.
+    #[arg(long)]
+    pub no_door_stop: bool,
+}
+
 #[derive(Args, Debug)]
 pub struct GridArgs {
     /// x range MIN:MAX [m], e.g. --x -1:0 or --x=-1:0.
@@ -100,9 +114,8 @@ pub struct GridArgs {
     /// Refine the best grid point continuously (to 1e-6 m).
     #[arg(long)]
     pub refine: bool,
-    /// Hand-force limit ‖F‖ ≤ F_max [N] (Sec. VII).
-    #[arg(long, value_name = "NEWTONS", allow_hyphen_values = true)]
-    pub fmax: Option<String>,
+    #[command(flatten)]
+    pub solve: SolveArgs,
     /// Print exactly one JSON object on stdout.
     #[arg(long)]
     pub json: bool,

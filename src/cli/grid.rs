@@ -18,7 +18,7 @@ use door::dynamics::Dynamics;
 use door::search::{refine, solve_rows, GridOptions, GridSpec, GridSummary, RefineOptions};
 
 use super::args::{parse_number, parse_range, Common, GridArgs};
-use super::common::{check_fmax, num, runtime, usage, CmdResult, Setup};
+use super::common::{num, runtime, usage, CmdResult, Setup};
 use super::optimize::merge;
 
 /// Grids estimated to run longer than this need `--yes`.
@@ -30,11 +30,11 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
     let x = parse_range(&a.x, "x").map_err(|e| usage(anyhow!(e)))?;
     let y = parse_range(&a.y, "y").map_err(|e| usage(anyhow!(e)))?;
     let step = parse_number(&a.step, "step").map_err(|e| usage(anyhow!(e)))?;
-    let fmax = check_fmax(a.fmax.as_deref())?;
     let spec = GridSpec { x, y, step };
     let n = spec.count().map_err(usage)?;
     let mut setup = Setup::new(c)?;
-    setup.options.fmax = fmax;
+    setup.apply(&a.solve)?;
+    let fmax = setup.options.fmax;
     let file = &setup.source.file;
     door::with_evaluator!(&setup.evaluator, d => {
         let opt = BaseSolver::new(d, &file.mechanism, &file.task, setup.options);
@@ -111,6 +111,7 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
             let _ = writeln!(out);
         } else {
             let _ = writeln!(out, "{}", setup.describe());
+            let _ = writeln!(out, "{}", setup.describe_door());
             if let Some(f) = fmax {
                 let _ = writeln!(
                     out,
@@ -196,8 +197,13 @@ fn point_json(p: &BaseResult) -> serde_json::Value {
         PointStatus::Singular { rest_cost, .. } => *rest_cost,
         _ => None,
     };
-    json!({"x": p.x, "y": p.y, "cost": p.cost, "status": p.status.label(),
-           "reason": p.status.reason(), "rest_cost": rest_cost})
+    let mut v = json!({"x": p.x, "y": p.y, "cost": p.cost, "status": p.status.label(),
+           "reason": p.status.reason(), "rest_cost": rest_cost});
+    // Multi-start solves (a door with a closer) say how their starts ended.
+    if let Some(s) = p.report.as_ref().and_then(|r| r.starts.as_ref()) {
+        v["starts"] = json!(s);
+    }
+    v
 }
 
 fn progress_bar(n: u64) -> ProgressBar {

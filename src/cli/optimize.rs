@@ -8,14 +8,13 @@ use door::base::{BaseResult, BaseSolver, PointStatus};
 use door::dynamics::Dynamics;
 
 use super::args::{parse_point, Common, OptimizeArgs};
-use super::common::{check_fmax, check_output_file, num, runtime, usage, CmdResult, Setup};
+use super::common::{check_output_file, num, runtime, usage, CmdResult, Setup};
 
 /// Samples a CSV may have without --yes (about 15 MB).
 pub const MAX_SAMPLES: usize = 100_001;
 
 pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
     let base = parse_point(&a.base, "base").map_err(|e| usage(anyhow!(e)))?;
-    let fmax = check_fmax(a.fmax.as_deref())?;
     if a.samples < 2 {
         return Err(usage(anyhow!("--samples {}: need at least 2", a.samples)));
     }
@@ -31,7 +30,8 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
         check_output_file(path, "csv")?;
     }
     let mut setup = Setup::new(c)?;
-    setup.options.fmax = fmax;
+    setup.apply(&a.solve)?;
+    let fmax = setup.options.fmax;
     let file = &setup.source.file;
     door::with_evaluator!(&setup.evaluator, d => {
         let opt = BaseSolver::new(d, &file.mechanism, &file.task, setup.options);
@@ -68,6 +68,7 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
                 "cost_evals": report.map(|rep| rep.cost_evals),
                 "grad_evals": report.map(|rep| rep.grad_evals),
                 "stop": report.map(|rep| &rep.stop),
+                "starts_summary": report.and_then(|rep| rep.starts.as_ref()),
                 "peak_force_norm": pk.and_then(|p| p.force).map(|f| f.0),
                 "peak_force_norm_t": pk.and_then(|p| p.force).map(|f| f.1),
                 "peak_joint_torque": pk.and_then(|p| p.torque).map(|f| f.0),
@@ -81,6 +82,7 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
         } else {
             println!("base ({}, {}) m", num(base[0]), num(base[1]));
             println!("{}", setup.describe());
+            println!("{}", setup.describe_door());
             if let Some(f) = fmax {
                 println!(
                     "force limit: |F| <= F_max = {f} N (the smallest feasible F_max for these \
@@ -104,6 +106,9 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
                     "iterations: {} (cost and gradient evaluations {}); stop: {}",
                     rep.iterations, rep.cost_evals, rep.stop
                 );
+                if let Some(s) = &rep.starts {
+                    println!("starts: {}", starts_text(s));
+                }
             }
             if let Some(p) = pk {
                 if let Some((f, t)) = p.force {
@@ -194,4 +199,16 @@ pub fn merge(v: &mut serde_json::Value, extra: serde_json::Value) {
     if let (Some(a), serde_json::Value::Object(b)) = (v.as_object_mut(), extra) {
         a.extend(b);
     }
+}
+
+/// "12 ran, 11 usable; J from … to … N^2 m^2 s; kept the end from the … start".
+pub fn starts_text(s: &door::solve::StartSpread) -> String {
+    let range = match (s.best, s.worst) {
+        (Some(b), Some(w)) => format!("; J from {b:.6} to {w:.6} N^2 m^2 s"),
+        _ => String::new(),
+    };
+    format!(
+        "{} ran, {} usable{range}; kept the end from the {} start",
+        s.count, s.usable, s.winner
+    )
 }

@@ -1,6 +1,8 @@
 //! The min–max motion of Sec. VII: the motion of a subspace with the
-//! smallest max_t |φ̈(t)|, hence the smallest F_max any motion of the
-//! spline family allows, and a strictly feasible start for a given limit.
+//! smallest max_t |q(t)| for the force limit's quantity q (φ̈ for a free
+//! door, K₃/I with a closer), hence the smallest F_max any motion of the
+//! spline family allows, optionally within the door stop; and a strictly
+//! feasible start for a given limit.
 
 // Negated comparisons are deliberate: NaN must fail them.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -10,7 +12,8 @@ use nalgebra::{DMatrix, DVector};
 use crate::motion::spline::dot;
 use crate::solve::line_search::backtrack;
 
-use super::accel::{critical_points, AccelMap};
+use super::path::{critical_points, PathMap};
+use super::PathBound;
 
 /// Uniform samples per piece that the min–max LP starts from, its exchange
 /// rounds at most, and the relative gap between the sampled and the exact
@@ -24,27 +27,47 @@ const MINMAX_TOL: f64 = 1e-8;
 pub struct MinMax {
     /// Its coordinates y.
     pub y: Vec<f64>,
-    /// Its exact max |φ̈| [rad/s²]: no motion of the subspace does better
-    /// than this by more than ~1e−8 relative.
+    /// Its exact max |q| (rad/s² for φ̈): no motion of the subspace does
+    /// better than this by more than ~1e−8 relative.
     pub accel: f64,
 }
 
-impl AccelMap {
-    /// The motion with the smallest max |φ̈|, a convex problem: an LP over
-    /// sampled instants (z ≥ ±φ̈(t_j)) solved by a log-barrier Newton
+/// Hard bounds of an LP: path bounds and their instants.
+type Hard<'a> = Vec<(&'a PathBound, Vec<(usize, f64)>)>;
+
+impl PathMap {
+    /// The motion with the smallest max |q|, a convex problem: an LP over
+    /// sampled instants (z ≥ ±q(t_j)) solved by a log-barrier Newton
     /// method, with the exact per-piece maximisers added to the samples
-    /// until the sampled and the exact maxima agree. `y0` is any start.
-    pub fn min_max(&self, y0: &[f64]) -> MinMax {
+    /// until the sampled and the exact maxima agree. The motion also keeps
+    /// within the `hard` bounds (the door stop), held the same way. `y0`
+    /// is any start strictly inside them.
+    pub fn min_max(&self, y0: &[f64], hard: &[PathBound]) -> MinMax {
         let mut pts: Vec<(usize, f64)> = (0..self.pieces())
             .flat_map(|i| (0..=MINMAX_SAMPLES).map(move |k| (i, k as f64 / MINMAX_SAMPLES as f64)))
+            .collect();
+        let mut hard: Hard<'_> = hard
+            .iter()
+            .map(|h| (h, h.instants(MINMAX_SAMPLES)))
             .collect();
         let mut y = y0.to_vec();
         let (mut t0, mut want) = (1.0, 1e-4);
         for _round in 0..MINMAX_ROUNDS {
-            let z = self.lp(&pts, &mut y, t0, want);
+            let z = self.lp(&pts, &hard, &mut y, t0, want);
             let exact = self.max_abs(&y);
             let gap = exact - z;
-            if gap <= MINMAX_TOL * exact.max(1e-300) {
+            // The hard bounds' exact extremes join their instants while
+            // they are outside.
+            let hard_ok = hard.iter().all(|(h, _)| h.holds(&y, 0.0));
+            for (h, hp) in &mut hard {
+                hp.extend(h.extreme_points(&y));
+            }
+            if !hard_ok {
+                // The next LP must start strictly inside: back towards y0,
+                // which is.
+                y = toward_inside(&hard, &y, y0);
+            }
+            if gap <= MINMAX_TOL * exact.max(1e-300) && hard_ok {
                 break;
             }
             // Every critical point of φ̈ on every piece joins the samples.
@@ -65,9 +88,17 @@ impl AccelMap {
         MinMax { y, accel }
     }
 
-    /// min z s.t. |φ̈(t_j)| ≤ z over `pts`, from y (updated) and barrier
-    /// parameter t0, to a duality gap below `rel_gap`·z; returns z.
-    fn lp(&self, pts: &[(usize, f64)], y: &mut [f64], t0: f64, rel_gap: f64) -> f64 {
+    /// min z s.t. |q(t_j)| ≤ z over `pts` (and within the hard bound at its
+    /// instants), from y (updated) and barrier parameter t0, to a duality
+    /// gap below `rel_gap`·z; returns z.
+    fn lp(
+        &self,
+        pts: &[(usize, f64)],
+        hard: &Hard<'_>,
+        y: &mut [f64],
+        t0: f64,
+        rel_gap: f64,
+    ) -> f64 {
         let d = self.dim();
         let m = pts.len();
         let mut a = vec![0.0; m * d];
@@ -78,6 +109,36 @@ impl AccelMap {
         let vals = |y: &[f64], out: &mut Vec<f64>| {
             out.clear();
             out.extend((0..m).map(|j| dot(&a[j * d..(j + 1) * d], y) + b[j]));
+        };
+        // The hard bounds lo < q_h < hi at their instants, in the same
+        // barrier (a side only where it is finite).
+        let (mut ha, mut hb, mut hlo, mut hhi) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let mut row = vec![0.0; d];
+        for (h, hp) in hard {
+            for &(i, s) in hp {
+                hb.push(h.map.affine_at(i, s, &mut row));
+                ha.extend_from_slice(&row);
+                hlo.push(h.lo);
+                hhi.push(h.hi);
+            }
+        }
+        let hm = hb.len();
+        let hard_vals = |y: &[f64]| -> Vec<f64> {
+            (0..hm)
+                .map(|j| dot(&ha[j * d..(j + 1) * d], y) + hb[j])
+                .collect()
+        };
+        let side = |gap: f64| if gap.is_finite() { gap.ln() } else { 0.0 };
+        let hard_barrier = |q: &[f64]| -> Option<f64> {
+            let mut f = 0.0;
+            for (j, &qj) in q.iter().enumerate() {
+                let (up, down) = (hhi[j] - qj, qj - hlo[j]);
+                if !(up > 0.0 && down > 0.0) {
+                    return None;
+                }
+                f -= side(up) + side(down);
+            }
+            Some(f)
         };
         let mut p = Vec::with_capacity(m);
         vals(y, &mut p);
@@ -95,6 +156,9 @@ impl AccelMap {
                 f -= (lo * hi).ln();
             }
             Some(f)
+        };
+        let total = |y: &[f64], p: &[f64], z: f64, t: f64| -> Option<f64> {
+            Some(barrier(p, z, t)? + hard_barrier(&hard_vals(y))?)
         };
         let nv = d + 1;
         let mut t = t0;
@@ -124,6 +188,20 @@ impl AccelMap {
                     g[d] -= w1 + w2;
                     h[d * nv + d] += yy;
                 }
+                // The hard bound: gradients ∓a_h, weights 1/gap.
+                let qh = hard_vals(y);
+                for (j, q) in qh.iter().enumerate() {
+                    let ah = &ha[j * d..(j + 1) * d];
+                    let (w1, w2) = (1.0 / (hhi[j] - q), 1.0 / (q - hlo[j]));
+                    let yy = w1 * w1 + w2 * w2;
+                    for r in 0..d {
+                        g[r] += (w1 - w2) * ah[r];
+                        let hr = &mut h[r * nv..(r + 1) * nv];
+                        for c in 0..d {
+                            hr[c] += yy * ah[r] * ah[c];
+                        }
+                    }
+                }
                 for r in 0..d {
                     h[d * nv + r] = h[r * nv + d];
                 }
@@ -138,11 +216,11 @@ impl AccelMap {
                 if !(decrement > 1e-9 * (1.0 + t * z * 1e-6)) {
                     break;
                 }
-                let f0 = barrier(&p, z, t).unwrap_or(f64::INFINITY);
+                let f0 = total(y, &p, z, t).unwrap_or(f64::INFINITY);
                 let here: Vec<f64> = y.iter().copied().chain([z]).collect();
                 let mut along = |v: &[f64]| {
                     vals(&v[..d], &mut pt);
-                    barrier(&pt, v[d], t)
+                    total(&v[..d], &pt, v[d], t)
                 };
                 match backtrack(&mut along, &here, f0, &g, step.as_slice(), 0.25, 60) {
                     Ok((accepted, _)) => {
@@ -152,8 +230,8 @@ impl AccelMap {
                     Err(_) => break,
                 }
             }
-            // Duality gap of the central point: 2m/t.
-            if 2.0 * m as f64 / t < rel_gap * z.max(1e-12) {
+            // Duality gap of the central point: 2(m + m_h)/t.
+            if 2.0 * (m + hm) as f64 / t < rel_gap * z.max(1e-12) {
                 break;
             }
             t *= 20.0;
@@ -161,10 +239,11 @@ impl AccelMap {
         z
     }
 
-    /// A strictly feasible start for |φ̈| ≤ `amax`, as close to `preferred`
+    /// A strictly feasible start for |q| ≤ `amax`, as close to `preferred`
     /// as the convex feasible set allows along the segment from the
-    /// min–max motion `mm`: its max |φ̈| is at most halfway from mm's to A.
-    /// None when even the min–max motion is not below `amax`.
+    /// min–max motion `mm`: its max |q| is at most halfway from mm's to A.
+    /// None when even the min–max motion is not below `amax`. (Both ends
+    /// within a convex hard bound keep the segment within it.)
     pub fn feasible_start(&self, mm: &MinMax, preferred: &[f64], amax: f64) -> Option<Vec<f64>> {
         if !(mm.accel < amax) {
             return None;
@@ -179,7 +258,7 @@ impl AccelMap {
         if self.max_abs(&at(1.0)) <= target {
             return Some(at(1.0));
         }
-        // max |φ̈| is convex along the segment and below target at 0.
+        // max |q| is convex along the segment and below target at 0.
         let (mut lo, mut hi) = (0.0, 1.0);
         for _ in 0..60 {
             let mid = 0.5 * (lo + hi);
@@ -191,4 +270,25 @@ impl AccelMap {
         }
         Some(at(lo))
     }
+}
+
+/// The point nearest `y` on the segment to `inside` (strictly within the
+/// hard bounds) that is strictly within them too (each is convex in y).
+fn toward_inside(hard: &Hard<'_>, y: &[f64], inside: &[f64]) -> Vec<f64> {
+    let at = |lam: f64| -> Vec<f64> {
+        y.iter()
+            .zip(inside)
+            .map(|(a, b)| a + lam * (b - a))
+            .collect()
+    };
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if hard.iter().all(|(h, _)| h.holds(&at(mid), 1e-9)) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    at(hi)
 }

@@ -2,13 +2,18 @@
 //!
 //! - [`force`]: the hand-force limit ‖F‖ ≤ F_max as a per-node transform
 //!   of the kernel's line of consistent torques (the cost uses it);
-//! - [`accel`]: what that limit asks of the motion, |φ̈(t)| ≤ A, with its
-//!   exact per-piece maxima and the barrier instants of a limited solve;
-//! - [`minmax`]: the motion with the smallest max |φ̈|, hence the smallest
+//! - [`path`]: bounds on a quantity affine in the door state, held on all
+//!   of [0, T] — what the force limit asks of the motion, |K₃| ≤ F_max l3,
+//!   and the door stop 0 ≤ φ ≤ φ_T — with exact per-piece extremes (by
+//!   [`roots`]) and the barrier instants of a limited solve;
+//! - [`minmax`]: the motion with the smallest max |K₃|, hence the smallest
 //!   F_max any motion allows, and a strictly feasible start.
 
-pub mod accel;
+pub mod bound;
 pub mod force;
 pub mod minmax;
+pub mod path;
+pub mod roots;
 
+pub use bound::{check_door_stop, BoundKind, PathBound};
 pub use force::{ForceLimit, Limited};

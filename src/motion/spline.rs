@@ -204,6 +204,18 @@ impl SplineMap {
         phi
     }
 
+    /// A start that opens the door earlier (p < 1) or later (p > 1) than
+    /// the single cubic: knots on φ_T (3σ² − 2σ³) at σ = (t/T)^p, every
+    /// e_i = f_i = 0 (p = 1 is [`SplineMap::initial_phi`]).
+    pub fn warped_phi(&self, p: f64) -> Vec<f64> {
+        let mut phi = vec![0.0; self.n_params()];
+        for (j, slot) in phi.iter_mut().take(self.n - 1).enumerate() {
+            let s = ((j + 1) as f64 / self.n as f64).powf(p);
+            *slot = self.final_angle * s * s * (3.0 - 2.0 * s);
+        }
+        phi
+    }
+
     /// Which piece holds t, and the local s ∈ [0, 1].
     pub fn locate(&self, t: f64) -> (usize, f64) {
         locate(self.n, self.h, t)

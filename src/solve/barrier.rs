@@ -1,12 +1,14 @@
 //! The interior-point stages of a limited solve: the quasi-Newton loop on
 //! J/J₀ + μB, μ decreasing over warm-started stages. B is the log barrier
-//! of |φ̈| < A at a set of instants (smooth: φ̈ there is affine in y);
-//! after each run the exact per-piece maximisers of |φ̈| join that set
-//! (exchange). The barrier is smooth on its domain, so the line search
-//! meets no cliff; between the instants the motion may exceed A by about
-//! the last exchange's gap, and the end point is moved the least way
-//! towards the strictly feasible start that makes it strictly feasible
-//! between the instants too (the feasible set is convex in y).
+//! of every path bound (the force limit's lo < q < hi, the door stop) at a
+//! set of instants per bound (smooth: q there is affine in y); after each
+//! run the exact extremes of every bound join its instants (exchange).
+//! The barrier is smooth on its domain, so the line search meets no
+//! cliff; between the instants the motion may pass a bound by about the
+//! last exchange's gap, and the end point is moved the least way towards
+//! the strictly feasible start that makes it strictly feasible between
+//! the instants too (each feasible set is convex in y, so their
+//! intersection is).
 
 // Negated comparisons are deliberate: NaN must fail them.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -15,26 +17,31 @@ use std::cell::Cell;
 
 use crate::cost::Cost;
 use crate::dynamics::Kernel;
-use crate::limits::accel::{AccelMap, Samples};
+use crate::limits::path::Samples;
+use crate::limits::PathBound;
 
 use super::coords::Coordinates;
 use super::precondition::preconditioner;
 use super::quasi_newton::{self, InitialHessian, Settings};
 use super::{inverse_hessian, stop_reason, Motion, Scratch, SolverOptions, StopReason};
 
-/// The Sec. VII constraint on the motion: max_t |φ̈(t)| < `amax`.
-#[derive(Clone, Copy, Debug)]
-pub struct AccelBound<'a> {
-    pub accel: &'a AccelMap,
-    /// A = F_max l3 / I_h [rad/s²].
-    pub amax: f64,
-    /// A strictly feasible start (subspace coordinates y): the cold start.
+/// The path constraints of a limited solve, each held strictly.
+#[derive(Clone, Debug)]
+pub struct Bounds<'a> {
+    pub bounds: Vec<&'a PathBound>,
+    /// Strictly within every bound (subspace coordinates y): the cold start.
     pub start: &'a [f64],
 }
 
-/// The barrier term of an evaluation: the exact maxima (the wall), the
-/// barrier's instants, A and μ.
-pub type Barrier<'a> = Option<(&'a AccelMap, &'a Samples, f64, f64)>;
+impl Bounds<'_> {
+    /// Strictly within every bound, with `WALL_SLACK` to spare.
+    pub fn holds(&self, y: &[f64]) -> bool {
+        self.bounds.iter().all(|b| b.holds(y, WALL_SLACK))
+    }
+}
+
+/// The barrier term of an evaluation: each bound's instants, and μ.
+pub type Barrier<'a> = Option<(&'a [Samples], f64)>;
 
 /// Barrier weights: from `MU_START`, times `MU_FACTOR` per stage, down to
 /// `MU_END` (relative to J/J₀ ≈ 1, so the barrier's bias on J is about
@@ -43,19 +50,19 @@ const MU_START: f64 = 1e-3;
 const MU_FACTOR: f64 = 1e-2;
 pub const MU_END: f64 = 1e-9;
 /// Quasi-Newton runs per stage at most, each after an exchange that found
-/// the exact max of |φ̈| above the sampled one.
+/// an exact extreme beyond the sampled ones.
 const ROUNDS: usize = 4;
 /// Gradient tolerance of the stages before the last.
 const STAGE_GRAD_TOL: f64 = 1e-6;
-/// A motion counts as feasible only with max |φ̈| < A·WALL_MARGIN, so that
-/// an instant added at a maximiser is strictly inside the barrier's domain.
-pub const WALL_MARGIN: f64 = 1.0 - 1e-12;
+/// A motion counts as feasible only WALL_SLACK of its bound's radius
+/// inside every bound, so that an instant added at an extreme is strictly
+/// inside the barrier's domain.
+pub const WALL_SLACK: f64 = 1e-12;
 /// Uniform barrier instants per piece at the start of a bounded solve.
 const BARRIER_SAMPLES: usize = 8;
-/// Extra final-μ stages while the exact maximum of |φ̈| exceeds the
-/// sampled one by more than EXCHANGE_TOL·A (feasibility never depends on
-/// it: the wall is the exact maximum; only how close to the limit the
-/// optimum may go does).
+/// Extra final-μ stages while an exact extreme exceeds the sampled one by
+/// more than EXCHANGE_TOL of its bound's radius (feasibility never
+/// depends on it; only how close to a bound the optimum may go does).
 const EXTRA_FINAL_STAGES: usize = 2;
 const EXCHANGE_TOL: f64 = 1e-8;
 /// A bounded solve may take this many times `max_iters` iterations in
@@ -68,15 +75,15 @@ pub struct Staged {
     pub iterations: u64,
     pub evaluations: u64,
     pub stop: StopReason,
-    /// The barrier's instants at the end.
-    pub samples: Samples,
+    /// Each bound's barrier instants at the end.
+    pub samples: Vec<Samples>,
 }
 
 /// Runs the barrier stages from the strictly feasible `x0`.
 pub fn stages<K: Kernel>(
     cost: &Cost<'_, K>,
     coords: &Coordinates,
-    bound: &AccelBound<'_>,
+    bound: &Bounds<'_>,
     x0: Vec<f64>,
     inv_scale: f64,
     opts: &SolverOptions,
@@ -96,17 +103,27 @@ pub fn stages<K: Kernel>(
         mu *= MU_FACTOR;
     }
     mus.push(MU_END);
-    let accel = bound.accel;
-    let mut samples = accel.samples(BARRIER_SAMPLES);
-    accel.add_samples(&mut samples, &accel.argmax_points(&y_of(&x0)));
+    let y0 = y_of(&x0);
+    let mut samples: Vec<Samples> = bound
+        .bounds
+        .iter()
+        .map(|b| {
+            let mut s = b.samples(BARRIER_SAMPLES);
+            b.map.add_samples(&mut s, &b.extreme_points(&y0));
+            s
+        })
+        .collect();
 
-    // Adds the exact maximisers at x to the instants; returns by how much
-    // the exact max exceeded the sampled one there.
-    let exchange = |samples: &mut Samples, x: &[f64]| -> f64 {
+    // Adds every bound's exact extremes at x to its instants; returns
+    // whether some exact extreme was beyond the sampled ones by more than
+    // EXCHANGE_TOL of its bound's radius.
+    let exchange = |samples: &mut [Samples], x: &[f64]| -> bool {
         let y = y_of(x);
-        let gap = accel.max_abs(&y) - samples.max_abs(&y);
-        accel.add_samples(samples, &accel.argmax_points(&y));
-        gap
+        let mut far = false;
+        for (b, s) in bound.bounds.iter().zip(samples.iter_mut()) {
+            far |= b.exchange(s, &y) > EXCHANGE_TOL * b.radius();
+        }
+        far
     };
     let (mut x, mut it, mut evals) = (x0, 0u64, 1u64);
     let mut stop = StopReason::NoFreeParameters;
@@ -121,7 +138,7 @@ pub fn stages<K: Kernel>(
         };
         let mut failed_start = false;
         for _round in 0..ROUNDS {
-            let barrier = Some((accel, &samples, bound.amax, mu));
+            let barrier: Barrier<'_> = Some((&samples, mu));
             let t = preconditioner(cost, coords, &x, inv_scale, barrier);
             let mut problem = Motion {
                 cost,
@@ -151,8 +168,8 @@ pub fn stages<K: Kernel>(
             let x_run = restore(coords, bound, &samples, run.x.clone());
             x = x_run;
             stop = stop_reason(run.stop);
-            let gap = exchange(&mut samples, &x);
-            if gap <= EXCHANGE_TOL * bound.amax || stop == StopReason::MaxIterations {
+            let far = exchange(&mut samples, &x);
+            if !far || stop == StopReason::MaxIterations {
                 break;
             }
         }
@@ -170,8 +187,8 @@ pub fn stages<K: Kernel>(
         );
         // The last stage runs again while the exact maximisers were far
         // above the sampled max.
-        let gap = exchange(&mut samples, &x);
-        let again = last && go_on && gap > EXCHANGE_TOL * bound.amax && extra < EXTRA_FINAL_STAGES;
+        let far = exchange(&mut samples, &x);
+        let again = last && go_on && far && extra < EXTRA_FINAL_STAGES;
         if !last && !go_on {
             break;
         }
@@ -190,20 +207,35 @@ pub fn stages<K: Kernel>(
     }
 }
 
-/// `x` if its exact max |φ̈| is at most the sampled one (and below
-/// A·WALL_MARGIN), else the point nearest to it on the segment towards the
-/// strictly feasible start where it is.
-fn restore(
-    coords: &Coordinates,
-    bound: &AccelBound<'_>,
-    samples: &Samples,
-    x: Vec<f64>,
-) -> Vec<f64> {
+/// `x` if every bound's exact extreme is no farther out than its sampled
+/// one (and strictly inside by WALL_SLACK), else the point nearest to it
+/// on the segment towards the strictly feasible start where that holds.
+fn restore(coords: &Coordinates, bound: &Bounds<'_>, samples: &[Samples], x: Vec<f64>) -> Vec<f64> {
     let mut y = vec![0.0; x.len()];
     let mut s = vec![0.0; coords.n_knots + 1];
     coords.to_y(&x, &mut y, &mut s);
-    let target = samples.max_abs(&y).min(bound.amax * WALL_MARGIN);
-    let feasible = |y: &[f64]| bound.accel.max_abs(y) <= target;
+    let targets: Vec<f64> = bound
+        .bounds
+        .iter()
+        .zip(samples)
+        .map(|(b, s)| {
+            // A bound the run kept within its instants only needs to stay
+            // strictly inside; it does along the segment (both ends are).
+            let balanced = s.measure(&y).min(b.wall(WALL_SLACK));
+            if b.measure(&y) <= balanced {
+                b.wall(WALL_SLACK)
+            } else {
+                balanced
+            }
+        })
+        .collect();
+    let feasible = |y: &[f64]| {
+        bound
+            .bounds
+            .iter()
+            .zip(&targets)
+            .all(|(b, t)| b.measure(y) <= *t)
+    };
     if feasible(&y) {
         return x;
     }
@@ -213,7 +245,8 @@ fn restore(
             .map(|(a, b)| a + lam * (b - a))
             .collect()
     };
-    // max |φ̈| is convex along the segment and below the limit at its end.
+    // Each measure is convex along the segment and below its target at
+    // its end.
     let (mut lo, mut hi) = (0.0, 1.0);
     for _ in 0..60 {
         let mid = 0.5 * (lo + hi);

@@ -4,8 +4,9 @@
 //! Hessian ([`precondition`]). The cost is divided by its value at the
 //! start, so the tolerances are relative.
 //!
-//! Under the Sec. VII limit the motion is also kept to max_t |φ̈| < A by
-//! the interior-point stages of [`barrier`].
+//! Under path bounds (the Sec. VII force limit, the door stop) the motion
+//! is also kept strictly within them by the interior-point stages of
+//! [`barrier`].
 
 // Negated comparisons are deliberate: NaN must fail them.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -26,10 +27,10 @@ use crate::dynamics::{Base, Kernel};
 use crate::limits::ForceLimit;
 use crate::motion::{NodeMaps, SplineMap, Subspace};
 
-pub use barrier::AccelBound;
+pub use barrier::Bounds;
 pub use coords::Coordinates;
 
-use barrier::{Barrier, WALL_MARGIN};
+use barrier::Barrier;
 use quasi_newton::{InitialHessian, Objective, Settings, Stop};
 
 /// Stopping criteria.
@@ -116,6 +117,23 @@ pub struct SolveReport {
     /// ‖∇(J/J₀)‖ in solver coordinates at the end.
     pub grad_norm: Option<f64>,
     pub stop: StopReason,
+    /// When this is the best of several starts: how they ended.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub starts: Option<StartSpread>,
+}
+
+/// How the starts of a multi-start solve ended.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct StartSpread {
+    /// Starts that ran (structured, pseudo-random, a neighbour's).
+    pub count: usize,
+    /// Of those, how many ended usable (converged and verified).
+    pub usable: usize,
+    /// The lowest and the highest usable cost [N²m²s].
+    pub best: Option<f64>,
+    pub worst: Option<f64>,
+    /// Which start gave the best.
+    pub winner: String,
 }
 
 /// Everything a solve needs besides the model and the base.
@@ -125,6 +143,9 @@ pub struct Setup<'a> {
     pub maps: &'a NodeMaps,
     /// The per-node force limit (Sec. VII), if any.
     pub limit: Option<&'a ForceLimit>,
+    /// The cold start (subspace coordinates y) of an unbounded solve;
+    /// None: the single cubic.
+    pub cold: Option<&'a [f64]>,
 }
 
 /// How often a solve restarts the quasi-Newton model after a failed line
@@ -162,10 +183,15 @@ fn eval_x<K: Kernel>(
     let Scratch { y, s, gy } = sc;
     coords.to_y(x, y, s);
     let mut extra = None;
-    if let Some((_, samples, amax, mu)) = barrier {
+    if let Some((families, mu)) = barrier {
         // First: it is cheap, and outside its domain the model is not needed.
         let mut gb = vec![0.0; y.len()];
-        let b = samples.barrier(y, amax, &mut gb)?;
+        let mut b = 0.0;
+        let mut gf = vec![0.0; y.len()];
+        for samples in families {
+            b += samples.barrier(y, &mut gf)?;
+            gb.iter_mut().zip(&gf).for_each(|(g, v)| *g += v);
+        }
         extra = Some((mu * b, gb, mu));
     }
     let j = cost.value_grad(y, gy)?;
@@ -225,8 +251,9 @@ fn stop_reason(s: Stop) -> StopReason {
 
 /// Minimises J over the motion at one base, from `start` (solver
 /// coordinates of a previous report, e.g. a neighbour's) or from the
-/// single cubic; subject to max_t |φ̈| < A when `bound` is given (then a
-/// start must be strictly feasible and the cold start is `bound.start`).
+/// single cubic; strictly within the path bounds of `bound` when given
+/// (then a start must be strictly feasible and the cold start is
+/// `bound.start`).
 /// The reported cost is J itself, without any barrier. Never panics; a
 /// failure is a [`StopReason`].
 pub fn solve<K: Kernel>(
@@ -236,7 +263,7 @@ pub fn solve<K: Kernel>(
     setup: &Setup<'_>,
     opts: &SolverOptions,
     start: Option<&[f64]>,
-    bound: Option<AccelBound<'_>>,
+    bound: Option<Bounds<'_>>,
 ) -> SolveReport {
     let coords = Coordinates {
         n_knots: setup.sub.n_knots(),
@@ -268,6 +295,7 @@ pub fn solve<K: Kernel>(
         evaluations: passes.get(),
         grad_norm: gn,
         stop,
+        starts: None,
     };
 
     let (x0, j0) = start_point(&cost, &coords, setup, start, bound.as_ref(), &y_of);
@@ -321,10 +349,7 @@ pub fn solve<K: Kernel>(
     };
     // Re-evaluate the reported point exactly (never trust a cached scaled
     // value): J without the barrier, the gradient of the last objective.
-    let final_barrier: Barrier<'_> = match (&bound, &samples) {
-        (Some(b), Some(s)) => Some((b.accel, s, b.amax, barrier::MU_END)),
-        _ => None,
-    };
+    let final_barrier: Barrier<'_> = samples.as_deref().map(|s| (s, barrier::MU_END));
     let mut gx = vec![0.0; dim];
     let mut sc = Scratch::new(dim, coords.n_knots);
     let mut gy = vec![0.0; dim];
@@ -365,25 +390,26 @@ fn start_point<K: Kernel>(
     coords: &Coordinates,
     setup: &Setup<'_>,
     warm: Option<&[f64]>,
-    bound: Option<&AccelBound<'_>>,
+    bound: Option<&Bounds<'_>>,
     y_of: &dyn Fn(&[f64]) -> Vec<f64>,
 ) -> (Vec<f64>, Option<f64>) {
     let cold = match bound {
         Some(b) => coords.to_x(b.start),
-        None => {
-            let phi_hat = setup.map.scale(&setup.map.initial_phi());
-            coords.to_x(&setup.sub.project(&phi_hat))
-        }
+        None => match setup.cold {
+            Some(y) => coords.to_x(y),
+            None => {
+                let phi_hat = setup.map.scale(&setup.map.initial_phi());
+                coords.to_x(&setup.sub.project(&phi_hat))
+            }
+        },
     };
     // A start needs a finite gradient too: the model's derivatives can
     // overflow where its value does not (θ2 → 0 at a singular end).
     let mut scratch = vec![0.0; setup.sub.dim()];
     let mut feasible = |x: &[f64]| {
         let y = y_of(x);
-        if let Some(b) = bound {
-            if !(b.accel.max_abs(&y) < b.amax * WALL_MARGIN) {
-                return None;
-            }
+        if bound.is_some_and(|b| !b.holds(&y)) {
+            return None;
         }
         cost.value_grad(&y, &mut scratch)
     };

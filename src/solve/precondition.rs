@@ -39,12 +39,12 @@ pub fn preconditioner<K: Kernel>(
     let k = DMatrix::from_row_slice(d, d, &coords.jacobian(&y, &s));
     let mut hy = DMatrix::from_row_slice(d, d, &hy) * inv_scale;
     // The barrier's stiff directions near the bound (Gauss–Newton part).
-    if let Some(hb) = barrier.and_then(|(_, samples, amax, mu)| {
-        samples
-            .hessian(&y, amax)
-            .map(|h| DMatrix::from_row_slice(d, d, &h) * mu)
-    }) {
-        hy += hb;
+    if let Some((families, mu)) = barrier {
+        for samples in families {
+            if let Some(h) = samples.hessian(&y) {
+                hy += DMatrix::from_row_slice(d, d, &h) * mu;
+            }
+        }
     }
     let mut hx = k.transpose() * hy * &k;
     let trace = hx.trace();

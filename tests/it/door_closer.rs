@@ -32,13 +32,13 @@ fn the_door_row_is_inertia_spring_damping_and_dry_friction() {
     let hand = Handwritten::new(m);
     assert!(gen.name().contains("generic"), "{}", gen.name());
     for s in [[0.3, 0.8, -1.2], [1.2, -0.2, 0.4], [0.0, 0.0, 0.0]] {
-        let want = m.hinge_inertia() * s[2]
-            + 20.0
-            + 4.0 * s[0]
-            + 3.5 * s[1]
-            + 1.5 * (s[1] / 0.05).tanh();
+        let want =
+            m.hinge_inertia() * s[2] + 20.0 + 4.0 * s[0] + 3.5 * s[1] + 1.5 * (s[1] / 0.05).tanh();
         for got in [gen.door_load(&s), hand.door_load(&s)] {
-            assert!((got - want).abs() <= 1e-13 * want.abs().max(1.0), "{got} vs {want}");
+            assert!(
+                (got - want).abs() <= 1e-13 * want.abs().max(1.0),
+                "{got} vs {want}"
+            );
         }
     }
 }

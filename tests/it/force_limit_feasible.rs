@@ -1,7 +1,7 @@
 //! The motion-only side of Sec. VII: exact maxima of |φ̈|, the min–max
 //! motion of each spline family and its smallest F_max, feasible starts.
 
-use door::limits::accel::{accel_maxima, AccelMap};
+use door::limits::path::{accel_maxima, PathMap};
 use door::motion::{RestEnds, SplineKind, SplineMap, Subspace};
 use door::params::Task;
 
@@ -26,12 +26,12 @@ fn min_max_is_exact_and_no_perturbation_beats_it() {
     for kind in [SplineKind::Quintic, SplineKind::Cubic] {
         let map = SplineMap::new(&task());
         let sub = Subspace::new(&map, kind, RestEnds::NONE).unwrap();
-        let am = AccelMap::new(&map, &sub);
+        let am = PathMap::accel(&map, &sub);
         let y0 = sub.project(&map.scale(&map.initial_phi()));
         // The single cubic: max |φ̈| = 6 φ_T / T² at the ends.
         let cubic = am.max_abs(&y0);
         assert!((cubic - 6.0 * task().final_angle / 4.0).abs() < 1e-12);
-        let mm = am.min_max(&y0);
+        let mm = am.min_max(&y0, &[]);
         eprintln!(
             "{kind:?}: min max |φ̈| = {:.12} rad/s², y = {:?}",
             mm.accel, mm.y
@@ -68,9 +68,8 @@ fn min_max_is_exact_and_no_perturbation_beats_it() {
     }
 }
 
-// Moved from the unit tests of src/limits/accel.rs.
 mod unit {
-    use door::limits::accel::piece_max;
+    use door::limits::path::piece_max;
 
     #[test]
     fn piece_max_finds_interior_extrema() {

@@ -195,28 +195,30 @@ fn random_mechanism() -> impl Strategy<Value = Mechanism> {
         (0.0f64..60.0, 0.0f64..20.0, 0.0f64..10.0),
         (0.0f64..2.0, 0.0f64..3.0, 0.01f64..0.5),
     )
-        .prop_map(|((l1, l2, l3), (m1, m2, md), (f1, f2, fd), (i1, i2, id), closer, friction)| {
-            Mechanism::from_values([
-                l1,
-                l2,
-                m1,
-                m2,
-                f1 * l1,
-                f2 * l2,
-                i1,
-                i2,
-                l3,
-                md,
-                fd * l3,
-                id,
-                closer.0,
-                closer.1,
-                closer.2,
-                friction.0,
-                friction.1,
-                friction.2,
-            ])
-        })
+        .prop_map(
+            |((l1, l2, l3), (m1, m2, md), (f1, f2, fd), (i1, i2, id), closer, friction)| {
+                Mechanism::from_values([
+                    l1,
+                    l2,
+                    m1,
+                    m2,
+                    f1 * l1,
+                    f2 * l2,
+                    i1,
+                    i2,
+                    l3,
+                    md,
+                    fd * l3,
+                    id,
+                    closer.0,
+                    closer.1,
+                    closer.2,
+                    friction.0,
+                    friction.1,
+                    friction.2,
+                ])
+            },
+        )
 }
 
 proptest! {

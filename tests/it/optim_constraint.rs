@@ -72,6 +72,7 @@ fn active_upper_bound_is_respected_and_kkt_holds() {
         sub: &sub,
         maps: &maps,
         limit: None,
+        cold: None,
     };
     let toy = Overshoot {
         target: 3.0,
@@ -137,6 +138,7 @@ fn an_inactive_constraint_converges_normally() {
         sub: &sub,
         maps: &maps,
         limit: None,
+        cold: None,
     };
     let toy = Overshoot {
         target: 0.8,

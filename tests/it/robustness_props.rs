@@ -30,9 +30,10 @@ proptest! {
         match door::params::parse(&text, Path::new("fuzz.toml")) {
             Ok(p) => {
                 // The bodies' numbers and the friction's smoothing are
-                // positive; a closer and friction may be absent (zero).
+                // positive; a closer and friction may be absent (zero); the
+                // closer's spring rate (index 13) may be negative.
                 let v = p.mechanism.values();
-                prop_assert!(v.iter().all(|v| v.is_finite() && *v >= 0.0));
+                prop_assert!(v.iter().enumerate().all(|(i, v)| v.is_finite() && (i == 13 || *v >= 0.0)));
                 prop_assert!(v[..12].iter().chain(&v[17..]).all(|v| *v > 0.0));
             }
             Err(e) => prop_assert!(e.to_string().starts_with("fuzz.toml: ")),

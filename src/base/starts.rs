@@ -1,0 +1,137 @@
+//! Several starts for one motion solve. With a closer the motion problem
+//! at one base has local minima tens of per cent apart: on the closer's
+//! coarse grid, random starts found costs 18 % below the best of five
+//! structured ones. So a solve runs from each of several candidates and
+//! keeps the best usable end, with how the ends spread:
+//! - the single cubic, earlier and later openings (time-warped cubics),
+//!   then pseudo-random starts (sorted uniform knots, small e, f), the same
+//!   at every base, plus a neighbour's solution when there is one;
+//! - by default 8 for a door with a closer or friction: on that grid 8
+//!   and 16 starts end equal at every base (1 for the paper's free door,
+//!   whose motion problem showed one minimum).
+
+use crate::dynamics::{Base, Dynamics};
+use crate::motion::{SplineMap, Subspace};
+use crate::solve::{Setup, SolveReport, StartSpread};
+
+use super::{BaseSolver, Feasibility};
+
+/// The structured starts, by name and the time warp p of
+/// [`SplineMap::warped_phi`].
+pub const WARPS: [(&str, f64); 5] = [
+    ("cubic", 1.0),
+    ("early", 0.6),
+    ("late", 1.7),
+    ("earlier", 0.4),
+    ("later", 2.5),
+];
+/// Starts by default for a door with a closer or friction, and at most.
+pub const AUTO_STARTS_WITH_CLOSER: usize = 8;
+pub const MAX_STARTS: usize = 64;
+/// The pseudo-random starts' e, f are uniform in ±E_F_RANGE (physical
+/// units; optimal ones reach tens).
+const E_F_RANGE: f64 = 2.0;
+
+/// A deterministic uniform number in [0, 1) (splitmix64 of k).
+fn uniform(k: u64) -> f64 {
+    let mut z = k.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+}
+
+/// Candidate k in `sub` (y) and its name.
+pub fn candidate(map: &SplineMap, sub: &Subspace, k: usize) -> (String, Vec<f64>) {
+    if let Some((name, p)) = WARPS.get(k) {
+        return (
+            (*name).to_owned(),
+            sub.project(&map.scale(&map.warped_phi(*p))),
+        );
+    }
+    let n = map.segments();
+    let seed = 1000 * k as u64;
+    let mut knots: Vec<f64> = (0..n - 1)
+        .map(|j| uniform(seed + j as u64) * map.final_angle())
+        .collect();
+    knots.sort_by(f64::total_cmp);
+    let mut phi = vec![0.0; map.n_params()];
+    phi[..n - 1].copy_from_slice(&knots);
+    for (j, v) in phi.iter_mut().enumerate().skip(n - 1) {
+        *v = E_F_RANGE * (2.0 * uniform(seed + 100 + j as u64) - 1.0);
+    }
+    (
+        format!("random {}", k - WARPS.len() + 1),
+        sub.project(&map.scale(&phi)),
+    )
+}
+
+impl<D: Dynamics> BaseSolver<'_, D> {
+    /// How many starts a solve runs.
+    fn start_count(&self) -> usize {
+        let n = match self.opts.starts {
+            Some(n) => n,
+            None if self.free_door => 1,
+            None => AUTO_STARTS_WITH_CLOSER,
+        };
+        n.clamp(1, MAX_STARTS)
+    }
+
+    /// The motion solve on one subspace, within its bounds: from the single
+    /// cubic (and `warm`, a neighbour's solution) for one start, else
+    /// screened over the candidates. Returns the kept report with its
+    /// verdict (None: usable).
+    pub(super) fn run_solve(
+        &self,
+        base: Base,
+        setup: &Setup<'_>,
+        feas: &Feasibility,
+        warm: Option<&[f64]>,
+    ) -> (SolveReport, Option<String>) {
+        let solver = self.opts.solver;
+        let n = self.start_count();
+        if n == 1 {
+            let rep = self.solve_from(base, setup, feas, &feas.cubic, warm, &solver);
+            let verdict = self.verdict(base, &rep);
+            return (rep, verdict);
+        }
+        let mut ends: Vec<(String, SolveReport, Option<String>)> = (0..n)
+            .map(|k| {
+                let (name, y) = if k == 0 {
+                    ("cubic".to_owned(), feas.cubic.clone())
+                } else {
+                    candidate(&self.map, setup.sub, k)
+                };
+                let rep = self.solve_from(base, setup, feas, &y, None, &solver);
+                let verdict = self.verdict(base, &rep);
+                (name, rep, verdict)
+            })
+            .collect();
+        if let Some(w) = warm {
+            let rep = self.solve_from(base, setup, feas, &feas.cubic, Some(w), &solver);
+            let verdict = self.verdict(base, &rep);
+            ends.push(("neighbour".to_owned(), rep, verdict));
+        }
+        let usable: Vec<f64> = ends
+            .iter()
+            .filter(|e| e.2.is_none())
+            .filter_map(|e| e.1.cost)
+            .collect();
+        let best_at = ends
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| e.2.is_none() && e.1.cost.is_some())
+            .min_by(|a, b| a.1 .1.cost.unwrap().total_cmp(&b.1 .1.cost.unwrap()))
+            .map(|(i, _)| i)
+            .unwrap_or(0);
+        let spread = StartSpread {
+            count: ends.len(),
+            usable: usable.len(),
+            best: usable.iter().copied().reduce(f64::min),
+            worst: usable.iter().copied().reduce(f64::max),
+            winner: ends[best_at].0.clone(),
+        };
+        let (_, mut rep, verdict) = ends.swap_remove(best_at);
+        rep.starts = Some(spread);
+        (rep, verdict)
+    }
+}

@@ -1,0 +1,249 @@
+//! One path constraint lo ≤ q(t) ≤ hi on a [`PathMap`], held on all of
+//! [0, T]: its exact extremes, the instants of its barrier, and the dense
+//! check of a solution. A side may be open (hi = ∞).
+//!
+//! The door stop 0 ≤ φ ≤ φ_T is two such bounds. φ sits on its bounds at
+//! t = 0 and T by the boundary conditions (φ = φ̇ = 0 at 0, and at rest
+//! φ̈ = φ⃛ = 0 too), so near the ends it is divided by the power of s (or
+//! 1 − s) it vanishes with: on the first piece φ ≥ 0 ⇔ φ/s^m ≥ 0, a
+//! polynomial that is positive at s = 0 for a door that opens, and the
+//! barrier never meets a bound the motion touches by construction.
+
+// Negated comparisons are deliberate: NaN must fail them.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use door_params::Mechanism;
+
+use crate::motion::spline::{SplineMap, Trajectory};
+use crate::motion::Subspace;
+
+use super::path::{PathMap, Samples};
+
+/// What a bound is, for messages.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BoundKind {
+    /// |K₃| ≤ F_max l3 (less the dry friction), divided by I_h.
+    Force,
+    /// φ ≥ 0: the frame.
+    Frame,
+    /// φ ≤ φ_T: the task's end.
+    Open,
+}
+
+/// lo ≤ q ≤ hi on the motions of one subspace.
+#[derive(Clone, Debug)]
+pub struct PathBound {
+    pub map: PathMap,
+    pub lo: f64,
+    pub hi: f64,
+    /// The barrier's unit: the half width, or φ_T for the door stop.
+    pub scale: f64,
+    pub kind: BoundKind,
+}
+
+/// p(s)/s^m for a p that vanishes m times at s = 0.
+fn divide_at_start(p: &[f64; 6], m: usize) -> [f64; 6] {
+    std::array::from_fn(|k| if k + m < 6 { p[k + m] } else { 0.0 })
+}
+
+/// p(s)/(1 − s)^m for a p that vanishes m times at s = 1: in u = 1 − s,
+/// p = Σ d_j u^j with d_j = (−1)^j Σ_k C(k, j) c_k; drop d_0 … d_{m−1},
+/// shift, and map back the same way.
+fn divide_at_end(p: &[f64; 6], m: usize) -> [f64; 6] {
+    let binom = |n: usize, k: usize| -> f64 {
+        (0..k).fold(1.0, |acc, i| acc * (n - i) as f64 / (i + 1) as f64)
+    };
+    let flip = |c: &[f64; 6]| -> [f64; 6] {
+        std::array::from_fn(|j| {
+            let sign = if j % 2 == 0 { 1.0 } else { -1.0 };
+            sign * (j..6).map(|k| binom(k, j) * c[k]).sum::<f64>()
+        })
+    };
+    let d = flip(p);
+    let q: [f64; 6] = std::array::from_fn(|j| if j + m < 6 { d[j + m] } else { 0.0 });
+    flip(&q)
+}
+
+impl PathBound {
+    /// The Sec. VII force limit as a bound on the motion. An instant admits
+    /// a hand force within ‖F‖ ≤ F_max iff |K₃| ≤ F_max l3; with K₃ =
+    /// I φ̈ + preload + stiffness φ + (damping + viscous) φ̇ + coulomb
+    /// tanh(φ̇/ε) and |tanh| ≤ 1 this holds when
+    /// |φ̈ + (stiffness φ + (damping + viscous) φ̇ + preload)/I| ≤
+    /// (F_max l3 − coulomb)/I, affine in the motion. Exact for a door
+    /// without dry friction; with it, conservative by at most coulomb/l3
+    /// in force. Empty (hi ≤ 0) when F_max l3 ≤ coulomb: then no motion
+    /// is within it.
+    pub fn force(
+        map: &SplineMap,
+        sub: &Subspace,
+        mech: &Mechanism,
+        fmax: f64,
+        l3: f64,
+        inertia: f64,
+    ) -> PathBound {
+        let amax = (fmax * l3 - mech.friction_coulomb) / inertia;
+        let w = [
+            mech.closer_stiffness / inertia,
+            (mech.closer_damping + mech.friction_viscous) / inertia,
+            1.0,
+        ];
+        let c = mech.closer_preload / inertia;
+        PathBound {
+            map: PathMap::new(map, sub, w, c),
+            lo: -amax,
+            hi: amax,
+            scale: 0.5 * (amax - -amax),
+            kind: BoundKind::Force,
+        }
+    }
+
+    /// The door stop 0 ≤ φ ≤ φ_T, as [frame, open]: φ ≥ 0 and φ_T − φ ≥ 0,
+    /// divided on the first and the last piece by the zeros the boundary
+    /// conditions put at the ends (two, four at a rest end).
+    pub fn door_stop(map: &SplineMap, sub: &Subspace) -> [PathBound; 2] {
+        let n = map.segments();
+        let (m0, m1) = (
+            2 + 2 * sub.rest().start as usize,
+            2 + 2 * sub.rest().end as usize,
+        );
+        let mut frame = PathMap::new(map, sub, [1.0, 0.0, 0.0], 0.0);
+        frame.transform_piece(0, |p| divide_at_start(p, m0));
+        let mut open = PathMap::new(map, sub, [-1.0, 0.0, 0.0], map.final_angle());
+        open.transform_piece(n - 1, |p| divide_at_end(p, m1));
+        let scale = map.final_angle();
+        let stop = |q: PathMap, kind| PathBound {
+            map: q,
+            lo: 0.0,
+            hi: f64::INFINITY,
+            scale,
+            kind,
+        };
+        [stop(frame, BoundKind::Frame), stop(open, BoundKind::Open)]
+    }
+
+    /// Symmetric bounds ±A (the force limit).
+    fn centered(&self) -> bool {
+        self.lo == -self.hi
+    }
+
+    /// The barrier's unit.
+    pub fn radius(&self) -> f64 {
+        self.scale
+    }
+
+    /// `per_piece` + 1 uniform instants per piece.
+    pub fn instants(&self, per_piece: usize) -> Vec<(usize, f64)> {
+        let k = per_piece.max(1);
+        (0..self.map.pieces())
+            .flat_map(|i| (0..=k).map(move |j| (i, j as f64 / k as f64)))
+            .collect()
+    }
+
+    /// The barrier's instants at the start of a solve.
+    pub fn samples(&self, per_piece: usize) -> Samples {
+        self.map.samples(per_piece, self.lo, self.hi, self.scale)
+    }
+
+    /// How far out the motion is, exactly over [0, T]: max |q| for bounds
+    /// ±A; else the largest of lo − q and q − hi at the extremes, negative
+    /// inside (full precision where q nears a bound at 0).
+    pub fn measure(&self, y: &[f64]) -> f64 {
+        if self.centered() {
+            return self.map.max_abs(y);
+        }
+        (0..self.map.pieces()).fold(f64::NEG_INFINITY, |m, i| {
+            let ((lo, _), (hi, _)) = self.map.extrema(i, y);
+            m.max(self.lo - lo).max(hi - self.hi)
+        })
+    }
+
+    /// The largest [`PathBound::measure`] that is inside with `margin` (a
+    /// fraction of the radius) to spare.
+    pub fn wall(&self, margin: f64) -> f64 {
+        if self.centered() {
+            self.hi * (1.0 - margin)
+        } else {
+            -self.radius() * margin
+        }
+    }
+
+    /// Strictly within the bound, by `margin` of its radius.
+    pub fn holds(&self, y: &[f64], margin: f64) -> bool {
+        self.measure(y) < self.wall(margin)
+    }
+
+    /// Where q is extreme: every piece's maximiser of |q| for bounds ±A,
+    /// else every piece's minimiser (and maximiser, for a finite hi).
+    pub fn extreme_points(&self, y: &[f64]) -> Vec<(usize, f64)> {
+        if self.centered() {
+            return self.map.argmax_points(y);
+        }
+        let mut pts = Vec::new();
+        for i in 0..self.map.pieces() {
+            let ((_, s_lo), (_, s_hi)) = self.map.extrema(i, y);
+            if self.lo.is_finite() {
+                pts.push((i, s_lo));
+            }
+            if self.hi.is_finite() {
+                pts.push((i, s_hi));
+            }
+        }
+        pts
+    }
+
+    /// Adds the extremes at y to `samples`; returns by how much (in q's
+    /// units) the exact measure exceeded the sampled one.
+    pub fn exchange(&self, samples: &mut Samples, y: &[f64]) -> f64 {
+        let gap = self.measure(y) - samples.measure(y);
+        self.map.add_samples(samples, &self.extreme_points(y));
+        gap
+    }
+}
+
+/// The door stop on a concrete motion: Err(why) if φ leaves
+/// [−1e−9, φ_T + 1e−9] rad at any of `n` uniform instants or at a
+/// critical point of a piece.
+pub fn check_door_stop(
+    traj: &Trajectory,
+    duration: f64,
+    final_angle: f64,
+    n: usize,
+) -> Result<(), String> {
+    const TOL: f64 = 1e-9;
+    let c = traj.coefficients();
+    let h = duration / c.len() as f64;
+    let eval = |p: &[f64; 6], tau: f64| p.iter().rev().fold(0.0, |acc, v| acc * tau + v);
+    let bad = |t: f64, phi: f64| -> Option<String> {
+        if !(phi >= -TOL) {
+            return Some(format!(
+                "the door passes its frame (φ = {phi:.3e} rad < 0) at t = {t:.6} s, \
+                 which the door stop forbids"
+            ));
+        }
+        if !(phi <= final_angle + TOL) {
+            return Some(format!(
+                "the door opens beyond φ_T = {final_angle} rad (φ = {phi:.9} rad) at t = {t:.6} s"
+            ));
+        }
+        None
+    };
+    let n = n.max(2);
+    for k in 0..n {
+        let t = duration * k as f64 / (n - 1) as f64;
+        let i = ((t / h) as usize).min(c.len() - 1);
+        if let Some(why) = bad(t, eval(&c[i], t - h * i as f64)) {
+            return Err(why);
+        }
+    }
+    for (i, p) in c.iter().enumerate() {
+        let local: Vec<f64> = (0..6).map(|k| p[k] * h.powi(k as i32)).collect();
+        for s in super::path::critical_points(&local) {
+            let t = h * (i as f64 + s);
+            if let Some(why) = bad(t, eval(p, h * s)) {
+                return Err(why);
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,250 @@
+//! The door stop 0 ≤ φ ≤ φ_T (the real-doors issue): the divided bounds
+//! against the motion they bound, its min–max and solves within it, and
+//! that it changes nothing for the paper's free door.
+
+use door::base::{BaseSolver, Options, PointStatus};
+use door::dynamics::generated::GeneratedModel;
+use door::limits::path::{critical_points, quantity_maxima, PathMap};
+use door::limits::roots::roots_in_unit;
+use door::limits::PathBound;
+use door::motion::{RestEnds, SplineKind, SplineMap, Subspace};
+use door::params::{Mechanism, Source, Task};
+use proptest::prelude::*;
+
+use crate::support::params;
+
+fn task() -> Task {
+    Task {
+        duration: 2.0,
+        final_angle: std::f64::consts::FRAC_PI_2,
+        segments: 4,
+    }
+}
+
+/// min and max of φ on a dense grid of y's motion.
+fn dense_phi(map: &SplineMap, sub: &Subspace, y: &[f64]) -> (f64, f64) {
+    let tr = map.trajectory(&map.unscale(&sub.phi_hat(y)));
+    (0..=20_000)
+        .map(|k| tr.eval(2.0 * k as f64 / 20_000.0)[0])
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// The roots in (0, 1) are every sign change of a dense sampling.
+    #[test]
+    fn roots_in_unit_finds_every_crossing(a in proptest::collection::vec(-3.0f64..3.0, 6)) {
+        let r = roots_in_unit(&a);
+        let p = |s: f64| a.iter().rev().fold(0.0, |acc, c| acc * s + c);
+        for s in &r {
+            prop_assert!(p(*s).abs() < 1e-9 * a.iter().map(|c| c.abs()).sum::<f64>());
+        }
+        let n = 20_000;
+        let changes = (0..n)
+            .filter(|&k| p(k as f64 / n as f64).signum() != p((k + 1) as f64 / n as f64).signum())
+            .count();
+        // Double roots need not change sign; a dense grid sees no more than r.
+        prop_assert!(changes <= r.len(), "{changes} sign changes, roots {r:?}");
+    }
+
+    /// The divided stop bounds are ≥ 0 exactly where φ is within [0, φ_T],
+    /// and q = w·(φ, φ̇, φ̈) + c on the map equals the trajectory's.
+    #[test]
+    fn path_maps_agree_with_the_trajectory(
+        dy in proptest::collection::vec(-0.3f64..0.3, 11),
+        w in proptest::collection::vec(-2.0f64..2.0, 3),
+        c in -1.0f64..1.0,
+        start_rest in any::<bool>(),
+    ) {
+        let map = SplineMap::new(&task());
+        let rest = RestEnds { start: start_rest, end: false };
+        let sub = Subspace::new(&map, SplineKind::Quintic, rest).unwrap();
+        let y0 = sub.project(&map.scale(&map.initial_phi()));
+        let y: Vec<f64> = y0.iter().zip(&dy).map(|(a, b)| a + b).collect();
+        let tr = map.trajectory(&map.unscale(&sub.phi_hat(&y)));
+        let q = PathMap::new(&map, &sub, [w[0], w[1], w[2]], c);
+        let mut row = vec![0.0; sub.dim()];
+        for k in 0..=40 {
+            let t = 2.0 * k as f64 / 40.0;
+            let (i, s) = map.locate(t);
+            let e = tr.eval(t);
+            let want = w[0] * e[0] + w[1] * e[1] + w[2] * e[2] + c;
+            let got = q.affine_at(i, s, &mut row) + row.iter().zip(&y).map(|(a, b)| a * b).sum::<f64>();
+            prop_assert!((got - want).abs() < 1e-9 * (1.0 + want.abs()), "{got} vs {want}");
+        }
+        // The exact per-piece maxima of |q| agree with dense sampling.
+        let exact = q.max_abs(&y);
+        let via = quantity_maxima(&tr, 2.0, [w[0], w[1], w[2]], c).iter().fold(0.0f64, |a, m| a.max(m.1));
+        let dense = (0..=20_000).map(|k| {
+            let e = tr.eval(2.0 * k as f64 / 20_000.0);
+            (w[0] * e[0] + w[1] * e[1] + w[2] * e[2] + c).abs()
+        }).fold(0.0, f64::max);
+        prop_assert!(exact >= dense - 1e-9 && exact - dense < 1e-5 * (1.0 + dense), "{exact} vs {dense}");
+        prop_assert!((via - exact).abs() < 1e-9 * (1.0 + exact), "{via} vs {exact}");
+        // The stop: holds iff the dense φ is inside (away from a touch).
+        let [frame, open] = PathBound::door_stop(&map, &sub);
+        let (lo, hi) = dense_phi(&map, &sub, &y);
+        let holds = frame.holds(&y, 0.0) && open.holds(&y, 0.0);
+        if lo < -1e-9 || hi > task().final_angle + 1e-9 {
+            prop_assert!(!holds, "the stop holds though φ spans [{lo}, {hi}]");
+        }
+        if holds {
+            prop_assert!(lo >= -1e-12 && hi <= task().final_angle + 1e-12, "[{lo}, {hi}]");
+        }
+    }
+}
+
+#[test]
+fn critical_points_of_a_quintic_are_its_derivatives_roots() {
+    // p′ = 5(s − 0.2)(s − 0.5)(s − 0.9)(s − 1.5) integrated: roots 0.2, 0.5, 0.9 inside.
+    let r = [0.2, 0.5, 0.9, 1.5];
+    // Expand Π(s − r_i) = Σ e_k s^k.
+    let mut e = vec![1.0];
+    for ri in r {
+        let mut next = vec![0.0; e.len() + 1];
+        for (k, c) in e.iter().enumerate() {
+            next[k + 1] += c;
+            next[k] -= ri * c;
+        }
+        e = next;
+    }
+    let p: Vec<f64> = std::iter::once(0.3)
+        .chain(e.iter().enumerate().map(|(k, c)| 5.0 * c / (k + 1) as f64))
+        .collect();
+    let cp = critical_points(&p);
+    assert_eq!(cp.len(), 3, "{cp:?}");
+    for (got, want) in cp.iter().zip([0.2, 0.5, 0.9]) {
+        assert!((got - want).abs() < 1e-12, "{cp:?}");
+    }
+}
+
+/// The paper's arm and door with a closer (EN 1154 size 2 and the hinge).
+fn closer() -> Mechanism {
+    params("door-closer.toml").mechanism
+}
+
+#[test]
+fn the_least_force_motion_with_a_closer_spring_needs_the_stop() {
+    // With a spring the min–max |K₃| motion would swing the door into its
+    // frame (there the spring pushes it open); within the stop it needs
+    // more force, and keeps 0 ≤ φ ≤ φ_T.
+    let map = SplineMap::new(&task());
+    let sub = Subspace::new(&map, SplineKind::Quintic, RestEnds::NONE).unwrap();
+    let m = Mechanism {
+        closer_stiffness: 20.0,
+        friction_coulomb: 0.0,
+        ..closer()
+    };
+    let f = PathBound::force(&map, &sub, &m, 1e3, m.l3, m.hinge_inertia());
+    let y0 = sub.project(&map.scale(&map.initial_phi()));
+    let free = f.map.min_max(&y0, &[]);
+    let stop = PathBound::door_stop(&map, &sub);
+    let (lo, _) = dense_phi(&map, &sub, &free.y);
+    assert!(
+        lo < -1e-3,
+        "without the stop the least-force motion passes the frame: min φ = {lo}"
+    );
+    let held = f.map.min_max(&y0, &stop);
+    let (lo, hi) = dense_phi(&map, &sub, &held.y);
+    assert!(
+        lo >= -1e-9 && hi <= task().final_angle + 1e-9,
+        "[{lo}, {hi}]"
+    );
+    assert!(
+        held.accel > free.accel * (1.0 + 1e-6),
+        "{} vs {}",
+        held.accel,
+        free.accel
+    );
+    // No motion within the stop does better (a convex problem: nearby
+    // motions within it are no lower).
+    for k in 0..200 {
+        let y: Vec<f64> = held
+            .y
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v + 1e-4 * ((k * 31 + i * 17) as f64).sin())
+            .collect();
+        if stop.iter().all(|b| b.holds(&y, 0.0)) {
+            assert!(f.map.max_abs(&y) >= held.accel * (1.0 - 1e-7), "{k}");
+        }
+    }
+}
+
+#[test]
+fn the_stop_changes_nothing_for_the_free_door() {
+    // The paper's optima are monotone: with and without the stop, the same
+    // numbers to the last bit, at bases of every kind.
+    let src = Source::paper();
+    let (m, t) = (&src.file.mechanism, &src.file.task);
+    let d = GeneratedModel::for_mechanism(m);
+    let with = BaseSolver::new(&d, m, t, Options::default());
+    let without = BaseSolver::new(
+        &d,
+        m,
+        t,
+        Options {
+            door_stop: false,
+            ..Options::default()
+        },
+    );
+    for base in [
+        [-0.911, -0.911],
+        [-0.9, -0.9],
+        [-0.5, -0.5],
+        [-0.8, -0.3],
+        [-1.0, -0.5],
+    ] {
+        let (a, b) = (with.solve_at(base, None), without.solve_at(base, None));
+        assert_eq!(a.status, b.status, "{base:?}");
+        assert_eq!(a.cost, b.cost, "{base:?}");
+        if let Some(r) = &a.report {
+            assert!(with.door_stop_check(&r.phi).is_ok(), "{base:?}");
+        }
+    }
+}
+
+#[test]
+fn with_a_closer_every_solve_keeps_the_stop() {
+    // Without the stop the closer's optimum swings the door into its frame
+    // at bases near the stretched reach; with it, every ok motion keeps
+    // 0 ≤ φ ≤ φ_T on 20001 instants, and costs no less.
+    let m = closer();
+    let t = params("door-closer.toml").task;
+    let d = GeneratedModel::for_mechanism(&m);
+    let one = |door_stop| Options {
+        door_stop,
+        starts: Some(1),
+        ..Options::default()
+    };
+    let with = BaseSolver::new(&d, &m, &t, one(true));
+    let without = BaseSolver::new(&d, &m, &t, one(false));
+    let mut passed = 0;
+    for base in [
+        [-0.911, -0.911],
+        [-0.45, -0.95],
+        [-0.45, -0.05],
+        [-0.8, -0.6],
+    ] {
+        let a = with.solve_at(base, None);
+        assert_eq!(a.status, PointStatus::Ok, "{base:?}: {}", a.status);
+        let r = a.report.as_ref().unwrap();
+        with.door_stop_check(&r.phi).unwrap();
+        let b = without.solve_at(base, None);
+        if let Some(rb) = &b.report {
+            if with.door_stop_check(&rb.phi).is_err() {
+                passed += 1;
+                if let (PointStatus::Ok, Some(cb)) = (&b.status, b.cost) {
+                    assert!(a.cost.unwrap() >= cb * (1.0 - 1e-9), "{base:?}");
+                }
+            }
+        }
+    }
+    assert!(
+        passed >= 2,
+        "the free optimum passed the frame at only {passed} bases"
+    );
+}

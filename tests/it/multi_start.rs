@@ -1,0 +1,76 @@
+//! Several local minima (the real-doors issue): with a closer the motion
+//! problem at one base has ends that differ by tens of per cent; the
+//! multi-start solve must keep the best one, including against random
+//! starts it never tried.
+
+use door::base::{BaseSolver, Options, PointStatus, AUTO_STARTS_WITH_CLOSER};
+use door::dynamics::generated::GeneratedModel;
+
+use crate::support::params;
+
+/// Bases of the closer's coarse grid where the starts disagree most.
+const BASES: [[f64; 2]; 3] = [[-0.45, -0.4], [-0.5, -0.25], [-0.5, -0.15]];
+
+/// A deterministic pseudo-random number in [0, 1).
+fn rand(k: u64) -> f64 {
+    let mut z = k.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+}
+
+#[test]
+fn the_multi_start_solve_keeps_the_best_local_minimum() {
+    let file = params("door-closer.toml");
+    let (m, t) = (&file.mechanism, &file.task);
+    let d = GeneratedModel::for_mechanism(m);
+    let opt = BaseSolver::new(&d, m, t, Options::default());
+    let mut spread_seen = 1.0f64;
+    for base in BASES {
+        let r = opt.solve_at(base, None);
+        assert_eq!(r.status, PointStatus::Ok, "{base:?}: {}", r.status);
+        let best = r.cost.unwrap();
+        let starts = r.report.as_ref().unwrap().starts.clone().unwrap();
+        assert_eq!(starts.count, AUTO_STARTS_WITH_CLOSER);
+        // Each candidate alone, solved in full: the kept end is the best.
+        let mut ends = Vec::new();
+        for k in 0..AUTO_STARTS_WITH_CLOSER {
+            let e = opt.solve_at_from(base, &opt.start_candidate(k));
+            if let (PointStatus::Ok, Some(c)) = (&e.status, e.cost) {
+                ends.push(c);
+            }
+        }
+        let lo = ends.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = ends.iter().copied().fold(0.0, f64::max);
+        assert!(
+            best <= lo * (1.0 + 1e-9),
+            "{base:?}: kept {best}, a start alone gave {lo}"
+        );
+        spread_seen = spread_seen.max(hi / lo);
+        // Other random monotone starts than the candidates' (another seed,
+        // wider e and f).
+        for k in 0..16u64 {
+            let mut knots: Vec<f64> = (0..3)
+                .map(|j| rand(7 + 100 * k + j) * t.final_angle)
+                .collect();
+            knots.sort_by(f64::total_cmp);
+            let mut phi = vec![0.0; 11];
+            phi[..3].copy_from_slice(&knots);
+            for (j, v) in phi.iter_mut().enumerate().skip(3) {
+                *v = 8.0 * (rand(7 + 100 * k + 10 + j as u64) - 0.5);
+            }
+            let e = opt.solve_at_from(base, &opt.coordinates_of(&phi));
+            if let (PointStatus::Ok, Some(c)) = (&e.status, e.cost) {
+                assert!(
+                    best <= c * (1.0 + 1e-6),
+                    "{base:?}: the multi-start kept J = {best}, a random start found {c}"
+                );
+            }
+        }
+    }
+    // The test has teeth: single starts end in minima far apart.
+    assert!(
+        spread_seen > 1.2,
+        "the starts' ends differ by only {spread_seen}×"
+    );
+}
