@@ -117,6 +117,9 @@ pub struct ReproduceArgs {
     /// Output folder.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
+    /// PNG pixels per SVG unit, from 0.5 to 8 (2 gives 1720×1280 maps).
+    #[arg(long, value_name = "FACTOR", default_value_t = door::figures::PngScale::DEFAULT)]
+    pub scale: door::figures::PngScale,
 }
 
 #[derive(Args, Debug)]
@@ -124,6 +127,9 @@ pub struct PlotArgs {
     /// Folder written by `reproduce`.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
+    /// PNG pixels per SVG unit, from 0.5 to 8 (2 gives 1720×1280 maps).
+    #[arg(long, value_name = "FACTOR", default_value_t = door::figures::PngScale::DEFAULT)]
+    pub scale: door::figures::PngScale,
 }
 
 /// Parses "MIN:MAX".

@@ -2,7 +2,7 @@
 
 use anyhow::Context;
 
-use door::figures::{draw_all, FigureSet};
+use door::figures::{draw_all_at, FigureSet};
 
 use super::args::PlotArgs;
 use super::common::{runtime, usage, CmdResult};
@@ -21,7 +21,7 @@ pub fn run(a: &PlotArgs) -> CmdResult {
     let set: FigureSet = serde_json::from_str(&text)
         .with_context(|| format!("{}: not a figure set", path.display()))
         .map_err(usage)?;
-    let files = draw_all(&set, &a.out.join("figures"))
+    let files = draw_all_at(&set, &a.out.join("figures"), a.scale)
         .context("drawing the figures")
         .map_err(runtime)?;
     println!(

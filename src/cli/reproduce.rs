@@ -26,7 +26,7 @@ pub fn run(c: &Common, a: &ReproduceArgs) -> CmdResult {
     write("summary.md", to_markdown(&r.summary).into_bytes()).map_err(runtime)?;
     write("figures.json", json(&r.figures)).map_err(runtime)?;
     write("results.json", json(&r)).map_err(runtime)?;
-    let files = door::figures::draw_all(&r.figures, &dir.join("figures"))
+    let files = door::figures::draw_all_at(&r.figures, &dir.join("figures"), a.scale)
         .context("drawing the figures")
         .map_err(runtime)?;
     print!("{}", to_markdown(&r.summary));

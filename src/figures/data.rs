@@ -15,6 +15,10 @@ pub enum CellStatus {
     Singular,
     /// The optimiser did not return a usable cost.
     Failed,
+    /// Declined without solving: the knob passes so near the arm's reach
+    /// limit mid-motion that the motion would need more quadrature nodes
+    /// than the cap allows.
+    Unresolved,
     /// No motion satisfies the constraints (e.g. the joint-force limit).
     Infeasible,
 }
@@ -39,6 +43,20 @@ pub struct CostMap {
     pub cost_label: String,
     /// Unit of the cost, e.g. "N²·m²·s".
     pub unit: String,
+    /// The door, drawn over the map when given (hinge at the origin).
+    /// Figure files written before it existed load without it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub door: Option<Door>,
+}
+
+/// The door as drawn on a cost map: hinge at the origin, the door along
+/// −x at φ = 0, the knob at (−l3 cos φ, −l3 sin φ) for φ ∈ [0, φ_T].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Door {
+    /// Hinge to knob, l3 [m].
+    pub length: f64,
+    /// Final door angle φ_T [rad].
+    pub final_angle: f64,
 }
 
 /// One curve of a time history.
@@ -54,9 +72,14 @@ pub struct Series {
     /// Own sample times, when they differ from the history's `t`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub t: Option<Vec<f64>>,
+    /// The case the series belongs to, e.g. "without limit". When series
+    /// carry cases, a case keeps one colour in every panel and the figure
+    /// has one legend of the cases instead of one per panel.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub case: Option<String>,
 }
 
-/// A dashed horizontal reference line, e.g. F_max.
+/// A dashed horizontal reference line, e.g. Fₘₐₓ.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct HLine {
     pub label: String,

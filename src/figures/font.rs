@@ -5,10 +5,10 @@ use plotters::style::{register_font, FontStyle};
 use std::sync::OnceLock;
 
 /// Family name the figures ask for. SVG output names it as is, so a viewer
-/// uses its own sans-serif; bitmaps are rasterised with the bundled TTF.
+/// uses its own sans-serif; PNGs are rendered with the bundled TTF.
 pub const FAMILY: &str = "sans-serif";
 
-static DEJAVU_SANS: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+pub(crate) static DEJAVU_SANS: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
 
 /// Registers the bundled font for every style; cheap after the first call.
 /// Plotters measures text with it for SVG too, so call before any drawing.

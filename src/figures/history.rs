@@ -1,17 +1,38 @@
 //! Time histories (Fig. 4, 5, 8, 9): one stacked panel per (axis, unit),
-//! a shared time axis, dashed reference lines and a legend where needed.
+//! a shared time axis, dashed reference lines, and legends: one for the
+//! whole figure when series belong to cases (a case keeps its colour in
+//! every panel), one per panel otherwise, where needed.
 
 use super::data::{HLine, Series, TimeHistory};
 use super::render::{write_svg_png, Figure};
+use super::scale::PngScale;
 use super::style::*;
 use super::FigureError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::{Path, PathBuf};
 
 const WIDTH: u32 = 860;
 const PANEL_PX: u32 = 250;
 const MIN_HEIGHT: u32 = 600;
+/// Height of the band under the title that holds the cases' legend.
+const CASE_BAND: u32 = 36;
+/// Drawing units per SVG unit. Plotters places everything at whole units,
+/// and a slowly rising curve snapped to whole units shows stair steps in a
+/// 2× PNG; drawn at 4× (every length below goes through `u`, every text
+/// size through `tx`) and declared at its nominal size, it is smooth.
+const K: i32 = 4;
+
+/// A length of the nominal layout in drawing units.
+fn u(v: i32) -> i32 {
+    v * K
+}
+
+/// A text size of the nominal layout in drawing units.
+fn tx(px: f64) -> TextStyle<'static> {
+    text(px * K as f64)
+}
 
 /// Draws `history` into `dir/<stem>.svg` and `dir/<stem>.png`.
 pub fn draw_time_history(
@@ -19,8 +40,18 @@ pub fn draw_time_history(
     dir: &Path,
     stem: &str,
 ) -> Result<Vec<PathBuf>, FigureError> {
+    draw(history, dir, stem, PngScale::ONE)
+}
+
+/// [`draw_time_history`] with the PNG at `scale`.
+pub(crate) fn draw(
+    history: &TimeHistory,
+    dir: &Path,
+    stem: &str,
+    scale: PngScale,
+) -> Result<Vec<PathBuf>, FigureError> {
     let fig = HistoryFigure::new(history, stem)?;
-    write_svg_png(&fig, dir, stem)
+    write_svg_png(&fig, dir, stem, scale)
 }
 
 /// Series and reference lines that share one y axis.
@@ -35,6 +66,8 @@ struct HistoryFigure<'a> {
     h: &'a TimeHistory,
     panels: Vec<Panel<'a>>,
     t_range: (f64, f64),
+    /// Cases in order of first appearance; empty when no series has one.
+    cases: Vec<&'a str>,
 }
 
 impl<'a> HistoryFigure<'a> {
@@ -79,16 +112,48 @@ impl<'a> HistoryFigure<'a> {
         if t1 <= t0 {
             return Err(invalid("time span is empty or not finite".into()));
         }
+        let mut cases: Vec<&str> = Vec::new();
+        for c in h.series.iter().filter_map(|s| s.case.as_deref()) {
+            if !cases.contains(&c) {
+                cases.push(c);
+            }
+        }
         Ok(Self {
             h,
             panels,
             t_range: (t0, t1),
+            cases,
         })
     }
 
     fn times(&self, s: &'a Series) -> &'a [f64] {
         s.t.as_deref().unwrap_or(&self.h.t)
     }
+
+    /// A case's colour, else the series' place in its panel.
+    fn colour(&self, s: &Series, in_panel: usize) -> RGBColor {
+        let k = s
+            .case
+            .as_deref()
+            .and_then(|c| self.cases.iter().position(|&d| d == c))
+            .unwrap_or(in_panel);
+        PALETTE[k % PALETTE.len()]
+    }
+
+    /// Legend entries a panel needs of its own: every entry when there are
+    /// no cases, else only series without a case.
+    fn panel_entries(&self, p: &Panel<'a>) -> usize {
+        if self.cases.is_empty() {
+            p.series.len() + p.hlines.len()
+        } else {
+            p.series.iter().filter(|(_, s)| s.case.is_none()).count()
+        }
+    }
+}
+
+/// Style of the dashed reference lines.
+fn hline_style() -> ShapeStyle {
+    BLACK.mix(0.8).stroke_width(u(2) as u32)
 }
 
 fn min_max(v: impl Iterator<Item = f64>) -> (f64, f64) {
@@ -100,13 +165,26 @@ fn min_max(v: impl Iterator<Item = f64>) -> (f64, f64) {
 
 impl Figure for HistoryFigure<'_> {
     fn size(&self) -> (u32, u32) {
-        let h = (PANEL_PX * self.panels.len() as u32 + 100).max(MIN_HEIGHT);
+        let band = if self.cases.is_empty() { 0 } else { CASE_BAND };
+        let h = (PANEL_PX * self.panels.len() as u32 + 100).max(MIN_HEIGHT) + band;
         (WIDTH, h)
+    }
+
+    fn oversample(&self) -> u32 {
+        K as u32
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), FigureError> {
         root.fill(&WHITE)?;
-        let body = root.titled(&self.h.title, text(TITLE_PX))?;
+        // A little air above the title, which plotters sets at the very top.
+        let mut body = root
+            .margin(u(8), 0, 0, 0)
+            .titled(&self.h.title, tx(TITLE_PX))?;
+        if !self.cases.is_empty() {
+            let (band, rest) = body.split_vertically(u(CASE_BAND as i32));
+            self.draw_case_legend(&band)?;
+            body = rest;
+        }
         let n = self.panels.len();
         let areas = body.split_evenly((n, 1));
         for (i, (panel, area)) in self.panels.iter().zip(&areas).enumerate() {
@@ -136,16 +214,16 @@ impl<'a> HistoryFigure<'a> {
         }
         let pad = 0.06 * (y1 - y0);
         let (y0, y1) = (y0 - pad, y1 + pad);
-        let (tt, yt) = (Ticked::nice(t0, t1, 8), Ticked::nice(y0, y1, 5));
+        let (tt, yt) = (Ticked::nice(t0, t1, 8), Ticked::nice(y0, y1, 7));
         let (td, yd) = (tt.decimals(), yt.decimals());
 
         let mut chart = ChartBuilder::on(area)
-            .margin_left(14)
-            .margin_right(24)
-            .margin_top(8)
-            .margin_bottom(if last { 4 } else { 10 })
-            .x_label_area_size(if last { 56 } else { 30 })
-            .y_label_area_size(96)
+            .margin_left(u(14))
+            .margin_right(u(24))
+            .margin_top(u(8))
+            .margin_bottom(u(if last { 4 } else { 10 }))
+            .x_label_area_size(u(if last { 56 } else { 30 }))
+            .y_label_area_size(u(96))
             .build_cartesian_2d(tt, yt)?;
         let unit = if p.unit.is_empty() {
             String::new()
@@ -156,10 +234,12 @@ impl<'a> HistoryFigure<'a> {
         let y_fmt = |v: &f64| format!("{v:.yd$}");
         let mut mesh = chart.configure_mesh();
         mesh.light_line_style(TRANSPARENT)
-            .bold_line_style(BLACK.mix(0.12))
+            .bold_line_style(BLACK.mix(0.12).stroke_width(u(1) as u32))
+            .axis_style(BLACK.stroke_width(u(1) as u32))
+            .set_all_tick_mark_size(u(5))
             .y_desc(format!("{}{unit}", p.axis))
-            .axis_desc_style(text(LABEL_PX))
-            .label_style(text(TICK_PX))
+            .axis_desc_style(tx(LABEL_PX))
+            .label_style(tx(TICK_PX))
             .x_label_formatter(&t_fmt)
             .y_label_formatter(&y_fmt);
         if last {
@@ -167,8 +247,8 @@ impl<'a> HistoryFigure<'a> {
         }
         mesh.draw()?;
 
-        for &(k, s) in &p.series {
-            let c = PALETTE[k % PALETTE.len()];
+        for (i, &(_, s)) in p.series.iter().enumerate() {
+            let c = self.colour(s, i);
             let pts: Vec<(f64, f64)> = self
                 .times(s)
                 .iter()
@@ -176,41 +256,98 @@ impl<'a> HistoryFigure<'a> {
                 .zip(s.values.iter().copied())
                 .filter(|(t, v)| t.is_finite() && v.is_finite())
                 .collect();
-            chart
-                .draw_series(LineSeries::new(pts, c.stroke_width(2)))?
-                .label(&s.name)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 24, y)], c.stroke_width(3))
+            let drawn = chart.draw_series(LineSeries::new(pts, c.stroke_width(u(2) as u32)))?;
+            // A series of a case is named in the figure's legend instead.
+            if self.cases.is_empty() || s.case.is_none() {
+                drawn.label(&s.name).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + u(24), y)], c.stroke_width(u(3) as u32))
                 });
+            }
         }
         for l in &p.hlines {
-            let st = BLACK.mix(0.8).stroke_width(2);
-            chart
-                .draw_series(DashedLineSeries::new(
-                    vec![(t0, l.value), (t1, l.value)],
-                    10,
-                    6,
-                    st,
-                ))?
-                .label(&l.label)
-                .legend(move |(x, y)| {
+            let st = hline_style();
+            let drawn = chart.draw_series(DashedLineSeries::new(
+                vec![(t0, l.value), (t1, l.value)],
+                u(10) as u32,
+                u(6) as u32,
+                st,
+            ))?;
+            if self.cases.is_empty() {
+                drawn.label(&l.label).legend(move |(x, y)| {
                     // A dashed legend sample: two short strokes.
                     EmptyElement::at((x, y))
-                        + PathElement::new(vec![(0, 0), (9, 0)], st)
-                        + PathElement::new(vec![(15, 0), (24, 0)], st)
+                        + PathElement::new(vec![(0, 0), (u(9), 0)], st)
+                        + PathElement::new(vec![(u(15), 0), (u(24), 0)], st)
                 });
+            }
         }
-        if p.series.len() + p.hlines.len() > 1 {
+        if self.panel_entries(p) > 1 {
             let corner = self.legend_corner(p, (y0, y1), &chart)?;
             chart
                 .configure_series_labels()
                 .position(corner)
-                .margin(10)
-                .legend_area_size(32)
+                .margin(u(10) as u32)
+                .legend_area_size(u(32) as u32)
                 .background_style(WHITE.mix(0.85))
-                .border_style(BLACK.mix(0.5))
-                .label_font(text(TICK_PX))
+                .border_style(BLACK.mix(0.5).stroke_width(u(1) as u32))
+                .label_font(tx(TICK_PX))
                 .draw()?;
+        }
+        Ok(())
+    }
+
+    /// One row under the title: a line sample and the name of every case,
+    /// then the reference lines.
+    fn draw_case_legend<DB: DrawingBackend>(
+        &self,
+        band: &DrawingArea<DB, Shift>,
+    ) -> Result<(), FigureError> {
+        let style = tx(TICK_PX).pos(Pos::new(HPos::Left, VPos::Center));
+        let mut entries: Vec<(String, Option<RGBColor>)> = self
+            .cases
+            .iter()
+            .enumerate()
+            .map(|(k, c)| (c.to_string(), Some(PALETTE[k % PALETTE.len()])))
+            .collect();
+        let mut seen = Vec::new();
+        for l in &self.h.hlines {
+            if !seen.contains(&&l.label) {
+                seen.push(&l.label);
+                entries.push((l.label.clone(), None));
+            }
+        }
+        let (sample, gap) = (u(28), u(28));
+        let widths: Vec<i32> = entries
+            .iter()
+            .map(|(name, _)| sample + u(8) + measure(name, TICK_PX * K as f64).0)
+            .collect();
+        let total: i32 = widths.iter().sum::<i32>() + gap * (entries.len() as i32 - 1);
+        let (w, h) = band.dim_in_pixel();
+        let y = h as i32 / 2;
+        let mut x = ((w as i32 - total) / 2).max(u(8));
+        for ((name, colour), width) in entries.iter().zip(&widths) {
+            match colour {
+                Some(c) => {
+                    band.draw(&PathElement::new(
+                        vec![(x, y), (x + sample, y)],
+                        c.stroke_width(u(3) as u32),
+                    ))?;
+                }
+                None => {
+                    for (a, b) in [(0, u(11)), (u(17), sample)] {
+                        band.draw(&PathElement::new(
+                            vec![(x + a, y), (x + b, y)],
+                            hline_style(),
+                        ))?;
+                    }
+                }
+            }
+            band.draw(&Text::new(
+                name.clone(),
+                (x + sample + u(8), y),
+                style.clone(),
+            ))?;
+            x += width + gap;
         }
         Ok(())
     }
@@ -241,10 +378,10 @@ impl<'a> HistoryFigure<'a> {
         let names = p.series.iter().map(|(_, s)| s.name.as_str());
         let mut w = 0;
         for name in names.chain(p.hlines.iter().map(|l| l.label.as_str())) {
-            w = w.max(area.estimate_text_size(name, &text(TICK_PX))?.0);
+            w = w.max(area.estimate_text_size(name, &tx(TICK_PX))?.0);
         }
-        let n = (p.series.len() + p.hlines.len()) as u32;
-        let size = (w + 50, n * 24 + 12);
+        let n = (p.series.len() + p.hlines.len()) as i32;
+        let size = (w + u(50) as u32, u(n * 24 + 12) as u32);
         Ok(emptiest_corner(&pts, size, area.dim_in_pixel()))
     }
 }

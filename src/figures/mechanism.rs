@@ -3,6 +3,7 @@
 
 use super::data::{Frame, Mechanism};
 use super::render::{write_svg_png, Figure};
+use super::scale::PngScale;
 use super::style::*;
 use super::FigureError;
 use plotters::coord::Shift;
@@ -15,8 +16,18 @@ const DOOR_TINT: f64 = 0.45;
 
 /// Draws the end poses of `m` into `dir/<stem>.svg` and `dir/<stem>.png`.
 pub fn draw_mechanism(m: &Mechanism, dir: &Path, stem: &str) -> Result<Vec<PathBuf>, FigureError> {
+    draw(m, dir, stem, PngScale::ONE)
+}
+
+/// [`draw_mechanism`] with the PNG at `scale`.
+pub(crate) fn draw(
+    m: &Mechanism,
+    dir: &Path,
+    stem: &str,
+    scale: PngScale,
+) -> Result<Vec<PathBuf>, FigureError> {
     check(m, stem)?;
-    write_svg_png(&EndPoses { m }, dir, stem)
+    write_svg_png(&EndPoses { m }, dir, stem, scale)
 }
 
 /// Positions of one pose, hinge at the origin.

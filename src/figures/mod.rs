@@ -1,21 +1,32 @@
 //! Figures of the paper, drawn with plotters from plain data (`data`) into
-//! `DIR/<stem>.svg` and `DIR/<stem>.png`; `draw_all` is the entry point.
+//! `DIR/<stem>.svg`, rendered from that to `DIR/<stem>.png`; `draw_all_at` is the entry point.
 
-mod contour_map;
+pub mod colour_scale;
+mod cost_map;
 pub mod data;
 mod font;
 mod history;
 pub mod isolines;
+pub mod labels;
 mod mechanism;
 mod motion;
+mod raster;
 mod render;
+pub mod scale;
 mod style;
 
-pub use contour_map::draw_cost_map;
-pub use data::{CellStatus, CostMap, FigureSet, Frame, HLine, Mechanism, Series, TimeHistory};
+pub use cost_map::{
+    cost_map_layout, door_outline, draw_cost_map, DoorOutline, Label, LabelKind, MapLayout, Mark,
+    MarkKind, Polyline,
+};
+pub use data::{
+    CellStatus, CostMap, Door, FigureSet, Frame, HLine, Mechanism, Series, TimeHistory,
+};
 pub use history::draw_time_history;
 pub use mechanism::draw_mechanism;
 pub use motion::draw_motion;
+pub use raster::RasterError;
+pub use scale::PngScale;
 
 use std::path::{Path, PathBuf};
 
@@ -31,11 +42,8 @@ pub enum FigureError {
     /// The bundled font could not be registered.
     #[error("the bundled font could not be registered")]
     Font,
-    #[error("encoding {path}: {source}")]
-    Png {
-        path: PathBuf,
-        source: png::EncodingError,
-    },
+    #[error("rendering {path}: {source}")]
+    Png { path: PathBuf, source: RasterError },
     #[error("writing {path}: {source}")]
     Io {
         path: PathBuf,
@@ -51,21 +59,31 @@ impl<E: std::error::Error + Send + Sync> From<plotters::drawing::DrawingAreaErro
     }
 }
 
-/// Draws every figure of `set` into `dir` (created if missing) and returns
-/// the written paths in order: maps, histories, mechanisms, motions.
+/// [`draw_all_at`] with PNGs at one pixel per SVG unit.
 pub fn draw_all(set: &FigureSet, dir: &Path) -> Result<Vec<PathBuf>, FigureError> {
+    draw_all_at(set, dir, PngScale::ONE)
+}
+
+/// Draws every figure of `set` into `dir` (created if missing), PNGs at
+/// `scale` pixels per SVG unit, and returns the written paths in order:
+/// maps, histories, mechanisms, motions.
+pub fn draw_all_at(
+    set: &FigureSet,
+    dir: &Path,
+    scale: PngScale,
+) -> Result<Vec<PathBuf>, FigureError> {
     let mut written = Vec::new();
     for (stem, map) in &set.maps {
-        written.extend(draw_cost_map(map, dir, stem)?);
+        written.extend(cost_map::draw(map, dir, stem, scale)?);
     }
     for (stem, history) in &set.histories {
-        written.extend(draw_time_history(history, dir, stem)?);
+        written.extend(history::draw(history, dir, stem, scale)?);
     }
     for (stem, mechanism) in &set.mechanisms {
-        written.extend(draw_mechanism(mechanism, dir, stem)?);
+        written.extend(mechanism::draw(mechanism, dir, stem, scale)?);
     }
     for (stem, motion) in &set.motions {
-        written.extend(draw_motion(motion, dir, stem)?);
+        written.extend(motion::draw(motion, dir, stem, scale)?);
     }
     Ok(written)
 }

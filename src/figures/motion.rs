@@ -4,6 +4,7 @@
 use super::data::Mechanism;
 use super::mechanism::{arc, check, draw_fixed, draw_pose, extent, pose};
 use super::render::{check_stem, write_file, write_svg_png, Figure};
+use super::scale::PngScale;
 use super::style::*;
 use super::FigureError;
 use plotters::coord::Shift;
@@ -20,9 +21,19 @@ const ROW_PX: u32 = 250;
 
 /// Draws the strip and the animation of `m`; returns the three paths.
 pub fn draw_motion(m: &Mechanism, dir: &Path, stem: &str) -> Result<Vec<PathBuf>, FigureError> {
+    draw(m, dir, stem, PngScale::ONE)
+}
+
+/// [`draw_motion`] with the strip's PNG at `scale`.
+pub(crate) fn draw(
+    m: &Mechanism,
+    dir: &Path,
+    stem: &str,
+    scale: PngScale,
+) -> Result<Vec<PathBuf>, FigureError> {
     check(m, stem)?;
     check_stem(stem)?;
-    let mut out = write_svg_png(&Strip { m }, dir, stem)?;
+    let mut out = write_svg_png(&Strip { m }, dir, stem, scale)?;
     let anim = dir.join(format!("{stem}_anim.svg"));
     write_file(&anim, animated_svg(m).as_bytes())?;
     out.push(anim);

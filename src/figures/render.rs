@@ -1,6 +1,8 @@
-//! One figure, two files: renders a `Figure` to SVG (as text) and to PNG
-//! (an in-memory RGB buffer encoded with `png`), each written atomically.
+//! One figure, two files: draws a `Figure` to SVG text with plotters, then
+//! renders that SVG to PNG with resvg (`raster`), each written atomically.
 
+use super::raster::svg_to_png;
+use super::scale::PngScale;
 use super::{font, FigureError};
 use crate::io::write_atomic;
 use plotters::coord::Shift;
@@ -9,8 +11,14 @@ use std::path::{Path, PathBuf};
 
 /// A drawing that can target any plotters backend.
 pub(crate) trait Figure {
-    /// Canvas size in pixels (SVG user units).
+    /// Canvas size in SVG user units (PNG pixels at scale 1).
     fn size(&self) -> (u32, u32);
+    /// Drawing units per SVG unit: plotters draws at whole drawing units,
+    /// so a figure of smooth curves draws at a multiple of its size, and
+    /// its SVG declares the nominal size over that finer viewBox.
+    fn oversample(&self) -> u32 {
+        1
+    }
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), FigureError>;
 }
 
@@ -25,35 +33,48 @@ pub(crate) fn check_stem(stem: &str) -> Result<(), FigureError> {
     Ok(())
 }
 
-/// Writes `dir/<stem>.svg` and `dir/<stem>.png`.
+/// The figure as SVG text.
+pub(crate) fn svg_text(fig: &impl Figure) -> Result<String, FigureError> {
+    if !font::ensure_registered() {
+        return Err(FigureError::Font);
+    }
+    let (w, h) = fig.size();
+    let k = fig.oversample().max(1);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (w * k, h * k)).into_drawing_area();
+        fig.draw(&root)?;
+        root.present()?;
+    }
+    if k > 1 {
+        // Plotters opens with `<svg width=".." height=".." viewBox="0 0 .. ..">`
+        // at the drawing size; the width and height become the nominal size.
+        let drawn = format!("<svg width=\"{}\" height=\"{}\" ", w * k, h * k);
+        let nominal = format!("<svg width=\"{w}\" height=\"{h}\" ");
+        if !svg.starts_with(&drawn) {
+            return Err(FigureError::Draw(
+                "plotters' SVG header is not the expected one".into(),
+            ));
+        }
+        svg.replace_range(..drawn.len(), &nominal);
+    }
+    Ok(svg)
+}
+
+/// Writes `dir/<stem>.svg` and, rendered from it, `dir/<stem>.png`, so
+/// the two always show the same drawing.
 pub(crate) fn write_svg_png(
     fig: &impl Figure,
     dir: &Path,
     stem: &str,
+    scale: PngScale,
 ) -> Result<Vec<PathBuf>, FigureError> {
     check_stem(stem)?;
-    if !font::ensure_registered() {
-        return Err(FigureError::Font);
-    }
-    let size = fig.size();
-
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        fig.draw(&root)?;
-        root.present()?;
-    }
+    let svg = svg_text(fig)?;
     let svg_path = dir.join(format!("{stem}.svg"));
     write_file(&svg_path, svg.as_bytes())?;
-
-    let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];
-    {
-        let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
-        fig.draw(&root)?;
-        root.present()?;
-    }
     let png_path = dir.join(format!("{stem}.png"));
-    let bytes = encode_png(&rgb, size).map_err(|source| FigureError::Png {
+    let bytes = svg_to_png(&svg, scale.get()).map_err(|source| FigureError::Png {
         path: png_path.clone(),
         source,
     })?;
@@ -66,16 +87,4 @@ pub(crate) fn write_file(path: &Path, bytes: &[u8]) -> Result<(), FigureError> {
         path: path.to_path_buf(),
         source,
     })
-}
-
-fn encode_png(rgb: &[u8], (w, h): (u32, u32)) -> Result<Vec<u8>, png::EncodingError> {
-    let mut out = Vec::new();
-    let mut enc = png::Encoder::new(&mut out, w, h);
-    enc.set_color(png::ColorType::Rgb);
-    enc.set_depth(png::BitDepth::Eight);
-    enc.set_compression(png::Compression::Best);
-    let mut writer = enc.write_header()?;
-    writer.write_image_data(rgb)?;
-    writer.finish()?;
-    Ok(out)
 }

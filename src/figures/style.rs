@@ -1,5 +1,5 @@
-//! Shared look: text sizes, colours, the viridis map, tick choice, number
-//! formatting and collision-free placement of point labels.
+//! Shared look: text sizes and measures, colours, the viridis map, tick
+//! choice and number formatting.
 
 use super::font::FAMILY;
 use plotters::prelude::*;
@@ -13,6 +13,19 @@ pub(crate) const NOTE_PX: f64 = 16.0;
 /// Text of `px` pixels in the bundled family.
 pub(crate) fn text(px: f64) -> TextStyle<'static> {
     (FAMILY, px).into_font().color(&BLACK)
+}
+
+/// Size in SVG units of `s` set at `px`, as plotters lays it out (with
+/// the bundled font; a little wider than the SVG's 1/1.24-size text, so
+/// boxes measured with it hold their text).
+pub(crate) fn measure(s: &str, px: f64) -> (i32, i32) {
+    if !super::font::ensure_registered() {
+        return (s.chars().count() as i32 * px as i32 * 6 / 10, px as i32);
+    }
+    text(px).font.box_size(s).map_or(
+        (s.chars().count() as i32 * px as i32 * 6 / 10, px as i32),
+        |(w, h)| (w as i32, h as i32),
+    )
 }
 
 /// Text anchored by its top-left corner, for boxes computed by hand.
@@ -94,58 +107,6 @@ pub(crate) fn fmt_num(v: f64) -> String {
         let s = s.trim_end_matches('0').trim_end_matches('.');
         s.to_string()
     }
-}
-
-/// Pixel box [x0, y0, x1, y1].
-pub(crate) type PxBox = [i32; 4];
-
-fn overlaps(a: &PxBox, b: &PxBox) -> bool {
-    a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]
-}
-
-/// Top-left corners for labels of size `sizes` next to `points`, trying the
-/// four diagonal neighbours of each point in turn and keeping the first that
-/// stays inside `bounds` and clear of earlier labels and of all points.
-pub(crate) fn place_labels(
-    points: &[(i32, i32)],
-    sizes: &[(u32, u32)],
-    bounds: PxBox,
-    gap: i32,
-) -> Vec<(i32, i32)> {
-    let mut taken: Vec<PxBox> = points
-        .iter()
-        .map(|&(x, y)| [x - 6, y - 6, x + 6, y + 6])
-        .collect();
-    let mut out = Vec::new();
-    for (k, (&(x, y), &(w, h))) in points.iter().zip(sizes).enumerate() {
-        let (w, h) = (w as i32, h as i32);
-        let candidates = [
-            (x + gap, y - gap - h),
-            (x - gap - w, y + gap),
-            (x - gap - w, y - gap - h),
-            (x + gap, y + gap),
-            (x - w / 2, y - 2 * gap - h),
-            (x - w / 2, y + 2 * gap),
-        ];
-        let fits = |&(cx, cy): &(i32, i32)| {
-            let b = [cx, cy, cx + w, cy + h];
-            let inside = b[0] >= bounds[0] && b[1] >= bounds[1];
-            let inside = inside && b[2] <= bounds[2] && b[3] <= bounds[3];
-            let clear = taken
-                .iter()
-                .enumerate()
-                .all(|(j, t)| j == k || !overlaps(&b, t));
-            inside && clear
-        };
-        let pick = candidates
-            .iter()
-            .copied()
-            .find(fits)
-            .unwrap_or(candidates[0]);
-        taken.push([pick.0, pick.1, pick.0 + w, pick.1 + h]);
-        out.push(pick);
-    }
-    out
 }
 
 /// Margins [left, right, top, bottom] that give a plot box of data aspect

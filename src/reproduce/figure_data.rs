@@ -3,12 +3,17 @@
 
 use crate::base::history::{sample_at, Instant};
 use crate::dynamics::{Base, Dynamics};
-use crate::figures::{CellStatus, CostMap, Frame, Mechanism, Series, TimeHistory};
+use crate::figures::{CellStatus, CostMap, Door, Frame, HLine, Mechanism, Series, TimeHistory};
 use crate::motion::Trajectory;
 use crate::search::GridResult;
 
-/// A cost map of a solved grid.
-pub fn cost_map(title: &str, g: &GridResult, s: Option<Base>) -> Option<CostMap> {
+/// A cost map of a solved grid, with S and the door (`l3`, φ_T) when given.
+pub fn cost_map(
+    title: &str,
+    g: &GridResult,
+    s: Option<Base>,
+    door: Option<Door>,
+) -> Option<CostMap> {
     let (nx, ny) = g.spec.shape().ok()?;
     let best = g.best()?;
     let x = (0..nx).map(|i| g.spec.point(i, 0)[0]).collect();
@@ -23,6 +28,7 @@ pub fn cost_map(title: &str, g: &GridResult, s: Option<Base>) -> Option<CostMap>
             "unreachable" => CellStatus::Unreachable,
             "singular" => CellStatus::Singular,
             "infeasible" => CellStatus::Infeasible,
+            "unresolved" => CellStatus::Unresolved,
             _ => CellStatus::Failed,
         };
     }
@@ -36,6 +42,7 @@ pub fn cost_map(title: &str, g: &GridResult, s: Option<Base>) -> Option<CostMap>
         singular_location: s,
         cost_label: "J".to_owned(),
         unit: "N²·m²·s".to_owned(),
+        door,
     })
 }
 
@@ -46,6 +53,7 @@ fn series(name: &str, axis: &str, unit: &str, values: Vec<f64>, t: Option<Vec<f6
         unit: unit.to_owned(),
         values,
         t,
+        case: None,
     }
 }
 
@@ -53,100 +61,90 @@ fn times(h: &[Instant]) -> Vec<f64> {
     h.iter().map(|i| i.t).collect()
 }
 
-/// φ, φ̇, φ̈ (Fig. 4, Fig. 8); a second history, if given, is overlaid.
-pub fn door_angle(
-    title: &str,
-    h: &[Instant],
-    other: Option<(&str, &[Instant])>,
-    label: &str,
-) -> TimeHistory {
+/// One solved motion of a figure that compares several: its name in the
+/// legend (e.g. "without limit, base (−0.9110, −0.9110)") and its samples.
+pub type Case<'a> = (&'a str, &'a [Instant]);
+
+/// A plotted quantity: its name (also its panel's axis), unit and value at an instant.
+type Quantity = (&'static str, &'static str, fn(&Instant) -> f64);
+
+/// `quantities` of every case, each quantity a (name, unit, value) triple;
+/// the first case's times are the history's. With several cases every
+/// series carries its case, so a case keeps one colour in every panel.
+fn by_case(title: &str, cases: &[Case<'_>], quantities: &[Quantity]) -> TimeHistory {
     let mut s = Vec::new();
-    let mut add = |tag: &str, h: &[Instant], own_t: bool| {
-        let t = own_t.then(|| times(h));
-        let name = |q: &str| {
-            if tag.is_empty() {
-                q.to_owned()
-            } else {
-                format!("{q} {tag}")
+    for (k, &(name, h)) in cases.iter().enumerate() {
+        for &(q, unit, value) in quantities {
+            let mut one = series(q, q, unit, h.iter().map(value).collect(), None);
+            if k > 0 {
+                one.t = Some(times(h));
             }
-        };
-        s.push(series(
-            &name("φ"),
-            "φ",
-            "rad",
-            h.iter().map(|i| i.phi[0]).collect(),
-            t.clone(),
-        ));
-        s.push(series(
-            &name("dφ/dt"),
-            "dφ/dt",
-            "rad/s",
-            h.iter().map(|i| i.phi[1]).collect(),
-            t.clone(),
-        ));
-        s.push(series(
-            &name("d²φ/dt²"),
-            "d²φ/dt²",
-            "rad/s²",
-            h.iter().map(|i| i.phi[2]).collect(),
-            t,
-        ));
-    };
-    add(if other.is_some() { label } else { "" }, h, false);
-    if let Some((tag, o)) = other {
-        add(tag, o, true);
+            if cases.len() > 1 {
+                one.name = format!("{q}, {name}");
+                one.case = Some(name.to_owned());
+            }
+            s.push(one);
+        }
     }
     TimeHistory {
         title: title.to_owned(),
-        t: times(h),
+        t: cases.first().map_or_else(Vec::new, |c| times(c.1)),
         series: s,
         hlines: Vec::new(),
     }
 }
 
-/// τ1 and τ2 (Fig. 5).
+/// φ, φ̇, φ̈ of each case, one panel each (Fig. 4 with one case, Fig. 8
+/// with two).
+pub fn door_angle(title: &str, cases: &[Case<'_>]) -> TimeHistory {
+    by_case(
+        title,
+        cases,
+        &[
+            ("φ", "rad", |i| i.phi[0]),
+            ("dφ/dt", "rad/s", |i| i.phi[1]),
+            ("d²φ/dt²", "rad/s²", |i| i.phi[2]),
+        ],
+    )
+}
+
+/// τ₁ and τ₂ (Fig. 5).
 pub fn torques(title: &str, h: &[Instant]) -> TimeHistory {
     let pick = |k: usize| h.iter().map(|i| i.tau.map_or(f64::NAN, |t| t[k])).collect();
     TimeHistory {
         title: title.to_owned(),
         t: times(h),
         series: vec![
-            series("τ1", "τ", "N·m", pick(0), None),
-            series("τ2", "τ", "N·m", pick(1), None),
+            series("τ₁", "τ", "N·m", pick(0), None),
+            series("τ₂", "τ", "N·m", pick(1), None),
         ],
         hlines: Vec::new(),
     }
 }
 
-/// ‖F‖ without and, if given, with the force limit (Fig. 9).
-pub fn forces(title: &str, free: &[Instant], limited: Option<(&[Instant], f64)>) -> TimeHistory {
-    let norm = |h: &[Instant]| {
-        h.iter()
-            .map(|i| i.force.map_or(f64::NAN, |f| f[0].hypot(f[1])))
-            .collect()
-    };
-    let mut s = vec![series("‖F‖ without limit", "‖F‖", "N", norm(free), None)];
-    let mut hlines = Vec::new();
-    if let Some((h, fmax)) = limited {
-        s.push(series(
-            &format!("‖F‖ with F_max = {fmax} N"),
-            "‖F‖",
-            "N",
-            norm(h),
-            Some(times(h)),
-        ));
-        hlines.push(crate::figures::HLine {
-            label: "F_max".to_owned(),
+/// The force F = [F₁, F₂] the arm applies to the door at Joint 3, and
+/// ‖F‖, of each case, one panel per quantity (Fig. 9); the limit Fₘₐₓ, if
+/// given, is a dashed line on the ‖F‖ panel.
+pub fn forces(title: &str, cases: &[Case<'_>], fmax: Option<f64>) -> TimeHistory {
+    let mut h = by_case(
+        title,
+        cases,
+        &[
+            ("F₁", "N", |i| i.force.map_or(f64::NAN, |f| f[0])),
+            ("F₂", "N", |i| i.force.map_or(f64::NAN, |f| f[1])),
+            ("‖F‖", "N", |i| {
+                i.force.map_or(f64::NAN, |f| f[0].hypot(f[1]))
+            }),
+        ],
+    );
+    if let Some(fmax) = fmax {
+        h.hlines.push(HLine {
+            label: format!("Fₘₐₓ = {fmax} N"),
             value: fmax,
             axis: "‖F‖".to_owned(),
         });
     }
-    TimeHistory {
-        title: title.to_owned(),
-        t: times(free),
-        series: s,
-        hlines,
-    }
+    h
 }
 
 /// The arm and door at `frames` instants spread over [0, T].

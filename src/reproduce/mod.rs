@@ -442,31 +442,40 @@ fn run<D: Dynamics, L: Dynamics>(
                 .values([fpk, t]),
             );
         }
+        let at = fmt_point(b.base());
         figures.histories.push((
             "fig4_door_angle".into(),
-            door_angle("Door motion at the optimum (Fig. 4)", h, None, ""),
+            door_angle(
+                &format!("Door motion at the optimum {at} (Fig. 4)"),
+                &[("", h.as_slice())],
+            ),
         ));
         figures.histories.push((
             "fig5_torque".into(),
-            torques("Joint torques at the optimum (Fig. 5)", h),
+            torques(&format!("Joint torques at the optimum {at} (Fig. 5)"), h),
         ));
-        let title = format!("Hand force without and with F_max = {FMAX} N (Fig. 9)");
+        let free_case = format!("without limit, base {at}");
+        let limited_case = limited_hist
+            .as_ref()
+            .map(|(lb, _)| format!("with Fₘₐₓ = {FMAX} N, base {}", fmt_point(lb.base())));
+        let mut cases = vec![(free_case.as_str(), h.as_slice())];
+        if let (Some(name), Some((_, l))) = (&limited_case, &limited_hist) {
+            cases.push((name.as_str(), l.as_slice()));
+        }
         figures.histories.push((
             "fig9_force".into(),
             forces(
-                &title,
-                h,
-                limited_hist.as_ref().map(|(_, l)| (l.as_slice(), FMAX)),
+                &format!("Hand force F without and with Fₘₐₓ = {FMAX} N (Fig. 9)"),
+                &cases,
+                limited_hist.as_ref().map(|_| FMAX),
             ),
         ));
-        if let Some((_, l)) = &limited_hist {
+        if limited_hist.is_some() {
             figures.histories.push((
                 "fig8_door_angle_force_limit".into(),
                 door_angle(
-                    &format!("Door motion with F_max = {FMAX} N (Fig. 8)"),
-                    h,
-                    Some(("with F_max", l.as_slice())),
-                    "without",
+                    &format!("Door motion without and with Fₘₐₓ = {FMAX} N (Fig. 8)"),
+                    &cases,
                 ),
             ));
         }
@@ -596,24 +605,33 @@ fn run<D: Dynamics, L: Dynamics>(
     }
 
     // Figures of the grids and of the mechanism at S.
+    let door_of = |m: &door_params::Mechanism, t: &door_params::Task| {
+        Some(crate::figures::Door {
+            length: m.l3,
+            final_angle: t.final_angle,
+        })
+    };
+    let paper_door = door_of(&f.mechanism, &f.task);
     if let Some(m) = cost_map(
         "Optimal cost J over the base location (Fig. 2)",
         &paper.coarse,
         s_loc,
+        paper_door,
     ) {
         figures.maps.push(("fig2_cost_coarse".into(), m));
     }
     if let Some(m) = paper
         .fine
         .as_ref()
-        .and_then(|g| cost_map("Optimal cost J near S (Fig. 3)", g, s_loc))
+        .and_then(|g| cost_map("Optimal cost J near S (Fig. 3)", g, s_loc, paper_door))
     {
         figures.maps.push(("fig3_cost_fine".into(), m));
     }
     if let Some(m) = cost_map(
-        &format!("Optimal cost J with F_max = {FMAX} N (Sec. VII)"),
+        &format!("Optimal cost J with Fₘₐₓ = {FMAX} N (Sec. VII)"),
         &force_s.coarse,
         s_loc,
+        paper_door,
     ) {
         figures.maps.push(("fig7_force_limit_map".into(), m));
     }
@@ -621,13 +639,14 @@ fn run<D: Dynamics, L: Dynamics>(
         "Light door (Remark 5): J over the base location",
         &light_s.coarse,
         s_loc,
+        door_of(&light.file.mechanism, &light.file.task),
     ) {
         figures.maps.push(("light_door_map".into(), m));
     }
     if let Some(m) = cubic_s
         .fine
         .as_ref()
-        .and_then(|g| cost_map("Cubic splines (Remark 4): J near S", g, s_loc))
+        .and_then(|g| cost_map("Cubic splines (Remark 4): J near S", g, s_loc, paper_door))
     {
         figures.maps.push(("cubic_map_fine".into(), m));
     }

@@ -77,6 +77,7 @@ fn map(
         singular_location: Some(S),
         cost_label: "J".into(),
         unit: "N²·m²·s".into(),
+        door: None,
     }
 }
 
@@ -91,6 +92,7 @@ fn histories() -> Vec<(String, TimeHistory)> {
         unit: unit.into(),
         values,
         t: None,
+        case: None,
     };
     let door = TimeHistory {
         title: "Door angle at the optimum".into(),
