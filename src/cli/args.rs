@@ -118,7 +118,12 @@ pub struct ReproduceArgs {
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
     /// PNG pixels per SVG unit, from 0.5 to 8 (2 gives 1720×1280 maps).
-    #[arg(long, value_name = "FACTOR", default_value_t = door::figures::PngScale::DEFAULT)]
+    #[arg(
+        long,
+        value_name = "FACTOR",
+        allow_hyphen_values = true,
+        default_value_t = door::figures::PngScale::DEFAULT
+    )]
     pub scale: door::figures::PngScale,
 }
 
@@ -128,7 +133,12 @@ pub struct PlotArgs {
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
     /// PNG pixels per SVG unit, from 0.5 to 8 (2 gives 1720×1280 maps).
-    #[arg(long, value_name = "FACTOR", default_value_t = door::figures::PngScale::DEFAULT)]
+    #[arg(
+        long,
+        value_name = "FACTOR",
+        allow_hyphen_values = true,
+        default_value_t = door::figures::PngScale::DEFAULT
+    )]
     pub scale: door::figures::PngScale,
 }
 

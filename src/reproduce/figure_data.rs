@@ -23,14 +23,7 @@ pub fn cost_map(
     for (k, p) in g.points.iter().enumerate() {
         let (i, j) = (k % nx, k / nx);
         cost[j][i] = p.cost.filter(|c| c.is_finite());
-        status[j][i] = match p.status.label() {
-            "ok" => CellStatus::Ok,
-            "unreachable" => CellStatus::Unreachable,
-            "singular" => CellStatus::Singular,
-            "infeasible" => CellStatus::Infeasible,
-            "unresolved" => CellStatus::Unresolved,
-            _ => CellStatus::Failed,
-        };
+        status[j][i] = cell_status(p.status.label());
     }
     Some(CostMap {
         title: title.to_owned(),
@@ -44,6 +37,19 @@ pub fn cost_map(
         unit: "N²·m²·s".to_owned(),
         door,
     })
+}
+
+/// The map's status of a point status label; a label it does not know
+/// counts as failed, which the map shows as a problem rather than a cost.
+pub fn cell_status(label: &str) -> CellStatus {
+    match label {
+        "ok" => CellStatus::Ok,
+        "unreachable" => CellStatus::Unreachable,
+        "singular" => CellStatus::Singular,
+        "infeasible" => CellStatus::Infeasible,
+        "unresolved" => CellStatus::Unresolved,
+        _ => CellStatus::Failed,
+    }
 }
 
 fn series(name: &str, axis: &str, unit: &str, values: Vec<f64>, t: Option<Vec<f64>>) -> Series {

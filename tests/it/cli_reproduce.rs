@@ -123,10 +123,89 @@ fn reproduce_writes_everything_and_plot_redraws_it() {
         );
     }
 
+    // The PNGs are the SVGs at the default scale, 2.
+    for stem in &stems {
+        let svg = svg_size(&dir.join(format!("{stem}.svg")));
+        assert_eq!(
+            png_size(&dir.join(format!("{stem}.png"))),
+            (2 * svg.0, 2 * svg.1),
+            "{stem}"
+        );
+    }
+
     // plot: from figures.json alone, the same files byte for byte.
     std::fs::remove_dir_all(&dir).unwrap();
     std::fs::remove_file(out.join("results.json")).unwrap();
     run(&["plot", "--out", out.to_str().unwrap()]);
     assert_eq!(files(&dir), drawn);
+
+    // plot --scale redraws the PNGs at that scale and the SVGs as they were.
+    run(&["plot", "--out", out.to_str().unwrap(), "--scale", "1.5"]);
+    let redrawn = files(&dir);
+    for stem in &stems {
+        let (svg, png) = (format!("{stem}.svg"), format!("{stem}.png"));
+        assert_eq!(
+            redrawn[&svg], drawn[&svg],
+            "{svg} does not depend on the scale"
+        );
+        let (w, h) = svg_size(&dir.join(&svg));
+        let want = (
+            (w as f64 * 1.5).round() as u32,
+            (h as f64 * 1.5).round() as u32,
+        );
+        assert_eq!(png_size(&dir.join(&png)), want, "{png}");
+    }
     let _ = std::fs::remove_dir_all(&out);
+}
+
+/// The width and height an SVG declares.
+fn svg_size(path: &Path) -> (u32, u32) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let attr = |name: &str| -> u32 {
+        text.split(&format!(" {name}=\""))
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    (attr("width"), attr("height"))
+}
+
+/// The width and height in a PNG's header.
+fn png_size(path: &Path) -> (u32, u32) {
+    let bytes = std::fs::read(path).unwrap();
+    let be = |i: usize| u32::from_be_bytes(bytes[i..i + 4].try_into().unwrap());
+    (be(16), be(20))
+}
+
+#[test]
+fn scale_must_be_a_finite_factor_in_range() {
+    let dir = crate::support::scratch("bad-scale");
+    let out = dir.to_str().unwrap();
+    for (bad, why) in [
+        ("0", "out of range"),
+        ("-1", "out of range"),
+        ("0.1", "out of range"),
+        ("100", "out of range"),
+        ("nan", "not a finite number"),
+        ("inf", "not a finite number"),
+        ("abc", "not a number"),
+        ("", "not a number"),
+    ] {
+        for cmd in ["plot", "reproduce"] {
+            let o = crate::support::door_opt(&[cmd, "--out", out, "--scale", bad]);
+            let err = crate::support::stderr(&o);
+            assert_eq!(o.status.code(), Some(2), "{cmd} --scale {bad:?}: {err}");
+            assert!(
+                err.contains("--scale") && err.contains(why),
+                "{cmd} --scale {bad:?}: {err}"
+            );
+            assert!(!err.contains("panicked"), "{err}");
+        }
+    }
+    // Nothing was computed or written for a refused scale.
+    assert!(std::fs::read_dir(&dir).unwrap().next().is_none());
 }

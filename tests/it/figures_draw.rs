@@ -11,14 +11,14 @@ use std::path::{Path, PathBuf};
 
 const L: [f64; 3] = [0.5, 0.5, 0.5];
 /// The paper's singular location S for φ_T = π/2 and 0.5 m links.
-const S: [f64; 2] = [-0.9114, -0.9114];
+pub(crate) const S: [f64; 2] = [-0.9114, -0.9114];
 
 fn knob(phi: f64) -> [f64; 2] {
     [-L[2] * phi.cos(), -L[2] * phi.sin()]
 }
 
 /// Whether the whole knob arc stays within reach of a base at `b`.
-fn reachable(b: [f64; 2]) -> bool {
+pub(crate) fn reachable(b: [f64; 2]) -> bool {
     (0..=50).all(|k| {
         let p = knob(PI / 2.0 * k as f64 / 50.0);
         let r = (p[0] - b[0]).hypot(p[1] - b[1]);
@@ -28,18 +28,18 @@ fn reachable(b: [f64; 2]) -> bool {
 
 /// A bowl around S that grows steeply towards the hinge, so that the cost
 /// spans orders of magnitude as the real one does.
-fn synthetic_cost(b: [f64; 2]) -> f64 {
+pub(crate) fn synthetic_cost(b: [f64; 2]) -> f64 {
     let d2 = (b[0] - S[0]).powi(2) + (b[1] - S[1]).powi(2);
     let near_hinge = 1.0 / (b[0].hypot(b[1]) + 0.02).powi(3);
     6.58 * (1.0 + 400.0 * d2) + near_hinge
 }
 
-fn grid(lo: f64, step: f64, n: usize) -> Vec<f64> {
+pub(crate) fn grid(lo: f64, step: f64, n: usize) -> Vec<f64> {
     (0..n).map(|i| lo + step * i as f64).collect()
 }
 
 /// A map over `x` × `y`; `mark(b)` may overrule the status of ok cells.
-fn map(
+pub(crate) fn map(
     title: &str,
     x: Vec<f64>,
     y: Vec<f64>,
@@ -82,7 +82,7 @@ fn map(
 }
 
 /// Quintic rest-to-rest door motion and made-up torques and forces.
-fn histories() -> Vec<(String, TimeHistory)> {
+pub(crate) fn histories() -> Vec<(String, TimeHistory)> {
     let t: Vec<f64> = (0..=200).map(|k| 2.0 * k as f64 / 200.0).collect();
     let s = |f: &dyn Fn(f64) -> f64| t.iter().map(|&t| f(t / 2.0)).collect::<Vec<_>>();
     let phi_t = PI / 2.0;
@@ -202,7 +202,7 @@ fn mechanism(title: &str, base: [f64; 2], label: &str, n: usize) -> Mechanism {
     }
 }
 
-fn figure_set() -> FigureSet {
+pub(crate) fn figure_set() -> FigureSet {
     let coarse = map(
         "Optimal cost over base locations",
         grid(-1.0, 0.05, 21),
@@ -242,14 +242,14 @@ fn figure_set() -> FigureSet {
     }
 }
 
-fn out_dir(name: &str) -> PathBuf {
+pub(crate) fn out_dir(name: &str) -> PathBuf {
     let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
     let _ = std::fs::remove_dir_all(&d);
     d
 }
 
 /// Every `<tag>` closed in order; self-closing and `<?…>`/`<!…>` skipped.
-fn balanced(svg: &str) -> bool {
+pub(crate) fn balanced(svg: &str) -> bool {
     let mut stack: Vec<&str> = Vec::new();
     let mut rest = svg;
     while let Some(i) = rest.find('<') {
@@ -277,7 +277,7 @@ fn balanced(svg: &str) -> bool {
     stack.is_empty()
 }
 
-fn png_size(path: &Path) -> (u32, u32) {
+pub(crate) fn png_size(path: &Path) -> (u32, u32) {
     let bytes = std::fs::read(path).unwrap();
     assert_eq!(
         &bytes[..8],
