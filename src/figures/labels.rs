@@ -82,7 +82,9 @@ impl Placer {
                 let rect = [x0, y0, x0 + w, y0 + h];
                 if self.is_free(&rect) {
                     self.taken.push(rect);
-                    let leader = (d > gap + 12).then(|| [p, nearest_point(&rect, p)]);
+                    // Beyond the nearest ring a label could be taken for
+                    // another point's: a leader line ties it to its own.
+                    let leader = (d > gap).then(|| [p, nearest_point(&rect, p)]);
                     return Some(Placed { rect, leader });
                 }
             }

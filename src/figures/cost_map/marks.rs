@@ -29,7 +29,7 @@ pub(super) fn draw_s<DB: DrawingBackend>(
     p: (i32, i32),
     r: i32,
 ) -> Result<(), FigureError> {
-    for (c, w) in [(WHITE, 5), (S_COLOUR, 2)] {
+    for (c, w) in [(WHITE, 4), (S_COLOUR, 2)] {
         let st = c.stroke_width(w);
         root.draw(&PathElement::new(
             vec![(p.0 - r, p.1 - r), (p.0 + r, p.1 + r)],
@@ -48,12 +48,13 @@ pub(super) fn draw_marks<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     marks: &[Mark],
 ) -> Result<(), FigureError> {
-    // S under the optimum: the optimum is a grid point next to S.
-    for m in marks.iter().filter(|m| m.kind == MarkKind::Singular) {
-        draw_s(root, m.at, MARK_R - 1)?;
-    }
+    // The optimum is often the grid point next to S, a few pixels away:
+    // S's thin cross on top leaves the ring under it visible.
     for m in marks.iter().filter(|m| m.kind == MarkKind::Optimum) {
         draw_optimum(root, m.at, MARK_R - 1)?;
+    }
+    for m in marks.iter().filter(|m| m.kind == MarkKind::Singular) {
+        draw_s(root, m.at, MARK_R - 1)?;
     }
     Ok(())
 }
