@@ -107,7 +107,7 @@ fn golden_docs_match_a_fresh_reproduce() {
             .zip(got.chunks(3))
             .filter(|(a, b)| a.iter().zip(*b).any(|(x, y)| x.abs_diff(*y) > 48))
             .count();
-        if differing as f64 > 1e-3 * (w as f64 * h as f64) {
+        if differing as f64 > 2e-4 * (w as f64 * h as f64) {
             stale.push(format!("docs/{name}: {differing} pixels differ"));
         }
     }

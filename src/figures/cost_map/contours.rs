@@ -60,23 +60,25 @@ pub(super) fn isolines_px(
         .collect()
 }
 
-/// Where a label of `width` could sit on `line`: points along its pieces,
-/// longest piece first, from the middle outwards; none on pieces too
-/// short to carry the label.
-pub(super) fn label_spots(line: &Isoline, width: i32) -> Vec<(i32, i32)> {
-    let mut pieces: Vec<(&Vec<(i32, i32)>, f64)> =
-        line.pieces.iter().map(|p| (p, length(p))).collect();
-    pieces.sort_by(|a, b| b.1.total_cmp(&a.1));
-    let mut spots = Vec::new();
-    for (p, len) in pieces {
-        if len < 2.0 * width as f64 {
-            continue;
-        }
-        for f in [0.5, 0.35, 0.65, 0.2, 0.8, 0.1, 0.9] {
-            spots.push(point_at(p, f * len));
-        }
-    }
-    spots
+/// Where a label of `width` could sit on `line`: for each piece long
+/// enough to carry it, longest first, its length and points along it from
+/// the middle outwards.
+pub(super) fn label_spots(line: &Isoline, width: i32) -> Vec<(f64, Vec<(i32, i32)>)> {
+    let mut pieces: Vec<(f64, Vec<(i32, i32)>)> = line
+        .pieces
+        .iter()
+        .map(|p| (length(p), p))
+        .filter(|(len, _)| *len >= 2.0 * width as f64)
+        .map(|(len, p)| {
+            let spots = [0.5, 0.35, 0.65, 0.2, 0.8, 0.1, 0.9]
+                .iter()
+                .map(|f| point_at(p, f * len))
+                .collect();
+            (len, spots)
+        })
+        .collect();
+    pieces.sort_by(|a, b| b.0.total_cmp(&a.0));
+    pieces
 }
 
 fn length(p: &[(i32, i32)]) -> f64 {

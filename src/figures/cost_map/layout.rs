@@ -13,6 +13,10 @@ use super::geometry::Geometry;
 
 /// Text size of the isoline labels.
 pub(super) const ISOLINE_PX: f64 = 14.0;
+/// Isoline pieces at least this long (SVG units) get a label of their own.
+const LONG_PIECE: f64 = 150.0;
+/// Labels of one isoline level, at most.
+const MAX_ISOLINE_LABELS: usize = 3;
 /// Half-size of the optimum's and S's markers.
 pub(super) const MARK_R: i32 = 7;
 
@@ -148,14 +152,27 @@ impl MapLayout {
             let text = fmt_num(line.value);
             let (w, h) = measure(&text, ISOLINE_PX);
             let size = (w + 6, h + 2);
-            if let Some(rect) = placer.place_on(&label_spots(line, size.0), size) {
-                labels.push(Label {
-                    kind: LabelKind::Isoline,
-                    text,
-                    rect,
-                    leader: None,
-                });
+            let pieces = label_spots(line, size.0);
+            // The level's first label on whichever piece has room, longest
+            // first; then one on each other long piece, so that a level
+            // split by non-ok cells is named on each side.
+            let first = pieces
+                .iter()
+                .enumerate()
+                .find_map(|(i, (_, spots))| Some((i, placer.place_on(spots, size)?)));
+            let Some((first, rect)) = first else { continue };
+            let mut rects = vec![rect];
+            for (i, (len, spots)) in pieces.iter().enumerate() {
+                if i != first && *len >= LONG_PIECE && rects.len() < MAX_ISOLINE_LABELS {
+                    rects.extend(placer.place_on(spots, size));
+                }
             }
+            labels.extend(rects.into_iter().map(|rect| Label {
+                kind: LabelKind::Isoline,
+                text: text.clone(),
+                rect,
+                leader: None,
+            }));
         }
 
         let mut legend: Vec<(Swatch, String)> = STATUSES
