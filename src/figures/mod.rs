@@ -1,5 +1,6 @@
 //! Figures of the paper, drawn with plotters from plain data (`data`) into
-//! `DIR/<stem>.svg`, rendered from that to `DIR/<stem>.png`; `draw_all_at` is the entry point.
+//! `DIR/<stem>.svg` and rendered from it into `DIR/<stem>.png`; `draw_all_at`
+//! is the entry point.
 
 pub mod colour_scale;
 mod cost_map;
