@@ -9,9 +9,6 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use door::base::Options;
-use door::dynamics::evaluator::EvaluatorKind;
-use door::reproduce::reproduce;
 use door::reproduce::summary::table;
 use serde_json::{json, Value};
 
@@ -40,7 +37,7 @@ fn with_table(readme: &str, block: &str) -> Option<String> {
 
 #[test]
 fn golden_summary_numbers_are_unchanged() {
-    let r = reproduce(EvaluatorKind::Generated, Options::default());
+    let r = crate::support::reproduction();
     let got: Vec<Value> = r
         .summary
         .rows

@@ -69,3 +69,15 @@ pub fn params(file: &str) -> ParamsFile {
 pub fn paper() -> ParamsFile {
     params("paper.toml")
 }
+
+/// One fresh `reproduce` of the paper (generated evaluator, default
+/// options), shared by every test that needs it.
+pub fn reproduction() -> &'static door::reproduce::Reproduction {
+    static R: std::sync::OnceLock<door::reproduce::Reproduction> = std::sync::OnceLock::new();
+    R.get_or_init(|| {
+        door::reproduce::reproduce(
+            door::dynamics::evaluator::EvaluatorKind::Generated,
+            door::base::Options::default(),
+        )
+    })
+}
