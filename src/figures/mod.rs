@@ -43,12 +43,14 @@ pub enum FigureError {
     /// The bundled font could not be registered.
     #[error("the bundled font could not be registered")]
     Font,
-    #[error("rendering {path}: {source}")]
-    Png { path: PathBuf, source: RasterError },
-    #[error("writing {path}: {source}")]
+    // The causes are fields named `error`, not `source`: they are part of
+    // the message, so an error chain does not print them twice.
+    #[error("rendering {path}: {error}")]
+    Png { path: PathBuf, error: RasterError },
+    #[error("writing {path}: {error}")]
     Io {
         path: PathBuf,
-        source: std::io::Error,
+        error: std::io::Error,
     },
 }
 

@@ -74,17 +74,17 @@ pub(crate) fn write_svg_png(
     let svg_path = dir.join(format!("{stem}.svg"));
     write_file(&svg_path, svg.as_bytes())?;
     let png_path = dir.join(format!("{stem}.png"));
-    let bytes = svg_to_png(&svg, scale.get()).map_err(|source| FigureError::Png {
+    let bytes = svg_to_png(&svg, scale.get()).map_err(|error| FigureError::Png {
         path: png_path.clone(),
-        source,
+        error,
     })?;
     write_file(&png_path, &bytes)?;
     Ok(vec![svg_path, png_path])
 }
 
 pub(crate) fn write_file(path: &Path, bytes: &[u8]) -> Result<(), FigureError> {
-    write_atomic(path, bytes).map_err(|source| FigureError::Io {
+    write_atomic(path, bytes).map_err(|error| FigureError::Io {
         path: path.to_path_buf(),
-        source,
+        error,
     })
 }
