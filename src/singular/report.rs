@@ -9,6 +9,7 @@ use crate::dynamics::Mechanics;
 
 use super::degenerate::{degenerate_check, DegenerateCheck};
 use super::energy::{energy_table, EnergyRow, EnergySetting};
+use super::one_sided::stretched_limit;
 
 /// Hand masses of the VI-B table [kg].
 pub const HAND_MASSES: [f64; 7] = [0.1, 1.0, 10.0, 32.1, 100.0, 1e3, 1e4];
@@ -24,6 +25,26 @@ pub struct SingularReport {
     pub vi_a: DegenerateCheck,
     pub energy_setting: EnergySetting,
     pub energy: Vec<EnergyRow>,
+    /// A closer's hold at the stretched ends of S (none for a free door).
+    pub holds: Vec<Hold>,
+}
+
+/// The door held at rest by the stretched arm at one end of the motion.
+#[derive(Clone, Debug, Serialize)]
+pub struct Hold {
+    /// "start" (t = 0) or "end" (t = T).
+    pub end: &'static str,
+    pub phi: f64,
+    /// K₃ at rest: preload + stiffness φ [N m].
+    pub door_load: f64,
+    /// The force across the door that holds it, |K₃|/l3 [N].
+    pub normal_force: f64,
+    /// |cos| of the angle between the arm and the door's normal.
+    pub arm_on_normal: f64,
+    /// The hand force of the minimum-norm static hold [N], and its joint
+    /// torques [N m].
+    pub force: [f64; 2],
+    pub tau: [f64; 2],
 }
 
 pub fn singular_report<D: Mechanics>(d: &D, m: &Mechanism, task: &Task) -> SingularReport {
@@ -39,6 +60,26 @@ pub fn singular_report<D: Mechanics>(d: &D, m: &Mechanism, task: &Task) -> Singu
     let theta_start = theta_at(0.0);
     let vi_a = degenerate_check(d, theta_start.map_or(0.0, |t| t[0]), [0.5, -1.0]);
     let set = EnergySetting::default();
+    let mut holds = Vec::new();
+    if let Some(sl) = location.filter(|_| !m.door_is_free()) {
+        for (end, phi) in [("start", 0.0), ("end", task.final_angle)] {
+            let door_load = d.door_load(&[phi, 0.0, 0.0]);
+            // φ⁽⁴⁾ = 0: the static hold (θ̈ = 0).
+            if let Some(h) = stretched_limit(d, &sl, phi, 0.0, 1e-9) {
+                let th1 = h.theta[0];
+                let normal = [phi.sin(), -phi.cos()];
+                holds.push(Hold {
+                    end,
+                    phi,
+                    door_load,
+                    normal_force: door_load.abs() / m.l3,
+                    arm_on_normal: (th1.cos() * normal[0] + th1.sin() * normal[1]).abs(),
+                    force: h.force,
+                    tau: h.tau,
+                });
+            }
+        }
+    }
     SingularReport {
         location,
         theta_start,
@@ -46,6 +87,7 @@ pub fn singular_report<D: Mechanics>(d: &D, m: &Mechanism, task: &Task) -> Singu
         vi_a,
         energy_setting: set,
         energy: energy_table(d, &HAND_MASSES, &set),
+        holds,
     }
 }
 
@@ -91,6 +133,32 @@ pub fn to_text(r: &SingularReport) -> String {
             row.stretched_w_j2,
             row.ratio
         );
+    }
+    if !r.holds.is_empty() {
+        s += "\nThe closer at S: the door held at rest by the stretched arm (minimum-norm static hold):\n";
+        s += "| end | phi [rad] | K3 at rest [N m] | K3/l3 [N] | cos(arm, door normal) | F [N] | norm of F [N] | tau [N m] |\n";
+        s += "|---|---|---|---|---|---|---|---|\n";
+        for h in &r.holds {
+            s += &format!(
+                "| {} | {:.4} | {:.4} | {:.4} | {:.4} | ({:.4}, {:.4}) | {:.4} | ({:.2e}, {:.2e}) |\n",
+                h.end,
+                h.phi,
+                h.door_load,
+                h.normal_force,
+                h.arm_on_normal,
+                h.force[0],
+                h.force[1],
+                h.force[0].hypot(h.force[1]),
+                h.tau[0],
+                h.tau[1]
+            );
+        }
+        s += "  A stretched arm carries any force along its links with no joint torque (J has rank 1),\n  \
+              and the door's normal is not perpendicular to the arm at S, so the closer's moment is\n  \
+              held there for free: norm of F = K3/(l3 cos). Bounded torque still needs\n  \
+              phi'' = phi''' = 0 at the stretched ends (VI-A is kinematic: the closer adds a static\n  \
+              force, not a motion), so S is where it was; what moves is where J is smallest (run\n  \
+              `grid` with this params file).\n";
     }
     s
 }

@@ -130,3 +130,36 @@ proptest! {
         );
     }
 }
+
+#[test]
+fn the_stretched_arm_holds_the_closer_at_s_with_no_torque() {
+    // At S the arm is stretched at both ends: a force along it costs no
+    // torque, and the door's row needs F·n⊥ = K₃/l3. The static hold is
+    // that force, along the arm, with τ = 0; a free door needs none.
+    use door::singular::report::singular_report;
+    let src = door::params::Source::paper();
+    let free = singular_report(
+        &Handwritten::new(src.file.mechanism),
+        &src.file.mechanism,
+        &src.file.task,
+    );
+    assert!(free.holds.is_empty());
+    let m = with_closer(13.0, 4.0, 1.0, 0.05, 0.3);
+    let r = singular_report(&Handwritten::new(m), &m, &src.file.task);
+    assert_eq!(r.holds.len(), 2);
+    let s = r.location.unwrap();
+    for h in &r.holds {
+        let k3 = 13.0 + 4.0 * h.phi;
+        assert!((h.door_load - k3).abs() < 1e-12);
+        let knob = [-m.l3 * h.phi.cos(), -m.l3 * h.phi.sin()];
+        let arm = [knob[0] - s[0], knob[1] - s[1]];
+        let len = arm[0].hypot(arm[1]);
+        // Along the arm, of the size the door's row asks for.
+        let cross = (h.force[0] * arm[1] - h.force[1] * arm[0]) / len;
+        assert!(cross.abs() < 1e-9, "{h:?}");
+        let normal = [h.phi.sin(), -h.phi.cos()];
+        let across = h.force[0] * normal[0] + h.force[1] * normal[1];
+        assert!((across.abs() - k3 / m.l3).abs() < 1e-9, "{h:?}");
+        assert!(h.tau.iter().all(|t| t.abs() < 1e-9), "{h:?}");
+    }
+}
