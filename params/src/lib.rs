@@ -85,6 +85,8 @@ pub struct Source {
 pub const PAPER_TOML: &str = include_str!("../paper.toml");
 /// The light-door params file (Remark 5), built in.
 pub const LIGHT_DOOR_TOML: &str = include_str!("../light-door.toml");
+/// The paper's door with a closer (the real-doors section), built in.
+pub const DOOR_CLOSER_TOML: &str = include_str!("../door-closer.toml");
 
 impl Source {
     /// The paper's model, built in.
@@ -95,6 +97,46 @@ impl Source {
     /// The light-door model (Remark 5), built in.
     pub fn light_door() -> Self {
         Self::builtin(LIGHT_DOOR_TOML, "params/light-door.toml")
+    }
+
+    /// The paper's door with an EN 1154 size 2 closer, built in.
+    pub fn door_closer() -> Self {
+        Self::builtin(DOOR_CLOSER_TOML, "params/door-closer.toml")
+    }
+
+    /// Loads `path` (or the built-in paper model) with `sets` over it.
+    pub fn load_with(path: Option<&Path>, sets: &[Set]) -> Result<Self, ParamsError> {
+        let mut src = Self::load(path)?;
+        if sets.is_empty() {
+            return Ok(src);
+        }
+        let (text, label) = match path {
+            Some(p) => (
+                std::fs::read_to_string(p).map_err(|reason| ParamsError::Read {
+                    path: p.to_owned(),
+                    reason,
+                })?,
+                p.to_owned(),
+            ),
+            None => (
+                PAPER_TOML.to_owned(),
+                Path::new("params/paper.toml").to_owned(),
+            ),
+        };
+        src.file = parse_with(&text, &label, sets)?;
+        let list: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        src.origin = format!("{} with {}", src.origin, list.join(", "));
+        Ok(src)
+    }
+
+    /// A built-in file with `sets` over it.
+    pub fn builtin_with(text: &str, name: &str, sets: &[Set]) -> Self {
+        let mut src = Self::builtin(text, name);
+        src.file =
+            parse_with(text, Path::new(name), sets).expect("valid override of a built-in file");
+        let list: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        src.origin = format!("{} with {}", src.origin, list.join(", "));
+        src
     }
 
     fn builtin(text: &str, name: &str) -> Self {
@@ -257,5 +299,55 @@ pub fn load(path: &Path) -> Result<ParamsFile, ParamsError> {
 /// Parses and validates params text; `path` only labels errors.
 pub fn parse(text: &str, path: &Path) -> Result<ParamsFile, ParamsError> {
     let raw = schema::read(text).map_err(|e| e.at(path))?;
+    validate::validate(raw).map_err(|e| e.at(path))
+}
+
+/// One `--set section.key=value` over a params file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Set {
+    pub key: String,
+    pub value: f64,
+}
+
+impl Set {
+    /// Parses "section.key=value" (a finite number).
+    pub fn parse(text: &str) -> Result<Set, String> {
+        let Some((key, value)) = text.split_once('=') else {
+            return Err(format!(
+                "--set {text:?}: expected section.key=value, e.g. door.closer.preload=26"
+            ));
+        };
+        let key = key.trim().to_owned();
+        let value = value.trim();
+        match value.parse::<f64>() {
+            Ok(v) if v.is_finite() => Ok(Set { key, value: v }),
+            _ => Err(format!("--set {text:?}: {value:?} is not a finite number")),
+        }
+    }
+
+    fn toml(&self) -> toml::Value {
+        // A whole number stays an integer, so that task.segments takes it.
+        if self.value.fract() == 0.0 && self.value.abs() < 1e15 {
+            toml::Value::Integer(self.value as i64)
+        } else {
+            toml::Value::Float(self.value)
+        }
+    }
+}
+
+impl std::fmt::Display for Set {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} = {}", self.key, self.value)
+    }
+}
+
+/// Parses params text with `sets` put over it, validated as a whole.
+pub fn parse_with(text: &str, path: &Path, sets: &[Set]) -> Result<ParamsFile, ParamsError> {
+    if sets.is_empty() {
+        return parse(text, path);
+    }
+    let values: Vec<(String, toml::Value)> =
+        sets.iter().map(|s| (s.key.clone(), s.toml())).collect();
+    let raw = schema::read_with(text, &values).map_err(|e| e.at(path))?;
     validate::validate(raw).map_err(|e| e.at(path))
 }

@@ -75,6 +75,33 @@ pub(crate) struct Codegen {
     pub runtime: Vec<String>,
 }
 
+/// Parses the text with `sets` ("section.key", value) put over it, as if
+/// the file said so; serde's messages become faults naming the field.
+pub(crate) fn read_with(text: &str, sets: &[(String, toml::Value)]) -> Result<Raw, Fault> {
+    let mut table: toml::Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| Fault::Toml(e.message().to_owned()))?;
+    for (key, value) in sets {
+        let mut parts: Vec<&str> = key.split('.').collect();
+        let last = parts.pop().unwrap_or_default();
+        let mut t = &mut table;
+        for p in parts {
+            let entry = t
+                .entry(p.to_owned())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            t = match entry {
+                toml::Value::Table(inner) => inner,
+                _ => return Err(Fault::Unknown(key.clone())),
+            };
+        }
+        t.insert(last.to_owned(), value.clone());
+    }
+    serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
+        let path = e.path().to_string();
+        fault(&path, e.inner().message())
+    })
+}
+
 /// Parses the text; serde's messages become faults naming the field.
 pub(crate) fn read(text: &str) -> Result<Raw, Fault> {
     let de = toml::Deserializer::parse(text).map_err(|e| Fault::Toml(e.message().to_owned()))?;

@@ -430,6 +430,11 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
         self.solve_at_with(base, warm, None)
     }
 
+    /// Whether a solve runs several starts.
+    pub fn multi_start(&self) -> bool {
+        self.start_count() > 1
+    }
+
     /// Solves the motion at `base` from the one cold start `start` (y, in
     /// the free subspace: e.g. [`BaseSolver::structured_start`]), instead
     /// of the structured starts.
@@ -502,7 +507,7 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
                 let (rep, verdict) = match start {
                     Some(y) => {
                         let solver = self.opts.solver;
-                        let rep = self.solve_from(base, &setup, &self.bounds, y, None, &solver);
+                        let rep = self.solve_from(base, &setup, &self.bounds, y, warm, &solver);
                         let verdict = self.verdict(base, &rep);
                         (rep, verdict)
                     }

@@ -67,7 +67,7 @@ pub fn candidate(map: &SplineMap, sub: &Subspace, k: usize) -> (String, Vec<f64>
 
 impl<D: Dynamics> BaseSolver<'_, D> {
     /// How many starts a solve runs.
-    fn start_count(&self) -> usize {
+    pub(super) fn start_count(&self) -> usize {
         let n = match self.opts.starts {
             Some(n) => n,
             None if self.free_door => 1,

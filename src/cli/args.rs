@@ -28,6 +28,10 @@ pub struct Common {
     /// Mechanism and task file (TOML); default: the paper's, built in.
     #[arg(long, global = true, value_name = "FILE")]
     pub params: Option<PathBuf>,
+    /// Put KEY = VALUE over the params file, e.g. --set door.closer.preload=26
+    /// (repeatable; checked like the file).
+    #[arg(long = "set", global = true, value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
     /// Door-angle spline: quintic (the paper's, the default) or cubic (Remark 4).
     #[arg(long, global = true, value_enum)]
     pub spline: Option<SplineArg>,

@@ -46,7 +46,27 @@ pub struct Setup {
 
 impl Setup {
     pub fn new(c: &Common) -> Result<Setup, Failure> {
-        let source = Source::load(c.params.as_deref()).map_err(usage)?;
+        let sets = c
+            .sets
+            .iter()
+            .map(|t| door::params::Set::parse(t))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| usage(anyhow!(e)))?;
+        let source = Source::load_with(c.params.as_deref(), &sets).map_err(|e| {
+            // The file alone loads: the problem is what --set put over it.
+            if !sets.is_empty() && Source::load(c.params.as_deref()).is_ok() {
+                usage(anyhow!(
+                    "{}: {e}",
+                    c.sets
+                        .iter()
+                        .map(|t| format!("--set {t}"))
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                ))
+            } else {
+                usage(e)
+            }
+        })?;
         let kind = evaluator_kind(c);
         let evaluator = Evaluator::new(kind, &source.file.mechanism);
         let options = Options {
@@ -168,6 +188,13 @@ pub fn refuse_options(
 ) -> CmdResult {
     let why =
         |flag: &str, what: &str| Err(usage(anyhow!("`{command}` does not take --{flag}: {what}")));
+    if params && !c.sets.is_empty() {
+        return why(
+            "set",
+            "it runs the paper's experiments on the paper's model; use `grid` and `optimize` \
+             with --set for another model",
+        );
+    }
     if params && c.params.is_some() {
         return why(
             "params",

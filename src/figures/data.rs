@@ -97,6 +97,12 @@ pub struct TimeHistory {
     pub series: Vec<Series>,
     #[serde(default)]
     pub hlines: Vec<HLine>,
+    /// The horizontal axis' name, when it is not "t [s]" (e.g. a sweep).
+    #[serde(default)]
+    pub x_label: Option<String>,
+    /// Mark every sample (few samples, e.g. a sweep).
+    #[serde(default)]
+    pub markers: bool,
 }
 
 /// The mechanism's pose at one instant.

@@ -243,7 +243,7 @@ impl<'a> HistoryFigure<'a> {
             .x_label_formatter(&t_fmt)
             .y_label_formatter(&y_fmt);
         if last {
-            mesh.x_desc("t [s]");
+            mesh.x_desc(self.h.x_label.as_deref().unwrap_or("t [s]"));
         }
         mesh.draw()?;
 
@@ -256,6 +256,9 @@ impl<'a> HistoryFigure<'a> {
                 .zip(s.values.iter().copied())
                 .filter(|(t, v)| t.is_finite() && v.is_finite())
                 .collect();
+            if self.h.markers {
+                chart.draw_series(pts.iter().map(|&p| Circle::new(p, u(4), c.filled())))?;
+            }
             let drawn = chart.draw_series(LineSeries::new(pts, c.stroke_width(u(2) as u32)))?;
             // A series of a case is named in the figure's legend instead.
             if self.cases.is_empty() || s.case.is_none() {

@@ -2,6 +2,7 @@
 //! the summary and the data of every figure.
 
 pub mod figure_data;
+pub mod real_doors;
 pub mod rows;
 pub mod summary;
 
@@ -24,7 +25,8 @@ use crate::search::{fine_spec, refine, solve_grid, GridOptions, GridResult, Grid
 use crate::search::{RefineOptions, Refined};
 use crate::singular::{singular_report, SingularReport};
 
-use figure_data::{cost_map, door_angle, forces, poses, torques};
+use figure_data::{cost_map, door_angle, forces, poses, real_doors_sweep, torques};
+use real_doors::{real_doors, RealDoor, SHOWN_SIZE};
 use rows::{summary_rows, Results, PAPER_BASE};
 use summary::Summary;
 
@@ -179,6 +181,8 @@ pub struct Reproduction {
     pub force_limit: ForceLimit,
     pub approach: Vec<Approach>,
     pub singular: SingularReport,
+    /// The paper's arm and door with EN 1154 closers of sizes 1–4.
+    pub real_doors: Vec<RealDoor>,
     #[serde(skip)]
     pub figures: FigureSet,
 }
@@ -203,6 +207,7 @@ fn run<D: Dynamics, L: Dynamics>(
     paper_d: &D,
     light_d: &L,
     printed_i1: &D,
+    make: &dyn Fn(&door_params::Mechanism) -> D,
     src: &Source,
     base_opts: Options,
 ) -> Reproduction {
@@ -374,6 +379,7 @@ fn run<D: Dynamics, L: Dynamics>(
     let limited_peaks = force_s
         .best()
         .and_then(|b| refined_peaks(&limited, b, Some(FMAX)));
+    let doors = real_doors(make, base_opts, SAMPLES);
     let rows = summary_rows(&Results {
         paper: &paper,
         cubic: &cubic_s,
@@ -387,7 +393,13 @@ fn run<D: Dynamics, L: Dynamics>(
         near_s: &near_s,
         rest_at_s,
         printed_i1: printed_j,
+        real_doors: &doors,
     });
+    real_door_figures(
+        &mut figures,
+        &doors,
+        opt_hist.as_ref().map(|(b, _, h)| (b, h)),
+    );
 
     // Figures of the grids and of the mechanism at S.
     let door_of = |m: &door_params::Mechanism, t: &door_params::Task| {
@@ -468,8 +480,58 @@ fn run<D: Dynamics, L: Dynamics>(
         force_limit: force_s,
         approach,
         singular,
+        real_doors: doors,
         figures,
     }
+}
+
+/// The real-doors figures: J*, the best base and the peak force against
+/// the closing moment, and the motion for one size beside the free door's.
+fn real_door_figures(
+    figures: &mut FigureSet,
+    doors: &[RealDoor],
+    free: Option<(&BaseResult, &Vec<Instant>)>,
+) {
+    if let Some(h) = real_doors_sweep(
+        "Real doors: the best base and J* against the closer size (EN 1154 sizes 1–4)",
+        doors,
+    ) {
+        figures.histories.push(("real_doors_sweep".into(), h));
+    }
+    let Some(shown) = doors.iter().find(|d| d.size == SHOWN_SIZE) else {
+        return;
+    };
+    let (Some(b), Some(h)) = (&shown.at_best, &shown.history) else {
+        return;
+    };
+    let name = format!(
+        "size {} closer ({} N m), base {}",
+        shown.size,
+        shown.preload,
+        fmt_point(b.base())
+    );
+    let mut cases: Vec<(&str, &[Instant])> = vec![(name.as_str(), h.as_slice())];
+    let free_name = free.map(|(fb, _)| format!("free door, base {}", fmt_point(fb.base())));
+    if let (Some(n), Some((_, fh))) = (&free_name, free) {
+        cases.push((n.as_str(), fh.as_slice()));
+    }
+    figures.histories.push((
+        "real_door_angle".into(),
+        door_angle(
+            &format!("Door motion with a size {SHOWN_SIZE} closer, at its optimum (cf. Fig. 4)"),
+            &cases,
+        ),
+    ));
+    figures.histories.push((
+        "real_door_torque".into(),
+        torques(
+            &format!(
+                "Joint torques with a size {SHOWN_SIZE} closer, at its optimum {} (cf. Fig. 5)",
+                fmt_point(b.base())
+            ),
+            h,
+        ),
+    ));
 }
 
 /// The paper's mechanism with link 1's inertia as the paper prints it,
@@ -490,6 +552,7 @@ pub fn reproduce(kind: EvaluatorKind, opts: Options) -> Reproduction {
             &GeneratedModel::for_mechanism(&m),
             &GeneratedModel::for_mechanism(&light),
             &GeneratedModel::for_mechanism(&printed),
+            &|m| GeneratedModel::for_mechanism(m),
             &src,
             opts,
         ),
@@ -497,6 +560,7 @@ pub fn reproduce(kind: EvaluatorKind, opts: Options) -> Reproduction {
             &Handwritten::new(m),
             &Handwritten::new(light),
             &Handwritten::new(printed),
+            &|m| Handwritten::new(*m),
             &src,
             opts,
         ),

@@ -30,6 +30,8 @@ pub struct Results<'a> {
     pub rest_at_s: Option<f64>,
     /// J at (−0.911, −0.911) with i1 = 0.130, the paper's printed value.
     pub printed_i1: Option<f64>,
+    /// The real-doors section.
+    pub real_doors: &'a [super::RealDoor],
 }
 
 /// The light-door params file, as the commands name it (from the
@@ -384,5 +386,56 @@ pub fn summary_rows(r: &Results<'_>) -> Vec<Row> {
             .checked("door-opt singular", &pointers),
         );
     }
+    real_door_rows(&mut rows, r.real_doors);
     rows
+}
+
+/// The real-doors rows: each closer size's refined optimum, and the peaks
+/// of the motion there.
+fn real_door_rows(rows: &mut Vec<Row>, doors: &[super::RealDoor]) {
+    let sec = "Real doors";
+    for d in doors {
+        let params = format!(
+            "--params params/door-closer.toml --set door.closer.preload={} ",
+            d.preload
+        );
+        let what = format!("EN 1154 size {} closer ({} N m)", d.size, d.preload);
+        let Some(rf) = &d.refined else { continue };
+        let cmd = format!(
+            "{} --refine",
+            grid_command(&params, &super::real_doors::GRID, "")
+        );
+        rows.push(
+            Row::new(
+                sec,
+                &format!("{what}: refined optimum (x_b, y_b) [m], J [N²m²s]"),
+                None,
+                format!("({:.6}, {:.6}), J = {:.4}", rf.x, rf.y, rf.cost),
+                cmd.clone(),
+            )
+            .values([rf.x, rf.y, rf.cost])
+            .checked(&cmd, &["/refined/x", "/refined/y", "/refined/cost"]),
+        );
+        let Some(p) = d.peaks else { continue };
+        let (Some(f), Some(t1), Some(t2)) = (p.force, p.joints[0], p.joints[1]) else {
+            continue;
+        };
+        let cmd = optimize_command(&params, [rf.x, rf.y], "");
+        rows.push(
+            Row::new(
+                sec,
+                &format!(
+                    "{what}: peak ‖F‖ [N], peak torques max_t abs(τ1), max_t abs(τ2) [N m] there"
+                ),
+                None,
+                format!("{:.3}; {:.3}, {:.3}", f.0, t1.0, t2.0),
+                cmd.clone(),
+            )
+            .values([f.0, t1.0, t2.0])
+            .checked(
+                &cmd,
+                &["/peak_force_norm", "/peak_torque/0", "/peak_torque/1"],
+            ),
+        );
+    }
 }

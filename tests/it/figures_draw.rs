@@ -118,6 +118,8 @@ pub(crate) fn histories() -> Vec<(String, TimeHistory)> {
             ),
         ],
         hlines: vec![],
+        x_label: None,
+        markers: false,
     };
     let torque = TimeHistory {
         title: "Joint torques at the optimum".into(),
@@ -132,6 +134,8 @@ pub(crate) fn histories() -> Vec<(String, TimeHistory)> {
             series("τ2", "τ", "N·m", s(&|u| -2.5 * (2.0 * PI * u).sin())),
         ],
         hlines: vec![],
+        x_label: None,
+        markers: false,
     };
     let mut limited = series(
         "‖F‖, F_max = 20 N",
@@ -163,6 +167,8 @@ pub(crate) fn histories() -> Vec<(String, TimeHistory)> {
             value: 20.0,
             axis: "‖F‖".into(),
         }],
+        x_label: None,
+        markers: false,
     };
     vec![
         ("fig4_door_angle".into(), door),

@@ -347,6 +347,8 @@ fn a_case_keeps_one_colour_in_every_panel() {
         t: t.clone(),
         series,
         hlines: vec![],
+        x_label: None,
+        markers: false,
     };
     let dir = out_dir("cases_history");
     draw_time_history(&h, &dir, "cases").unwrap();
