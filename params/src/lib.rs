@@ -71,6 +71,44 @@ pub struct ParamsFile {
     /// `[codegen] runtime`: mechanism parameters the generator keeps as
     /// runtime inputs, as "section.key" (empty when the section is absent).
     pub runtime: Vec<String>,
+    /// The arm's actuator and joint limits and the base's heading (none of
+    /// them enters the dynamics).
+    pub limits: ArmLimits,
+}
+
+/// `arm.torque_max`, `arm.joint_min`, `arm.joint_max` and
+/// `task.base_heading`: all optional; absent means unlimited, as in the
+/// paper.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ArmLimits {
+    /// |τ1(t)| and |τ2(t)| bounds [N m].
+    pub torque_max: Option<[f64; 2]>,
+    /// θ1 (in the base frame) and θ2 ranges [rad]; ±∞ when absent.
+    pub joint_min: [f64; 2],
+    pub joint_max: [f64; 2],
+    /// The base's yaw [rad]: θ1 in the base frame is the world θ1 minus it.
+    pub base_heading: f64,
+}
+
+impl Default for ArmLimits {
+    fn default() -> Self {
+        ArmLimits {
+            torque_max: None,
+            joint_min: [f64::NEG_INFINITY; 2],
+            joint_max: [f64::INFINITY; 2],
+            base_heading: 0.0,
+        }
+    }
+}
+
+impl ArmLimits {
+    /// Whether any joint range is given.
+    pub fn has_joint_ranges(&self) -> bool {
+        self.joint_min
+            .iter()
+            .chain(&self.joint_max)
+            .any(|v| v.is_finite())
+    }
 }
 
 /// A loaded params file and where it came from.
@@ -302,11 +340,14 @@ pub fn parse(text: &str, path: &Path) -> Result<ParamsFile, ParamsError> {
     validate::validate(raw).map_err(|e| e.at(path))
 }
 
-/// One `--set section.key=value` over a params file.
+/// One `--set section.key=value` over a params file (a number, or a
+/// comma-separated list for an array such as `arm.torque_max=1.8,3.5`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Set {
     pub key: String,
     pub value: f64,
+    /// The values of a list (`value` is then the first).
+    pub list: Option<Vec<f64>>,
 }
 
 impl Set {
@@ -318,26 +359,66 @@ impl Set {
             ));
         };
         let key = key.trim().to_owned();
-        let value = value.trim();
-        match value.parse::<f64>() {
-            Ok(v) if v.is_finite() => Ok(Set { key, value: v }),
-            _ => Err(format!("--set {text:?}: {value:?} is not a finite number")),
+        let number = |v: &str| match v.trim().parse::<f64>() {
+            Ok(x) if x.is_finite() => Ok(x),
+            _ => Err(format!(
+                "--set {text:?}: {:?} is not a finite number",
+                v.trim()
+            )),
+        };
+        if value.contains(',') {
+            let list = value
+                .split(',')
+                .map(number)
+                .collect::<Result<Vec<f64>, _>>()?;
+            return Ok(Set {
+                key,
+                value: list[0],
+                list: Some(list),
+            });
+        }
+        Ok(Set {
+            key,
+            value: number(value)?,
+            list: None,
+        })
+    }
+
+    /// `key` = `value`.
+    pub fn number(key: &str, value: f64) -> Set {
+        Set {
+            key: key.to_owned(),
+            value,
+            list: None,
         }
     }
 
     fn toml(&self) -> toml::Value {
         // A whole number stays an integer, so that task.segments takes it.
-        if self.value.fract() == 0.0 && self.value.abs() < 1e15 {
-            toml::Value::Integer(self.value as i64)
-        } else {
-            toml::Value::Float(self.value)
+        let one = |v: f64| {
+            if v.fract() == 0.0 && v.abs() < 1e15 {
+                toml::Value::Integer(v as i64)
+            } else {
+                toml::Value::Float(v)
+            }
+        };
+        match &self.list {
+            // Arrays of numbers are float arrays.
+            Some(l) => toml::Value::Array(l.iter().map(|v| toml::Value::Float(*v)).collect()),
+            None => one(self.value),
         }
     }
 }
 
 impl std::fmt::Display for Set {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} = {}", self.key, self.value)
+        match &self.list {
+            Some(l) => {
+                let v: Vec<String> = l.iter().map(|x| x.to_string()).collect();
+                write!(f, "{} = [{}]", self.key, v.join(", "))
+            }
+            None => write!(f, "{} = {}", self.key, self.value),
+        }
     }
 }
 

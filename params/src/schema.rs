@@ -26,6 +26,12 @@ pub(crate) struct Arm {
     pub c2: f64,
     pub i1: f64,
     pub i2: f64,
+    #[serde(default)]
+    pub torque_max: Option<[f64; 2]>,
+    #[serde(default)]
+    pub joint_min: Option<[f64; 2]>,
+    #[serde(default)]
+    pub joint_max: Option<[f64; 2]>,
 }
 
 #[derive(Deserialize)]
@@ -67,6 +73,8 @@ pub(crate) struct Task {
     pub duration: f64,
     pub final_angle: f64,
     pub segments: i64,
+    #[serde(default)]
+    pub base_heading: Option<f64>,
 }
 
 #[derive(Deserialize)]

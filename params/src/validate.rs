@@ -3,7 +3,7 @@
 
 use crate::error::Fault;
 use crate::schema::Raw;
-use crate::{Mechanism, ParamsFile, Task, MAX_SEGMENTS, MECHANISM_KEYS};
+use crate::{ArmLimits, Mechanism, ParamsFile, Task, MAX_SEGMENTS, MECHANISM_KEYS};
 
 /// Checks every field of `raw`; the first problem found is the error.
 pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
@@ -95,6 +95,8 @@ pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
         ));
     }
 
+    let limits = arm_limits(&raw.arm, t.base_heading)?;
+
     let mut runtime: Vec<String> = Vec::new();
     for s in raw.codegen.map(|c| c.runtime).unwrap_or_default() {
         if !MECHANISM_KEYS
@@ -121,7 +123,44 @@ pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
             segments: t.segments as usize,
         },
         runtime,
+        limits,
     })
+}
+
+/// The optional actuator and joint limits and the heading, checked.
+fn arm_limits(a: &crate::schema::Arm, heading: Option<f64>) -> Result<ArmLimits, Fault> {
+    let mut l = ArmLimits::default();
+    if let Some(tm) = a.torque_max {
+        for (k, v) in tm.iter().enumerate() {
+            positive(&format!("arm.torque_max[{k}]"), *v)?;
+        }
+        l.torque_max = Some(tm);
+    }
+    if let Some(lo) = a.joint_min {
+        for (k, v) in lo.iter().enumerate() {
+            finite(&format!("arm.joint_min[{k}]"), *v)?;
+        }
+        l.joint_min = lo;
+    }
+    if let Some(hi) = a.joint_max {
+        for (k, v) in hi.iter().enumerate() {
+            finite(&format!("arm.joint_max[{k}]"), *v)?;
+        }
+        l.joint_max = hi;
+    }
+    for k in 0..2 {
+        if l.joint_min[k] >= l.joint_max[k] {
+            return Err(Fault::value(
+                &format!("arm.joint_max[{k}]"),
+                l.joint_max[k],
+                format!("must be above arm.joint_min[{k}] = {}", l.joint_min[k]),
+            ));
+        }
+    }
+    if let Some(h) = heading {
+        l.base_heading = finite("task.base_heading", h)?;
+    }
+    Ok(l)
 }
 
 fn positive(field: &str, v: f64) -> Result<f64, Fault> {

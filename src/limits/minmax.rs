@@ -7,11 +7,7 @@
 // Negated comparisons are deliberate: NaN must fail them.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use nalgebra::{DMatrix, DVector};
-
-use crate::motion::spline::dot;
-use crate::solve::line_search::backtrack;
-
+use super::lp::{epigraph, HardRows};
 use super::path::{critical_points, PathMap};
 use super::PathBound;
 
@@ -106,137 +102,17 @@ impl PathMap {
         for (j, &(i, s)) in pts.iter().enumerate() {
             b[j] = self.affine_at(i, s, &mut a[j * d..(j + 1) * d]);
         }
-        let vals = |y: &[f64], out: &mut Vec<f64>| {
-            out.clear();
-            out.extend((0..m).map(|j| dot(&a[j * d..(j + 1) * d], y) + b[j]));
-        };
         // The hard bounds lo < q_h < hi at their instants, in the same
         // barrier (a side only where it is finite).
-        let (mut ha, mut hb, mut hlo, mut hhi) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+        let mut hard_rows = HardRows::default();
         let mut row = vec![0.0; d];
         for (h, hp) in hard {
             for &(i, s) in hp {
-                hb.push(h.map.affine_at(i, s, &mut row));
-                ha.extend_from_slice(&row);
-                hlo.push(h.lo);
-                hhi.push(h.hi);
+                let c = h.map.affine_at(i, s, &mut row);
+                hard_rows.push(&row, c, h.lo, h.hi);
             }
         }
-        let hm = hb.len();
-        let hard_vals = |y: &[f64]| -> Vec<f64> {
-            (0..hm)
-                .map(|j| dot(&ha[j * d..(j + 1) * d], y) + hb[j])
-                .collect()
-        };
-        let side = |gap: f64| if gap.is_finite() { gap.ln() } else { 0.0 };
-        let hard_barrier = |q: &[f64]| -> Option<f64> {
-            let mut f = 0.0;
-            for (j, &qj) in q.iter().enumerate() {
-                let (up, down) = (hhi[j] - qj, qj - hlo[j]);
-                if !(up > 0.0 && down > 0.0) {
-                    return None;
-                }
-                f -= side(up) + side(down);
-            }
-            Some(f)
-        };
-        let mut p = Vec::with_capacity(m);
-        vals(y, &mut p);
-        let worst = p.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
-        // Strictly feasible, with about the central gap 2m/t0 as room.
-        let mut z = worst + (2.0 * m as f64 / t0).min(0.1 * worst + 1e-3);
-        // f(y, z) = t z − Σ ln(z − p_j) − Σ ln(z + p_j).
-        let barrier = |p: &[f64], z: f64, t: f64| -> Option<f64> {
-            let mut f = t * z;
-            for &pj in p {
-                let (lo, hi) = (z - pj, z + pj);
-                if !(lo > 0.0 && hi > 0.0) {
-                    return None;
-                }
-                f -= (lo * hi).ln();
-            }
-            Some(f)
-        };
-        let total = |y: &[f64], p: &[f64], z: f64, t: f64| -> Option<f64> {
-            Some(barrier(p, z, t)? + hard_barrier(&hard_vals(y))?)
-        };
-        let nv = d + 1;
-        let mut t = t0;
-        let mut h = vec![0.0; nv * nv];
-        let mut g = vec![0.0; nv];
-        let mut pt = Vec::with_capacity(m);
-        loop {
-            for _newton in 0..30 {
-                vals(y, &mut p);
-                h.iter_mut().for_each(|v| *v = 0.0);
-                g.iter_mut().for_each(|v| *v = 0.0);
-                g[d] = t;
-                for j in 0..m {
-                    let aj = &a[j * d..(j + 1) * d];
-                    // Constraints z ∓ p: gradients (∓a, 1), weights 1/gap.
-                    let (w1, w2) = (1.0 / (z - p[j]), 1.0 / (z + p[j]));
-                    let (q1, q2) = (w1 * w1, w2 * w2);
-                    let (yy, yz) = (q1 + q2, q2 - q1);
-                    for r in 0..d {
-                        g[r] += (w1 - w2) * aj[r];
-                        let hr = &mut h[r * nv..(r + 1) * nv];
-                        for c in 0..d {
-                            hr[c] += yy * aj[r] * aj[c];
-                        }
-                        hr[d] += yz * aj[r];
-                    }
-                    g[d] -= w1 + w2;
-                    h[d * nv + d] += yy;
-                }
-                // The hard bound: gradients ∓a_h, weights 1/gap.
-                let qh = hard_vals(y);
-                for (j, q) in qh.iter().enumerate() {
-                    let ah = &ha[j * d..(j + 1) * d];
-                    let (w1, w2) = (1.0 / (hhi[j] - q), 1.0 / (q - hlo[j]));
-                    let yy = w1 * w1 + w2 * w2;
-                    for r in 0..d {
-                        g[r] += (w1 - w2) * ah[r];
-                        let hr = &mut h[r * nv..(r + 1) * nv];
-                        for c in 0..d {
-                            hr[c] += yy * ah[r] * ah[c];
-                        }
-                    }
-                }
-                for r in 0..d {
-                    h[d * nv + r] = h[r * nv + d];
-                }
-                let hm = DMatrix::from_row_slice(nv, nv, &h);
-                let ridge = 1e-14 * hm.trace() / nv as f64;
-                let hm = hm + DMatrix::identity(nv, nv) * ridge;
-                let Some(ch) = hm.cholesky() else { break };
-                let gv = DVector::from_column_slice(&g);
-                let step = -ch.solve(&gv);
-                let decrement = -gv.dot(&step);
-                // Below the rounding of f ≈ t z, Newton cannot improve.
-                if !(decrement > 1e-9 * (1.0 + t * z * 1e-6)) {
-                    break;
-                }
-                let f0 = total(y, &p, z, t).unwrap_or(f64::INFINITY);
-                let here: Vec<f64> = y.iter().copied().chain([z]).collect();
-                let mut along = |v: &[f64]| {
-                    vals(&v[..d], &mut pt);
-                    total(&v[..d], &pt, v[d], t)
-                };
-                match backtrack(&mut along, &here, f0, &g, step.as_slice(), 0.25, 60) {
-                    Ok((accepted, _)) => {
-                        y.copy_from_slice(&accepted.x[..d]);
-                        z = accepted.x[d];
-                    }
-                    Err(_) => break,
-                }
-            }
-            // Duality gap of the central point: 2(m + m_h)/t.
-            if 2.0 * (m + hm) as f64 / t < rel_gap * z.max(1e-12) {
-                break;
-            }
-            t *= 20.0;
-        }
-        z
+        epigraph(&a, &b, d, &hard_rows, y, t0, rel_gap, None)
     }
 
     /// A strictly feasible start for |q| ≤ `amax`, as close to `preferred`

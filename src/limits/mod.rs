@@ -11,6 +11,7 @@
 
 pub mod bound;
 pub mod force;
+pub mod lp;
 pub mod minmax;
 pub mod path;
 pub mod roots;

@@ -47,10 +47,7 @@ pub struct RealDoor {
 
 /// The closer file with size k's preload.
 pub fn closer_source(preload: f64) -> Source {
-    let set = Set {
-        key: "door.closer.preload".to_owned(),
-        value: preload,
-    };
+    let set = Set::number("door.closer.preload", preload);
     Source::builtin_with(DOOR_CLOSER_TOML, "params/door-closer.toml", &[set])
 }
 

@@ -210,16 +210,32 @@ fn set_puts_a_value_over_the_params_file_or_says_what_is_wrong() {
     use crate::support::{door_opt, door_opt_json, stderr};
     let v = door_opt_json(&[
         "--params",
-        crate::support::params_path("door-closer.toml").to_str().unwrap(),
+        crate::support::params_path("door-closer.toml")
+            .to_str()
+            .unwrap(),
         "--set",
         "door.closer.preload=26",
         "singular",
         "--json",
     ]);
     assert_eq!(v["holds"][0]["door_load"].as_f64(), Some(26.0), "{v}");
-    let o = door_opt_json(&["--set", "door.closer.preload=5", "optimize", "--base=-0.45,-0.05", "--json", "--starts", "1"]);
+    let o = door_opt_json(&[
+        "--set",
+        "door.closer.preload=5",
+        "optimize",
+        "--base=-0.45,-0.05",
+        "--json",
+        "--starts",
+        "1",
+    ]);
     assert_eq!(o["door"]["closer"]["preload"].as_f64(), Some(5.0));
-    assert!(o["params"].as_str().unwrap().contains("door.closer.preload = 5"), "{o}");
+    assert!(
+        o["params"]
+            .as_str()
+            .unwrap()
+            .contains("door.closer.preload = 5"),
+        "{o}"
+    );
     for (arg, says) in [
         ("door.closr.preload=3", "unknown key `door.closr`"),
         ("door.closer.preload=-3", "must be zero or positive"),

@@ -1,0 +1,185 @@
+//! The epigraph LP of a min–max problem, min z s.t. |a_j·y + b_j| ≤ z,
+//! with hard rows lo_j < h_j·y + c_j < hi_j and an optional proximal term
+//! ρ/2 |y − c|² (a trust region for a linearised, nonlinear min–max): a
+//! log-barrier Newton method from a strictly feasible y.
+
+// Negated comparisons are deliberate: NaN must fail them.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::motion::spline::dot;
+use crate::solve::line_search::backtrack;
+
+/// Hard rows lo_j < a_j·y + b_j < hi_j (a side may be infinite).
+#[derive(Clone, Debug, Default)]
+pub struct HardRows {
+    pub a: Vec<f64>,
+    pub b: Vec<f64>,
+    pub lo: Vec<f64>,
+    pub hi: Vec<f64>,
+}
+
+impl HardRows {
+    pub fn push(&mut self, a: &[f64], b: f64, lo: f64, hi: f64) {
+        self.a.extend_from_slice(a);
+        self.b.push(b);
+        self.lo.push(lo);
+        self.hi.push(hi);
+    }
+}
+
+/// min z s.t. |a_j·y + b_j| ≤ z (rows of length `d` in `a`) and the hard
+/// rows, from y (updated; strictly within the hard rows) and barrier
+/// parameter t0, to a duality gap below `rel_gap`·z; returns z. With
+/// `prox` = (ρ, c) the objective is z + ρ/2 |y − c|².
+#[allow(clippy::too_many_arguments)]
+pub fn epigraph(
+    a: &[f64],
+    b: &[f64],
+    d: usize,
+    hard: &HardRows,
+    y: &mut [f64],
+    t0: f64,
+    rel_gap: f64,
+    prox: Option<(f64, &[f64])>,
+) -> f64 {
+    let m = b.len();
+    let vals = |y: &[f64], out: &mut Vec<f64>| {
+        out.clear();
+        out.extend((0..m).map(|j| dot(&a[j * d..(j + 1) * d], y) + b[j]));
+    };
+    let (ha, hb, hlo, hhi) = (&hard.a, &hard.b, &hard.lo, &hard.hi);
+    let hm = hb.len();
+    let hard_vals = |y: &[f64]| -> Vec<f64> {
+        (0..hm)
+            .map(|j| dot(&ha[j * d..(j + 1) * d], y) + hb[j])
+            .collect()
+    };
+    let side = |gap: f64| if gap.is_finite() { gap.ln() } else { 0.0 };
+    let hard_barrier = |q: &[f64]| -> Option<f64> {
+        let mut f = 0.0;
+        for (j, &qj) in q.iter().enumerate() {
+            let (up, down) = (hhi[j] - qj, qj - hlo[j]);
+            if !(up > 0.0 && down > 0.0) {
+                return None;
+            }
+            f -= side(up) + side(down);
+        }
+        Some(f)
+    };
+    let mut p = Vec::with_capacity(m);
+    vals(y, &mut p);
+    let worst = p.iter().fold(0.0f64, |acc, v| acc.max(v.abs()));
+    // Strictly feasible, with about the central gap 2m/t0 as room.
+    let mut z = worst + (2.0 * m as f64 / t0).min(0.1 * worst + 1e-3);
+    // f(y, z) = t z − Σ ln(z − p_j) − Σ ln(z + p_j).
+    let barrier = |p: &[f64], z: f64, t: f64| -> Option<f64> {
+        let mut f = t * z;
+        for &pj in p {
+            let (lo, hi) = (z - pj, z + pj);
+            if !(lo > 0.0 && hi > 0.0) {
+                return None;
+            }
+            f -= (lo * hi).ln();
+        }
+        Some(f)
+    };
+    // The proximal term ρ/2 |y − c|², in units of z (times t below).
+    let prox_value = |y: &[f64]| -> f64 {
+        prox.map_or(0.0, |(rho, c)| {
+            0.5 * rho * y.iter().zip(c).map(|(a, b)| (a - b) * (a - b)).sum::<f64>()
+        })
+    };
+    let total = |y: &[f64], p: &[f64], z: f64, t: f64| -> Option<f64> {
+        let f = barrier(p, z, t)? + hard_barrier(&hard_vals(y))?;
+        Some(if prox.is_some() {
+            f + t * prox_value(y)
+        } else {
+            f
+        })
+    };
+    let nv = d + 1;
+    let mut t = t0;
+    let mut h = vec![0.0; nv * nv];
+    let mut g = vec![0.0; nv];
+    let mut pt = Vec::with_capacity(m);
+    loop {
+        for _newton in 0..30 {
+            vals(y, &mut p);
+            h.iter_mut().for_each(|v| *v = 0.0);
+            g.iter_mut().for_each(|v| *v = 0.0);
+            g[d] = t;
+            for j in 0..m {
+                let aj = &a[j * d..(j + 1) * d];
+                // Constraints z ∓ p: gradients (∓a, 1), weights 1/gap.
+                let (w1, w2) = (1.0 / (z - p[j]), 1.0 / (z + p[j]));
+                let (q1, q2) = (w1 * w1, w2 * w2);
+                let (yy, yz) = (q1 + q2, q2 - q1);
+                for r in 0..d {
+                    g[r] += (w1 - w2) * aj[r];
+                    let hr = &mut h[r * nv..(r + 1) * nv];
+                    for c in 0..d {
+                        hr[c] += yy * aj[r] * aj[c];
+                    }
+                    hr[d] += yz * aj[r];
+                }
+                g[d] -= w1 + w2;
+                h[d * nv + d] += yy;
+            }
+            // The hard bound: gradients ∓a_h, weights 1/gap.
+            let qh = hard_vals(y);
+            for (j, q) in qh.iter().enumerate() {
+                let ah = &ha[j * d..(j + 1) * d];
+                let (w1, w2) = (1.0 / (hhi[j] - q), 1.0 / (q - hlo[j]));
+                let yy = w1 * w1 + w2 * w2;
+                for r in 0..d {
+                    g[r] += (w1 - w2) * ah[r];
+                    let hr = &mut h[r * nv..(r + 1) * nv];
+                    for c in 0..d {
+                        hr[c] += yy * ah[r] * ah[c];
+                    }
+                }
+            }
+            if let Some((rho, c)) = prox {
+                for r in 0..d {
+                    g[r] += t * rho * (y[r] - c[r]);
+                    h[r * nv + r] += t * rho;
+                }
+            }
+            for r in 0..d {
+                h[d * nv + r] = h[r * nv + d];
+            }
+            let hm = DMatrix::from_row_slice(nv, nv, &h);
+            let ridge = 1e-14 * hm.trace() / nv as f64;
+            let hm = hm + DMatrix::identity(nv, nv) * ridge;
+            let Some(ch) = hm.cholesky() else { break };
+            let gv = DVector::from_column_slice(&g);
+            let step = -ch.solve(&gv);
+            let decrement = -gv.dot(&step);
+            // Below the rounding of f ≈ t z, Newton cannot improve.
+            if !(decrement > 1e-9 * (1.0 + t * z * 1e-6)) {
+                break;
+            }
+            let f0 = total(y, &p, z, t).unwrap_or(f64::INFINITY);
+            let here: Vec<f64> = y.iter().copied().chain([z]).collect();
+            let mut along = |v: &[f64]| {
+                vals(&v[..d], &mut pt);
+                total(&v[..d], &pt, v[d], t)
+            };
+            match backtrack(&mut along, &here, f0, &g, step.as_slice(), 0.25, 60) {
+                Ok((accepted, _)) => {
+                    y.copy_from_slice(&accepted.x[..d]);
+                    z = accepted.x[d];
+                }
+                Err(_) => break,
+            }
+        }
+        // Duality gap of the central point: 2(m + m_h)/t.
+        if 2.0 * (m + hm) as f64 / t < rel_gap * z.max(1e-12) {
+            break;
+        }
+        t *= 20.0;
+    }
+    z
+}
