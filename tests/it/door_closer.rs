@@ -68,16 +68,25 @@ proptest! {
         let x = [p, pd, pdd, b[0], b[1]];
         let k = g.model().kernel_grad(&x);
         let at = |x: [f64; 5]| g.model().torque_force(&x);
+        // Fourth-order central differences (Richardson): with a strong
+        // closer the torques are tens of N m and their third derivatives
+        // large, so the second-order rule's truncation error alone reached
+        // 3e-5 relative at a CI seed's case.
         for j in 0..5 {
-            let h = 1e-5 * x[j].abs().max(1.0);
-            let (mut up, mut dn) = (x, x);
-            up[j] += h;
-            dn[j] -= h;
-            let (a, c) = (at(up), at(dn));
+            let h = 1e-4 * x[j].abs().max(1.0);
+            let shifted = |k: f64| {
+                let mut v = x;
+                v[j] += k * h;
+                at(v)
+            };
+            let (p1, m1, p2, m2) = (shifted(1.0), shifted(-1.0), shifted(2.0), shifted(-2.0));
+            let d4 = |f: &dyn Fn(&generated::TorqueForce<f64>) -> f64| {
+                (8.0 * (f(&p1) - f(&m1)) - (f(&p2) - f(&m2))) / (12.0 * h)
+            };
             for i in 0..2 {
                 for (what, exact, fd) in [
-                    ("τ", k.d_tau[i][j], (a.tau[i] - c.tau[i]) / (2.0 * h)),
-                    ("F", k.d_force[i][j], (a.force[i] - c.force[i]) / (2.0 * h)),
+                    ("τ", k.d_tau[i][j], d4(&|o| o.tau[i])),
+                    ("F", k.d_force[i][j], d4(&|o| o.force[i])),
                 ] {
                     let scale = exact.abs().max(1.0);
                     prop_assert!(
