@@ -80,6 +80,12 @@ impl<K: Kernel> Cost<'_, K> {
         Some(())
     }
 
+    /// τ and ∂τ/∂(φ, φ̇, φ̈) at every node in order (force-limited under a
+    /// limit), None as soon as a node leaves the reachable window.
+    pub fn torque_grads(&self, y: &[f64], f: impl FnMut(usize, &TorqueGrad)) -> Option<()> {
+        self.for_each_torque_grad(y, f)
+    }
+
     /// J(y), or None where the motion leaves the reachable window or the
     /// model gives a non-finite torque.
     pub fn value(&self, y: &[f64]) -> Option<f64> {

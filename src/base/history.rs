@@ -181,7 +181,12 @@ impl<'a, D: Dynamics> Instants<'a, D> {
 }
 
 /// The maximiser of `f` on [lo, hi] (unimodal there) and its value.
-fn golden_max(f: &dyn Fn(f64) -> f64, lo: f64, hi: f64) -> (f64, f64) {
+pub(crate) fn golden_max(f: &dyn Fn(f64) -> f64, lo: f64, hi: f64) -> (f64, f64) {
+    golden_max_to(f, lo, hi, 1e-12)
+}
+
+/// [`golden_max`] to a bracket of `tol`·(1 + |hi|).
+pub(crate) fn golden_max_to(f: &dyn Fn(f64) -> f64, lo: f64, hi: f64, tol: f64) -> (f64, f64) {
     let r = 0.5 * (5f64.sqrt() - 1.0);
     let (mut a, mut b) = (lo, hi);
     let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
@@ -200,7 +205,7 @@ fn golden_max(f: &dyn Fn(f64) -> f64, lo: f64, hi: f64) -> (f64, f64) {
             d = a + r * (b - a);
             fd = f(d);
         }
-        if b - a < 1e-12 * (1.0 + hi.abs()) {
+        if b - a < tol * (1.0 + hi.abs()) {
             break;
         }
     }

@@ -12,13 +12,15 @@
 pub mod history;
 mod starts;
 pub mod status;
+mod torque;
 
-use door_params::{Mechanism, Task};
+use door_params::{ArmLimits, Mechanism, Task};
 
 use crate::cost::Cost;
 use crate::dynamics::reach::{Limit, Reach, Reachability, Where};
 use crate::dynamics::{Base, Dynamics};
 use crate::limits::force::lever;
+use crate::limits::joints::{self, HeadingInterval, OutOfRange};
 use crate::limits::minmax::MinMax;
 use crate::limits::path::{accel_maxima, quantity_maxima};
 use crate::limits::{check_door_stop, ForceLimit, PathBound};
@@ -30,6 +32,8 @@ use crate::solve::{solve, Bounds, Coordinates, Setup, SolveReport, SolverOptions
 use history::sample_at;
 pub use starts::{AUTO_STARTS_WITH_CLOSER, MAX_STARTS, WARPS};
 pub use status::PointStatus;
+pub use torque::TorqueInfo;
+use torque::Unusable;
 
 /// Everything that can be chosen about the optimisation.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -50,6 +54,11 @@ pub struct Options {
     /// Starts per solve, 1 to [`MAX_STARTS`] (see [`starts`]); None: 1 for
     /// a free door, [`AUTO_STARTS_WITH_CLOSER`] with a closer or friction.
     pub starts: Option<usize>,
+    /// The arm's torque limits, joint ranges and base heading.
+    pub arm: ArmLimits,
+    /// Any heading that fits the θ1 range (its interval's middle is
+    /// reported) instead of `arm.base_heading`.
+    pub heading_any: bool,
 }
 
 impl Default for Options {
@@ -63,6 +72,8 @@ impl Default for Options {
             fmax: None,
             door_stop: true,
             starts: None,
+            arm: ArmLimits::default(),
+            heading_any: false,
         }
     }
 }
@@ -81,6 +92,15 @@ pub struct BaseResult {
     pub report: Option<SolveReport>,
     /// Quadrature nodes used.
     pub nodes: usize,
+    /// With a θ1 range: the base headings that keep it (the interval), and
+    /// the one used.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub heading: Option<HeadingInterval>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub heading_used: Option<f64>,
+    /// With torque limits: how much of them the base needs.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub torque: Option<TorqueInfo>,
 }
 
 impl BaseResult {
@@ -106,6 +126,8 @@ pub struct BaseSolver<'a, D: Dynamics> {
     coulomb: f64,
     /// No closer, no friction (the paper's door).
     free_door: bool,
+    mech: Mechanism,
+    task: Task,
     /// The path bounds of the free subspace and of each rest subspace.
     bounds: Feasibility,
     rest_bounds: [Option<Feasibility>; 3],
@@ -203,6 +225,8 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
             force,
             coulomb: mech.friction_coulomb,
             free_door: mech.door_is_free(),
+            mech: *mech,
+            task: *task,
             bounds,
             rest_bounds,
         }
@@ -272,6 +296,7 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
             let first = go(force.map(|(b, start)| Bounds {
                 bounds: vec![b],
                 start,
+                torque: None,
             }));
             if stop.is_none() || self.door_stop_check(&first.phi).is_ok() {
                 return first;
@@ -282,7 +307,11 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
             None => (Vec::new(), cold),
         };
         bounds.extend(stop.into_iter().flatten());
-        go(Some(Bounds { bounds, start }))
+        go(Some(Bounds {
+            bounds,
+            start,
+            torque: None,
+        }))
     }
 
     /// The dense check of the door stop: 0 ≤ φ ≤ φ_T (to 1e−9 rad) at
@@ -342,6 +371,28 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
         Some(Ok(peak))
     }
 
+    /// The joint ranges at a usable base: Ok(heading interval, heading
+    /// used), both None without a θ1 range.
+    fn joint_check(
+        &self,
+        base: Base,
+    ) -> Result<(Option<HeadingInterval>, Option<f64>), OutOfRange> {
+        let arm = &self.opts.arm;
+        if !arm.has_joint_ranges() {
+            return Ok((None, None));
+        }
+        let fixed = (!self.opts.heading_any).then_some(arm.base_heading);
+        let c = joints::check(&self.mech, &self.task, &base, arm, fixed)?;
+        let used = c.heading.map(|iv| {
+            if self.opts.heading_any {
+                iv.middle()
+            } else {
+                arm.base_heading
+            }
+        });
+        Ok((c.heading, used))
+    }
+
     /// None for a usable solution (converged, and verified against every
     /// limit on dense instants), else why not.
     fn verdict(&self, base: Base, rep: &SolveReport) -> Option<String> {
@@ -390,7 +441,11 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
             l.fmax,
             round_up(min_fmax)
         );
-        Some(PointStatus::Infeasible { reason, min_fmax })
+        Some(PointStatus::Infeasible {
+            reason,
+            min_fmax: Some(min_fmax),
+            torque_scale: None,
+        })
     }
 
     pub fn options(&self) -> &Options {
@@ -460,6 +515,9 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
             status,
             report,
             nodes,
+            heading: None,
+            heading_used: None,
+            torque: None,
         };
         if !(base[0].is_finite() && base[1].is_finite()) {
             let reason = "the base coordinates are not finite".to_owned();
@@ -479,6 +537,23 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
             Reach::Usable {
                 margins, interior, ..
             } => {
+                // The joint ranges depend on the base alone.
+                let (heading, heading_used) = match self.joint_check(base) {
+                    Ok(h) => h,
+                    Err(o) => {
+                        let status = PointStatus::OutOfRange {
+                            reason: o.reason,
+                            joint: o.joint,
+                            by: o.by,
+                        };
+                        return result(status, None, None, 0);
+                    }
+                };
+                let result = |status, cost, report, nodes| BaseResult {
+                    heading,
+                    heading_used,
+                    ..result(status, cost, report, nodes)
+                };
                 // No motion at all is feasible: that outranks anything else.
                 if let Some(status) = self.infeasible() {
                     return result(status, None, None, 0);
@@ -514,13 +589,29 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
                     None => self.run_solve(base, &setup, &self.bounds, warm),
                 };
                 let nodes = maps.len();
-                match verdict {
+                let (rep, why, torque) = match self.opts.arm.torque_max {
+                    Some(max) => self.torque_limited(base, &setup, &self.bounds, rep, verdict, max),
+                    None => (rep, verdict.map(Unusable::Failed), None),
+                };
+                let mut r = match why {
                     None => {
                         let cost = rep.cost;
                         result(PointStatus::Ok, cost, Some(rep), nodes)
                     }
-                    Some(reason) => result(PointStatus::Failed { reason }, None, Some(rep), nodes),
-                }
+                    Some(Unusable::Failed(reason)) => {
+                        result(PointStatus::Failed { reason }, None, Some(rep), nodes)
+                    }
+                    Some(Unusable::Torque { reason, scale }) => {
+                        let status = PointStatus::Infeasible {
+                            reason,
+                            min_fmax: None,
+                            torque_scale: Some(scale),
+                        };
+                        result(status, None, None, nodes)
+                    }
+                };
+                r.torque = torque;
+                r
             }
         }
     }

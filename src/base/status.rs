@@ -1,5 +1,5 @@
-//! Per-base-location outcome: `ok | unreachable | singular | infeasible |
-//! unresolved | failed`, each with a reason. Costs travel as `Option<f64>` beside the status, never as
+//! Per-base-location outcome: `ok | unreachable | out_of_range | singular |
+//! infeasible | unresolved | failed`, each with a reason. Costs travel as `Option<f64>` beside the status, never as
 //! NaN or infinity.
 
 use std::fmt;
@@ -20,11 +20,21 @@ pub enum PointStatus {
         reason: String,
         rest_cost: Option<f64>,
     },
-    /// No motion of the spline family keeps ‖F‖ ≤ F_max (Sec. VII): the door's
-    /// inertia alone needs more. `min_fmax` [N] is the smallest limit that
-    /// would do. Feasibility depends on the motion only, so this holds at
-    /// every reachable base alike.
-    Infeasible { reason: String, min_fmax: f64 },
+    /// A joint leaves its range along the knob's arc (whatever the
+    /// motion): `joint` 1 or 2, missed by `by` [rad].
+    OutOfRange { reason: String, joint: u8, by: f64 },
+    /// No motion of the spline family meets the limits. Under ‖F‖ ≤ F_max
+    /// (Sec. VII) the door alone needs more: `min_fmax` [N] is the smallest
+    /// limit that would do (the same at every reachable base). Under the
+    /// torque limits `torque_scale` is the smallest uniform scale s of
+    /// them that some motion meets (s > 1).
+    Infeasible {
+        reason: String,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        min_fmax: Option<f64>,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        torque_scale: Option<f64>,
+    },
     /// Not attempted: resolving the motion here would need more quadrature
     /// nodes than the cap (the knob passes very near the arm's reach limit
     /// mid-motion). Not a solver failure.
@@ -35,11 +45,13 @@ pub enum PointStatus {
 }
 
 impl PointStatus {
-    /// "ok", "unreachable", "singular", "infeasible", "unresolved" or "failed".
+    /// "ok", "unreachable", "out_of_range", "singular", "infeasible",
+    /// "unresolved" or "failed".
     pub fn label(&self) -> &'static str {
         match self {
             PointStatus::Ok => "ok",
             PointStatus::Unreachable { .. } => "unreachable",
+            PointStatus::OutOfRange { .. } => "out_of_range",
             PointStatus::Singular { .. } => "singular",
             PointStatus::Infeasible { .. } => "infeasible",
             PointStatus::Unresolved { .. } => "unresolved",
@@ -52,6 +64,7 @@ impl PointStatus {
         match self {
             PointStatus::Ok => None,
             PointStatus::Unreachable { reason }
+            | PointStatus::OutOfRange { reason, .. }
             | PointStatus::Singular { reason, .. }
             | PointStatus::Infeasible { reason, .. }
             | PointStatus::Unresolved { reason }

@@ -102,6 +102,13 @@ pub struct SolveArgs {
     /// Let the door pass its frame (φ < 0) and overshoot φ_T: no door stop.
     #[arg(long)]
     pub no_door_stop: bool,
+    /// Joint torque limits |τ1| ≤ A, |τ2| ≤ B [N m] (over arm.torque_max).
+    #[arg(long, value_name = "A,B", allow_hyphen_values = true)]
+    pub tau_max: Option<String>,
+    /// The base's heading [rad] (over task.base_heading), or `any`: any
+    /// heading that fits the θ1 range (its interval's middle is used).
+    #[arg(long, value_name = "RAD|any", allow_hyphen_values = true)]
+    pub heading: Option<String>,
 }
 
 #[derive(Args, Debug)]

@@ -70,6 +70,7 @@ impl Setup {
         let kind = evaluator_kind(c);
         let evaluator = Evaluator::new(kind, &source.file.mechanism);
         let options = Options {
+            arm: source.file.limits,
             kind: match c.spline {
                 None | Some(SplineArg::Quintic) => SplineKind::Quintic,
                 Some(SplineArg::Cubic) => SplineKind::Cubic,
@@ -87,6 +88,38 @@ impl Setup {
     pub fn apply(&mut self, a: &SolveArgs) -> CmdResult {
         self.options.fmax = check_fmax(a.fmax.as_deref())?;
         self.options.door_stop = !a.no_door_stop;
+        if let Some(t) = &a.tau_max {
+            let parts: Vec<&str> = t.split(',').collect();
+            let vals: Vec<Option<f64>> = parts
+                .iter()
+                .map(|p| {
+                    p.trim()
+                        .parse::<f64>()
+                        .ok()
+                        .filter(|v| v.is_finite() && *v > 0.0)
+                })
+                .collect();
+            match vals.as_slice() {
+                [Some(a), Some(b)] => self.options.arm.torque_max = Some([*a, *b]),
+                _ => {
+                    return Err(usage(anyhow!(
+                    "--tau-max {t:?}: need two positive numbers A,B [N m], e.g. --tau-max 1.8,3.5"
+                )))
+                }
+            }
+        }
+        match a.heading.as_deref().map(str::trim) {
+            None => {}
+            Some("any") => self.options.heading_any = true,
+            Some(h) => match h.parse::<f64>() {
+                Ok(v) if v.is_finite() => self.options.arm.base_heading = v,
+                _ => {
+                    return Err(usage(anyhow!(
+                        "--heading {h:?}: need an angle in rad or `any`"
+                    )))
+                }
+            },
+        }
         self.options.starts = match a.starts.as_deref() {
             None => None,
             Some(t) => match t.trim().parse::<usize>() {
@@ -116,6 +149,35 @@ impl Setup {
             None => format!("{} starts per solve", door::base::AUTO_STARTS_WITH_CLOSER),
         };
         format!("door: {}; {stop}; {starts}", m.door_model())
+    }
+
+    /// The arm's limits, one line.
+    pub fn describe_arm(&self) -> String {
+        let a = &self.options.arm;
+        let torque = match a.torque_max {
+            Some([t1, t2]) => format!("|tau1| <= {t1} N m, |tau2| <= {t2} N m"),
+            None => "no torque limits".to_owned(),
+        };
+        let range = |k: usize| {
+            if a.joint_min[k].is_finite() || a.joint_max[k].is_finite() {
+                format!(
+                    "theta{} in [{}, {}] rad",
+                    k + 1,
+                    a.joint_min[k],
+                    a.joint_max[k]
+                )
+            } else {
+                format!("theta{} unlimited", k + 1)
+            }
+        };
+        let heading = if !a.has_joint_ranges() {
+            String::new()
+        } else if self.options.heading_any {
+            "; base heading: any that fits".to_owned()
+        } else {
+            format!("; base heading {} rad", a.base_heading)
+        };
+        format!("arm: {torque}; {}, {}{heading}", range(0), range(1))
     }
 
     /// The evaluator's name.
@@ -153,8 +215,22 @@ impl Setup {
             "door": door_json(&self.source.file.mechanism),
             "door_stop": self.options.door_stop,
             "starts": self.options.starts,
+            "arm": arm_json(&self.options),
         })
     }
+}
+
+/// The arm's limits as JSON (null where unlimited).
+fn arm_json(o: &Options) -> serde_json::Value {
+    let a = &o.arm;
+    let fin = |v: f64| v.is_finite().then_some(v);
+    serde_json::json!({
+        "torque_max": a.torque_max,
+        "joint_min": a.joint_min.map(fin),
+        "joint_max": a.joint_max.map(fin),
+        "base_heading": (!o.heading_any).then_some(a.base_heading),
+        "heading_any": o.heading_any,
+    })
 }
 
 /// The door model as JSON: free, or its closer and friction numbers.

@@ -112,6 +112,7 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
         } else {
             let _ = writeln!(out, "{}", setup.describe());
             let _ = writeln!(out, "{}", setup.describe_door());
+            let _ = writeln!(out, "{}", setup.describe_arm());
             if let Some(f) = fmax {
                 let _ = writeln!(
                     out,
@@ -120,7 +121,7 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
                     opt.min_fmax().unwrap_or(f64::NAN)
                 );
             }
-            let listed: Vec<String> = ["ok", "unreachable", "singular", "infeasible", "unresolved", "failed"]
+            let listed: Vec<String> = ["ok", "unreachable", "out_of_range", "singular", "infeasible", "unresolved", "failed"]
                 .iter()
                 .map(|l| format!("{} {l}", summary.count(l)))
                 .collect();
@@ -199,6 +200,14 @@ fn point_json(p: &BaseResult) -> serde_json::Value {
     };
     let mut v = json!({"x": p.x, "y": p.y, "cost": p.cost, "status": p.status.label(),
            "reason": p.status.reason(), "rest_cost": rest_cost});
+    if let Some(t) = &p.torque {
+        v["torque_scale"] = json!(t.scale);
+        v["torque_peak"] = json!(t.peak);
+    }
+    if let Some(h) = &p.heading {
+        v["heading"] = json!([h.lo, h.hi]);
+        v["heading_used"] = json!(p.heading_used);
+    }
     // Multi-start solves (a door with a closer) say how their starts ended.
     if let Some(s) = p.report.as_ref().and_then(|r| r.starts.as_ref()) {
         v["starts"] = json!(s);

@@ -69,6 +69,9 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
                 "grad_evals": report.map(|rep| rep.grad_evals),
                 "stop": report.map(|rep| &rep.stop),
                 "starts_summary": report.and_then(|rep| rep.starts.as_ref()),
+                "torque": r.torque,
+                "heading": r.heading,
+                "heading_used": r.heading_used,
                 "peak_force_norm": pk.and_then(|p| p.force).map(|f| f.0),
                 "peak_force_norm_t": pk.and_then(|p| p.force).map(|f| f.1),
                 "peak_joint_torque": pk.and_then(|p| p.torque).map(|f| f.0),
@@ -83,12 +86,28 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
             println!("base ({}, {}) m", num(base[0]), num(base[1]));
             println!("{}", setup.describe());
             println!("{}", setup.describe_door());
+            println!("{}", setup.describe_arm());
             if let Some(f) = fmax {
                 println!(
                     "force limit: |F| <= F_max = {f} N (the smallest feasible F_max for these \
                      splines is {:.4} N)",
                     opt.min_fmax().unwrap_or(f64::NAN)
                 );
+            }
+            if let Some(iv) = &r.heading {
+                if iv.any() {
+                    println!("base heading: any keeps theta1 in range");
+                } else {
+                    println!(
+                        "base heading: theta1 stays in range for headings in [{:.4}, {:.4}] rad (+ 2 pi k); using {:.4} rad",
+                        iv.lo,
+                        iv.hi,
+                        r.heading_used.unwrap_or(f64::NAN)
+                    );
+                }
+            }
+            if let Some(t) = &r.torque {
+                println!("torque: {}", torque_text(t));
             }
             println!("status: {}", r.status);
             if let Some(cost) = r.cost {
@@ -211,4 +230,28 @@ pub fn starts_text(s: &door::solve::StartSpread) -> String {
         "{} ran, {} usable{range}; kept the end from the {} start",
         s.count, s.usable, s.winner
     )
+}
+
+/// "the least-torque motion needs 0.83× the limits (17 % to spare); this motion peaks at 0.97×".
+pub fn torque_text(t: &door::base::TorqueInfo) -> String {
+    let need = if t.scale < 1.0 {
+        format!(
+            "the least-torque motion needs {:.4}x the torque limits ({:.1} % of the limit to spare, joint {} at t = {:.4} s)",
+            t.scale,
+            100.0 * (1.0 - t.scale),
+            t.scale_joint,
+            t.scale_t
+        )
+    } else {
+        format!(
+            "needs {:.4}x the torque limits (joint {} at t = {:.4} s)",
+            t.scale, t.scale_joint, t.scale_t
+        )
+    };
+    match (t.peak, t.peak_joint, t.peak_t) {
+        (Some(p), Some(j), Some(at)) => {
+            format!("{need}; the reported motion peaks at {p:.4}x (joint {j} at t = {at:.4} s)")
+        }
+        _ => need,
+    }
 }

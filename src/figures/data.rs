@@ -21,6 +21,9 @@ pub enum CellStatus {
     Unresolved,
     /// No motion satisfies the constraints (e.g. the joint-force limit).
     Infeasible,
+    /// A joint leaves its range along the knob's arc.
+    #[serde(rename = "out_of_range")]
+    OutOfRange,
 }
 
 /// Optimal cost over a rectangular grid of base locations (Fig. 2, Fig. 3).

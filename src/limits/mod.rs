@@ -11,10 +11,13 @@
 
 pub mod bound;
 pub mod force;
+pub mod joints;
 pub mod lp;
 pub mod minmax;
 pub mod path;
 pub mod roots;
+pub mod torque;
+pub mod torque_scale;
 
 pub use bound::{check_door_stop, BoundKind, PathBound};
 pub use force::{ForceLimit, Limited};

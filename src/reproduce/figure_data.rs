@@ -48,6 +48,7 @@ pub fn cell_status(label: &str) -> CellStatus {
         "singular" => CellStatus::Singular,
         "infeasible" => CellStatus::Infeasible,
         "unresolved" => CellStatus::Unresolved,
+        "out_of_range" => CellStatus::OutOfRange,
         _ => CellStatus::Failed,
     }
 }

@@ -18,7 +18,9 @@ use std::cell::Cell;
 use crate::cost::Cost;
 use crate::dynamics::Kernel;
 use crate::limits::path::Samples;
+use crate::limits::torque::{MaximaFn, TorqueSamples};
 use crate::limits::PathBound;
+use crate::motion::{SplineMap, Subspace};
 
 use super::coords::Coordinates;
 use super::precondition::preconditioner;
@@ -26,12 +28,31 @@ use super::quasi_newton::{self, InitialHessian, Settings};
 use super::{inverse_hessian, stop_reason, Motion, Scratch, SolverOptions, StopReason};
 
 /// The path constraints of a limited solve, each held strictly.
-#[derive(Clone, Debug)]
+#[derive(Clone)]
 pub struct Bounds<'a> {
     pub bounds: Vec<&'a PathBound>,
     /// Strictly within every bound (subspace coordinates y): the cold start.
     pub start: &'a [f64],
+    /// The arm's torque limits, if any.
+    pub torque: Option<TorqueBound<'a>>,
 }
+
+/// The torque limits of a solve: the barrier's first instants, and the
+/// motion's local maxima of |τ_i|/m_i (exactly, between any instants) for
+/// the exchange and the restoration.
+#[derive(Clone)]
+pub struct TorqueBound<'a> {
+    pub samples: TorqueSamples,
+    /// (t, joint index, ratio) of y's motion, largest first; None where
+    /// the model has no finite torque.
+    pub maxima: MaximaFn<'a>,
+    pub map: &'a SplineMap,
+    pub sub: &'a Subspace,
+}
+
+/// At most this many of the largest local maxima join the torque
+/// instants per exchange.
+const TORQUE_EXCHANGE: usize = 8;
 
 impl Bounds<'_> {
     /// Strictly within every bound, with `WALL_SLACK` to spare.
@@ -40,8 +61,15 @@ impl Bounds<'_> {
     }
 }
 
-/// The barrier term of an evaluation: each bound's instants, and μ.
-pub type Barrier<'a> = Option<(&'a [Samples], f64)>;
+/// The barrier term of an evaluation: each path bound's instants, the
+/// torque instants, and μ.
+#[derive(Clone, Copy)]
+pub struct Terms<'a> {
+    pub paths: &'a [Samples],
+    pub torque: Option<&'a TorqueSamples>,
+    pub mu: f64,
+}
+pub type Barrier<'a> = Option<Terms<'a>>;
 
 /// Barrier weights: from `MU_START`, times `MU_FACTOR` per stage, down to
 /// `MU_END` (relative to J/J₀ ≈ 1, so the barrier's bias on J is about
@@ -75,8 +103,9 @@ pub struct Staged {
     pub iterations: u64,
     pub evaluations: u64,
     pub stop: StopReason,
-    /// Each bound's barrier instants at the end.
+    /// Each bound's barrier instants at the end, and the torque ones.
     pub samples: Vec<Samples>,
+    pub torque: Option<TorqueSamples>,
 }
 
 /// Runs the barrier stages from the strictly feasible `x0`.
@@ -125,6 +154,59 @@ pub fn stages<K: Kernel>(
         }
         far
     };
+    // The torque instants: uniform, and the start's maxima.
+    let mut tsamp: Option<TorqueSamples> = bound.torque.as_ref().map(|tb| {
+        let more: Vec<f64> = (tb.maxima)(&y0)
+            .unwrap_or_default()
+            .iter()
+            .take(TORQUE_EXCHANGE)
+            .map(|m| m.0)
+            .collect();
+        tb.samples.with(tb.map, tb.sub, &more)
+    });
+    // The torque exchange: the largest local maxima join the instants,
+    // then x moves towards the start until no instant is too near the
+    // limit (below).
+    let torque_step = |ts: &mut Option<TorqueSamples>, x: Vec<f64>| -> (Vec<f64>, bool) {
+        let (Some(tb), Some(cur)) = (&bound.torque, ts.as_mut()) else {
+            return (x, false);
+        };
+        let y = y_of(&x);
+        let Some(maxima) = (tb.maxima)(&y) else {
+            return (x, false);
+        };
+        let exact = maxima.first().map_or(0.0, |m| m.2);
+        let sampled = cur.ratio(cost, &y).unwrap_or(f64::INFINITY);
+        let far = exact - sampled > EXCHANGE_TOL;
+        let times: Vec<f64> = maxima.iter().take(TORQUE_EXCHANGE).map(|m| m.0).collect();
+        *cur = cur.with(tb.map, tb.sub, &times);
+        // The new instants sit at the exact maxima. They may lie nearer the
+        // limit than the instants the run balanced, but no more than
+        // halfway from those to it: the barrier stays moderate there, and
+        // the motion keeps what the run gained (the maxima move as the
+        // motion does, so a stricter target would undo every run).
+        let target = (sampled + 0.5 * (1.0 - sampled)).min(1.0 - WALL_SLACK);
+        let ok = |y: &[f64]| cur.ratio(cost, y).is_some_and(|r| r <= target);
+        if ok(&y) {
+            return (x, far);
+        }
+        let at = |lam: f64| -> Vec<f64> {
+            y.iter()
+                .zip(bound.start)
+                .map(|(a, b)| a + lam * (b - a))
+                .collect()
+        };
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..50 {
+            let mid = 0.5 * (lo + hi);
+            if ok(&at(mid)) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        (coords.to_x(&at(hi)), far)
+    };
     let (mut x, mut it, mut evals) = (x0, 0u64, 1u64);
     let mut stop = StopReason::NoFreeParameters;
     let (mut stage, mut extra) = (0, 0);
@@ -138,7 +220,11 @@ pub fn stages<K: Kernel>(
         };
         let mut failed_start = false;
         for _round in 0..ROUNDS {
-            let barrier: Barrier<'_> = Some((&samples, mu));
+            let barrier: Barrier<'_> = Some(Terms {
+                paths: &samples,
+                torque: tsamp.as_ref(),
+                mu,
+            });
             let t = preconditioner(cost, coords, &x, inv_scale, barrier);
             let mut problem = Motion {
                 cost,
@@ -166,9 +252,10 @@ pub fn stages<K: Kernel>(
             // the barrier's domain, no nearer the limit than the instants
             // the run balanced: restore that first.
             let x_run = restore(coords, bound, &samples, run.x.clone());
-            x = x_run;
             stop = stop_reason(run.stop);
-            let far = exchange(&mut samples, &x);
+            let (x_t, far_t) = torque_step(&mut tsamp, x_run);
+            x = x_t;
+            let far = exchange(&mut samples, &x) | far_t;
             if !far || stop == StopReason::MaxIterations {
                 break;
             }
@@ -187,7 +274,9 @@ pub fn stages<K: Kernel>(
         );
         // The last stage runs again while the exact maximisers were far
         // above the sampled max.
-        let far = exchange(&mut samples, &x);
+        let (x_t, far_t) = torque_step(&mut tsamp, x);
+        x = x_t;
+        let far = exchange(&mut samples, &x) | far_t;
         let again = last && go_on && far && extra < EXTRA_FINAL_STAGES;
         if !last && !go_on {
             break;
@@ -204,6 +293,7 @@ pub fn stages<K: Kernel>(
         evaluations: evals,
         stop,
         samples,
+        torque: tsamp,
     }
 }
 

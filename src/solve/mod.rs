@@ -27,7 +27,7 @@ use crate::dynamics::{Base, Kernel};
 use crate::limits::ForceLimit;
 use crate::motion::{NodeMaps, SplineMap, Subspace};
 
-pub use barrier::Bounds;
+pub use barrier::{Bounds, TorqueBound};
 pub use coords::Coordinates;
 
 use barrier::Barrier;
@@ -183,16 +183,20 @@ fn eval_x<K: Kernel>(
     let Scratch { y, s, gy } = sc;
     coords.to_y(x, y, s);
     let mut extra = None;
-    if let Some((families, mu)) = barrier {
+    if let Some(terms) = barrier {
         // First: it is cheap, and outside its domain the model is not needed.
         let mut gb = vec![0.0; y.len()];
         let mut b = 0.0;
         let mut gf = vec![0.0; y.len()];
-        for samples in families {
+        for samples in terms.paths {
             b += samples.barrier(y, &mut gf)?;
             gb.iter_mut().zip(&gf).for_each(|(g, v)| *g += v);
         }
-        extra = Some((mu * b, gb, mu));
+        if let Some(ts) = terms.torque {
+            b += ts.barrier(cost, y, 1.0, &mut gf)?.0;
+            gb.iter_mut().zip(&gf).for_each(|(g, v)| *g += v);
+        }
+        extra = Some((terms.mu * b, gb, terms.mu));
     }
     let j = cost.value_grad(y, gy)?;
     coords.pull_back(y, s, gy, gx);
@@ -306,7 +310,7 @@ pub fn solve<K: Kernel>(
         return report(x0, Some(j0), StopReason::NoFreeParameters, 0, 1, Some(0.0));
     }
     let inv_scale = 1.0 / j0;
-    let (x, it, evals, stop, samples) = match &bound {
+    let (x, it, evals, stop, samples, torque) = match &bound {
         None => {
             let t = precondition::preconditioner(&cost, &coords, &x0, inv_scale, None);
             let mut problem = Motion {
@@ -332,8 +336,9 @@ pub fn solve<K: Kernel>(
                     run.evaluations,
                     stop_reason(run.stop),
                     None,
+                    None,
                 ),
-                None => (x0, 0, 1, StopReason::InfeasibleStart, None),
+                None => (x0, 0, 1, StopReason::InfeasibleStart, None, None),
             }
         }
         Some(b) => {
@@ -344,12 +349,17 @@ pub fn solve<K: Kernel>(
                 out.evaluations,
                 out.stop,
                 Some(out.samples),
+                out.torque,
             )
         }
     };
     // Re-evaluate the reported point exactly (never trust a cached scaled
     // value): J without the barrier, the gradient of the last objective.
-    let final_barrier: Barrier<'_> = samples.as_deref().map(|s| (s, barrier::MU_END));
+    let final_barrier: Barrier<'_> = samples.as_deref().map(|s| barrier::Terms {
+        paths: s,
+        torque: torque.as_ref(),
+        mu: barrier::MU_END,
+    });
     let mut gx = vec![0.0; dim];
     let mut sc = Scratch::new(dim, coords.n_knots);
     let mut gy = vec![0.0; dim];

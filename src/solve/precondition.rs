@@ -39,11 +39,14 @@ pub fn preconditioner<K: Kernel>(
     let k = DMatrix::from_row_slice(d, d, &coords.jacobian(&y, &s));
     let mut hy = DMatrix::from_row_slice(d, d, &hy) * inv_scale;
     // The barrier's stiff directions near the bound (Gauss–Newton part).
-    if let Some((families, mu)) = barrier {
-        for samples in families {
+    if let Some(terms) = barrier {
+        for samples in terms.paths {
             if let Some(h) = samples.hessian(&y) {
-                hy += DMatrix::from_row_slice(d, d, &h) * mu;
+                hy += DMatrix::from_row_slice(d, d, &h) * terms.mu;
             }
+        }
+        if let Some(h) = terms.torque.and_then(|ts| ts.hessian(cost, &y)) {
+            hy += DMatrix::from_row_slice(d, d, &h) * terms.mu;
         }
     }
     let mut hx = k.transpose() * hy * &k;

@@ -94,7 +94,12 @@ fn an_impossible_limit_is_infeasible_with_the_smallest_limit_that_would_do() {
         with_opt(kind, Some(fmax), |solve| {
             for b in BASES {
                 let s = solve(&b);
-                let PointStatus::Infeasible { reason, min_fmax } = &s.status else {
+                let PointStatus::Infeasible {
+                    reason,
+                    min_fmax: Some(min_fmax),
+                    torque_scale: None,
+                } = &s.status
+                else {
                     panic!("{kind:?} {b:?}: {}", s.status);
                 };
                 assert!(s.cost.is_none() && reason.contains("smallest F_max"));

@@ -4,6 +4,7 @@
 
 mod support;
 
+mod arm_limits;
 mod cli_errors;
 mod cli_grid;
 mod cli_newcomer;
@@ -11,6 +12,7 @@ mod cli_reproduce;
 mod degenerate_vi_a;
 mod door_closer;
 mod door_stop;
+
 mod energy_vi_b;
 mod figures_draw;
 mod figures_map;

@@ -24,8 +24,9 @@ pub(super) struct Look {
 }
 
 /// Statuses in legend order.
-pub(super) const STATUSES: [CellStatus; 5] = [
+pub(super) const STATUSES: [CellStatus; 6] = [
     CellStatus::Unreachable,
+    CellStatus::OutOfRange,
     CellStatus::Singular,
     CellStatus::Infeasible,
     CellStatus::Failed,
@@ -51,6 +52,10 @@ pub(super) fn look(s: CellStatus) -> Look {
         CellStatus::Failed => Look {
             symbol: Some(("!", WHITE)),
             ..plain(RGBColor(190, 30, 60), "solver failed")
+        },
+        CellStatus::OutOfRange => Look {
+            hatch: true,
+            ..plain(RGBColor(190, 210, 235), "joint out of range")
         },
         CellStatus::Unresolved => Look {
             symbol: Some(("?", BLACK)),
