@@ -87,10 +87,10 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
             _ => None,
         };
         let elapsed = start.elapsed().as_secs_f64();
-        let counts: serde_json::Map<String, serde_json::Value> = summary
-            .counts
+        // Every status, 0 where none.
+        let counts: serde_json::Map<String, serde_json::Value> = STATUS_LABELS
             .iter()
-            .map(|(l, k)| ((*l).to_owned(), json!(k)))
+            .map(|l| ((*l).to_owned(), json!(summary.count(l))))
             .collect();
         if a.json {
             let mut v = setup.run_json();
@@ -100,6 +100,7 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
                     "x": r.x, "y": r.y, "cost": r.cost, "iterations": r.iterations,
                     "stop": r.stop, "grad_norm": r.grad_norm})),
                 "lowest_rest_cost": lowest_rest.map(|(c, b)| json!({"x": b[0], "y": b[1], "rest_cost": c})),
+                "least_torque": summary.least_torque.map(|(s, b)| json!({"x": b[0], "y": b[1], "scale": s})),
                 "counts": counts,
                 "min_fmax": opt.min_fmax(),
                 "grid": {"x": [x.0, x.1], "y": [y.0, y.1], "step": step, "points": n},
@@ -121,7 +122,7 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
                     opt.min_fmax().unwrap_or(f64::NAN)
                 );
             }
-            let listed: Vec<String> = ["ok", "unreachable", "out_of_range", "singular", "infeasible", "unresolved", "failed"]
+            let listed: Vec<String> = STATUS_LABELS
                 .iter()
                 .map(|l| format!("{} {l}", summary.count(l)))
                 .collect();
@@ -130,6 +131,18 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
                 "grid x {}:{} y {}:{} step {}: {n} points ({}) in {elapsed:.3} s",
                 num(x.0), num(x.1), num(y.0), num(y.1), num(step), listed.join(", ")
             );
+            if let Some((s, b)) = summary.least_torque {
+                let what = if s < 1.0 {
+                    format!("{:.1} % of the torque limits to spare", 100.0 * (1.0 - s))
+                } else {
+                    format!("needs {s:.4}x the torque limits")
+                };
+                let _ = writeln!(
+                    out,
+                    "least torque: s = {s:.4} at ({:.4}, {:.4}) m ({what}; s < 1 where the arm can open the door)",
+                    b[0], b[1]
+                );
+            }
             match &best {
                 Some(b) => {
                     let _ = writeln!(
@@ -166,6 +179,17 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
     })
 }
 
+/// Every point status, in the order the output lists them.
+const STATUS_LABELS: [&str; 7] = [
+    "ok",
+    "unreachable",
+    "out_of_range",
+    "singular",
+    "infeasible",
+    "unresolved",
+    "failed",
+];
+
 /// One grid rule for the exit code: 0 when the grid has a best point; 2
 /// when no point can reach the knob (the region is bad input); 1 otherwise.
 fn exit_status(summary: &GridSummary, spec: &GridSpec) -> CmdResult {
@@ -184,8 +208,16 @@ fn exit_status(summary: &GridSummary, spec: &GridSpec) -> CmdResult {
         )));
     }
     if summary.count("infeasible") > 0 {
+        let least = match summary.least_torque {
+            Some((s, b)) if s >= 1.0 => format!(
+                "; the least torque any base needs is {s:.4}x the torque limits, at ({}, {})",
+                num(b[0]),
+                num(b[1])
+            ),
+            _ => String::new(),
+        };
         return Err(runtime(anyhow!(
-            "infeasible at every usable base: no motion of these splines meets the limits"
+            "infeasible at every usable base: no motion of these splines meets the limits{least}"
         )));
     }
     Err(runtime(anyhow!(

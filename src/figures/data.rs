@@ -50,6 +50,20 @@ pub struct CostMap {
     /// Figure files written before it existed load without it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub door: Option<Door>,
+    /// A level drawn bold and named in the legend (e.g. s = 1, where the
+    /// torque limits are just met).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub boundary: Option<Boundary>,
+    /// The optimum's name on the map; "optimum" when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub optimum_label: Option<String>,
+}
+
+/// A bold level of a cost map.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Boundary {
+    pub value: f64,
+    pub label: String,
 }
 
 /// The door as drawn on a cost map: hinge at the origin, the door along

@@ -36,6 +36,67 @@ pub fn cost_map(
         cost_label: "J".to_owned(),
         unit: "N²·m²·s".to_owned(),
         door,
+        boundary: None,
+        optimum_label: None,
+    })
+}
+
+/// The torque scale s over a grid solved with torque limits: the least
+/// uniform scale of the limits some motion meets at each base, coloured
+/// at every base that has one (within the limits or not), the contour
+/// s = 1 bold, and the best feasible base (the least-torque one when none
+/// is feasible). None without torque scales.
+pub fn torque_map(
+    title: &str,
+    g: &GridResult,
+    s: Option<Base>,
+    door: Option<Door>,
+) -> Option<CostMap> {
+    let (nx, ny) = g.spec.shape().ok()?;
+    let x = (0..nx).map(|i| g.spec.point(i, 0)[0]).collect();
+    let y = (0..ny).map(|j| g.spec.point(0, j)[1]).collect();
+    let mut cost = vec![vec![None; nx]; ny];
+    let mut status = vec![vec![CellStatus::Failed; nx]; ny];
+    let mut least: Option<(f64, Base)> = None;
+    for (k, p) in g.points.iter().enumerate() {
+        let (i, j) = (k % nx, k / nx);
+        match p.torque.map(|t| t.scale).filter(|v| v.is_finite()) {
+            Some(sc) => {
+                cost[j][i] = Some(sc);
+                status[j][i] = CellStatus::Ok;
+                if least.is_none_or(|(v, _)| sc < v) {
+                    least = Some((sc, p.base()));
+                }
+            }
+            None => status[j][i] = cell_status(p.status.label()),
+        }
+    }
+    let (optimum, label) = match g.best() {
+        Some(b) => (
+            b.base(),
+            format!("best feasible base, J = {:.3}", b.cost.unwrap_or(f64::NAN)),
+        ),
+        None => {
+            let (v, b) = least?;
+            (b, format!("least torque, s = {v:.3}"))
+        }
+    };
+    Some(CostMap {
+        title: title.to_owned(),
+        x,
+        y,
+        cost,
+        status,
+        optimum,
+        singular_location: s,
+        cost_label: "s".to_owned(),
+        unit: String::new(),
+        door,
+        boundary: Some(crate::figures::Boundary {
+            value: 1.0,
+            label: "s = 1 (limits just met)".to_owned(),
+        }),
+        optimum_label: Some(label),
     })
 }
 
@@ -131,6 +192,28 @@ pub fn torques(title: &str, h: &[Instant]) -> TimeHistory {
         x_label: None,
         markers: false,
     }
+}
+
+/// τ₁ and τ₂ of each case, one panel per joint, against the limits ±m_i.
+pub fn torques_limited(title: &str, cases: &[Case<'_>], max: [f64; 2]) -> TimeHistory {
+    let mut h = by_case(
+        title,
+        cases,
+        &[
+            ("τ₁", "N·m", |i| i.tau.map_or(f64::NAN, |t| t[0])),
+            ("τ₂", "N·m", |i| i.tau.map_or(f64::NAN, |t| t[1])),
+        ],
+    );
+    for (k, axis) in ["τ₁", "τ₂"].iter().enumerate() {
+        for sign in [1.0, -1.0] {
+            h.hlines.push(HLine {
+                label: format!("±{} N·m", max[k]),
+                value: sign * max[k],
+                axis: (*axis).to_owned(),
+            });
+        }
+    }
+    h
 }
 
 /// The force F = [F₁, F₂] the arm applies to the door at Joint 3, and

@@ -1,6 +1,7 @@
 //! `door-opt reproduce`: every experiment of the paper, with the rows of
 //! the summary and the data of every figure.
 
+pub mod actuator;
 pub mod figure_data;
 pub mod real_doors;
 pub mod rows;
@@ -25,7 +26,10 @@ use crate::search::{fine_spec, refine, solve_grid, GridOptions, GridResult, Grid
 use crate::search::{RefineOptions, Refined};
 use crate::singular::{singular_report, SingularReport};
 
-use figure_data::{cost_map, door_angle, forces, poses, real_doors_sweep, torques};
+use actuator::{actuator_limits, ActuatorLimits};
+use figure_data::{
+    cost_map, door_angle, forces, poses, real_doors_sweep, torque_map, torques, torques_limited,
+};
 use real_doors::{real_doors, RealDoor, SHOWN_SIZE};
 use rows::{summary_rows, Results, PAPER_BASE};
 use summary::Summary;
@@ -183,6 +187,8 @@ pub struct Reproduction {
     pub singular: SingularReport,
     /// The paper's arm and door with EN 1154 closers of sizes 1–4.
     pub real_doors: Vec<RealDoor>,
+    /// The paper's arm with torque limits below its optimum's peaks.
+    pub actuator_limits: ActuatorLimits,
     #[serde(skip)]
     pub figures: FigureSet,
 }
@@ -380,6 +386,7 @@ fn run<D: Dynamics, L: Dynamics>(
         .best()
         .and_then(|b| refined_peaks(&limited, b, Some(FMAX)));
     let doors = real_doors(make, base_opts, SAMPLES);
+    let act = actuator_limits(make, (&f.mechanism, &f.task), &COARSE, base_opts, SAMPLES);
     let rows = summary_rows(&Results {
         paper: &paper,
         cubic: &cubic_s,
@@ -394,7 +401,14 @@ fn run<D: Dynamics, L: Dynamics>(
         rest_at_s,
         printed_i1: printed_j,
         real_doors: &doors,
+        actuator: &act,
     });
+    actuator_figures(
+        &mut figures,
+        &act,
+        s_loc,
+        paper_door_of(&f.mechanism, &f.task),
+    );
     real_door_figures(
         &mut figures,
         &doors,
@@ -481,7 +495,69 @@ fn run<D: Dynamics, L: Dynamics>(
         approach,
         singular,
         real_doors: doors,
+        actuator_limits: act,
         figures,
+    }
+}
+
+fn paper_door_of(
+    m: &door_params::Mechanism,
+    t: &door_params::Task,
+) -> Option<crate::figures::Door> {
+    Some(crate::figures::Door {
+        length: m.l3,
+        final_angle: t.final_angle,
+    })
+}
+
+/// The actuator-limits figures: the torque scale over the base plane
+/// (coarse, near S, with a closer) and the limited motion's torques
+/// against the limits.
+fn actuator_figures(
+    figures: &mut FigureSet,
+    act: &ActuatorLimits,
+    s_loc: Option<Base>,
+    door: Option<crate::figures::Door>,
+) {
+    let lim = format!(
+        "|τ₁| ≤ {} N·m, |τ₂| ≤ {} N·m",
+        act.torque_max[0], act.torque_max[1]
+    );
+    for (stem, title, g) in [
+        (
+            "torque_scale_map",
+            format!("Torque needed to open the door from here, s (limits {lim})"),
+            &act.coarse,
+        ),
+        (
+            "torque_scale_near_s",
+            format!("Torque needed near S, s (limits {lim})"),
+            &act.near_s,
+        ),
+        (
+            "torque_scale_closer",
+            format!("Torque needed with a size 2 closer, s (limits {lim})"),
+            &act.closer,
+        ),
+    ] {
+        if let Some(m) = torque_map(&title, g, s_loc, door) {
+            figures.maps.push((stem.into(), m));
+        }
+    }
+    if let Some((b, lim_h, free_h)) = &act.histories {
+        let at = fmt_point(*b);
+        let cases: Vec<(&str, &[Instant])> = vec![
+            ("within the limits", lim_h.as_slice()),
+            ("without limits", free_h.as_slice()),
+        ];
+        figures.histories.push((
+            "torque_limited".into(),
+            torques_limited(
+                &format!("Joint torques at the best feasible base {at}, limits dashed"),
+                &cases,
+                act.torque_max,
+            ),
+        ));
     }
 }
 

@@ -32,6 +32,8 @@ pub struct Results<'a> {
     pub printed_i1: Option<f64>,
     /// The real-doors section.
     pub real_doors: &'a [super::RealDoor],
+    /// The actuator-limits section.
+    pub actuator: &'a super::ActuatorLimits,
 }
 
 /// The light-door params file, as the commands name it (from the
@@ -387,7 +389,107 @@ pub fn summary_rows(r: &Results<'_>) -> Vec<Row> {
         );
     }
     real_door_rows(&mut rows, r.real_doors);
+    actuator_rows(&mut rows, r);
     rows
+}
+
+/// The actuator-limits rows.
+fn actuator_rows(rows: &mut Vec<Row>, r: &Results<'_>) {
+    use super::actuator::{CLOSER_GRID, CLOSER_PRELOAD, NEAR_S};
+    let sec = "Actuator limits";
+    let a = r.actuator;
+    let tau = format!(" --tau-max {},{}", a.torque_max[0], a.torque_max[1]);
+    if let Some(p) = r.free_peaks {
+        if let (Some(t1), Some(t2), Some(b)) = (p.joints[0], p.joints[1], r.paper.best()) {
+            let cmd = optimize_command("", b.base(), "");
+            rows.push(
+                Row::new(
+                    sec,
+                    "peak torques max_t abs(τ1), max_t abs(τ2) of the Sec. V optimum [N m], against the limits",
+                    None,
+                    format!(
+                        "{:.3}, {:.3} against {}, {} ({:.0} %, {:.0} %)",
+                        t1.0,
+                        t2.0,
+                        a.torque_max[0],
+                        a.torque_max[1],
+                        100.0 * a.torque_max[0] / t1.0,
+                        100.0 * a.torque_max[1] / t2.0
+                    ),
+                    cmd.clone(),
+                )
+                .values([t1.0, t2.0])
+                .checked(&cmd, &["/peak_torque/0", "/peak_torque/1"]),
+            );
+        }
+    }
+    let coarse_cmd = grid_command("", &a.coarse.spec, &tau);
+    if let Some((s, b)) = a.coarse.least_torque() {
+        rows.push(
+            Row::new(
+                sec,
+                "coarse grid: bases where the arm opens the door (s < 1), least torque scale s and where",
+                None,
+                format!("{} of {}; s = {s:.4} at {}", a.coarse.count("ok"), a.coarse.points.len(), point(b.base())),
+                coarse_cmd.clone(),
+            )
+            .values([a.coarse.count("ok") as f64, s, b.x, b.y])
+            .checked(&coarse_cmd, &["/counts/ok", "/least_torque/scale", "/least_torque/x", "/least_torque/y"]),
+        );
+    }
+    let near_cmd = grid_command("", &NEAR_S, &tau);
+    let area = a.area_near_s();
+    rows.push(
+        Row::new(
+            sec,
+            "near S (Δ = 0.01 m): feasible bases, and the feasible region's area [cm²]",
+            None,
+            format!(
+                "{} of {}; {:.0} cm²",
+                a.near_s.count("ok"),
+                a.near_s.points.len(),
+                area * 1e4
+            ),
+            near_cmd.clone(),
+        )
+        .values([a.near_s.count("ok") as f64, area * 1e4])
+        .checked(&near_cmd, &["/counts/ok"]),
+    );
+    if let (Some(b), Some(s)) = (a.near_s.best(), r.s) {
+        let dist = (b.x - s[0]).hypot(b.y - s[1]);
+        rows.push(
+            Row::new(
+                sec,
+                "best feasible base (x_b, y_b) [m], its J [N²m²s], and its distance from S [m]",
+                None,
+                format!(
+                    "{}, J = {:.4}, {:.4} m from S",
+                    point(b.base()),
+                    b.cost.unwrap_or(f64::NAN),
+                    dist
+                ),
+                near_cmd.clone(),
+            )
+            .values([b.x, b.y, b.cost.unwrap_or(f64::NAN), dist])
+            .checked(&near_cmd, &["/best/x", "/best/y", "/best/cost"]),
+        );
+    }
+    if let Some((s, b)) = a.closer.least_torque() {
+        let params =
+            format!("--params params/door-closer.toml --set door.closer.preload={CLOSER_PRELOAD} ");
+        let cmd = grid_command(&params, &CLOSER_GRID, &tau);
+        rows.push(
+            Row::new(
+                sec,
+                "with a size 2 closer: bases where the arm opens the door, least torque scale s and where",
+                None,
+                format!("{} of {}; s = {s:.4} at {}", a.closer.count("ok"), a.closer.points.len(), point(b.base())),
+                cmd.clone(),
+            )
+            .values([a.closer.count("ok") as f64, s, b.x, b.y])
+            .checked(&cmd, &["/counts/ok", "/least_torque/scale", "/least_torque/x", "/least_torque/y"]),
+        );
+    }
 }
 
 /// The real-doors rows: each closer size's refined optimum, and the peaks

@@ -150,6 +150,23 @@ impl GridResult {
     pub fn best(&self) -> Option<&BaseResult> {
         self.best.map(|i| &self.points[i])
     }
+
+    /// With torque limits: the least torque scale s and its point.
+    pub fn least_torque(&self) -> Option<(f64, &BaseResult)> {
+        self.points
+            .iter()
+            .filter_map(|p| p.torque.map(|t| (t.scale, p)))
+            .filter(|(s, _)| s.is_finite())
+            .min_by(|a, b| a.0.total_cmp(&b.0))
+    }
+
+    /// Points with this status label.
+    pub fn count(&self, label: &str) -> usize {
+        self.points
+            .iter()
+            .filter(|p| p.status.label() == label)
+            .count()
+    }
 }
 
 /// Solver-side grid options.
@@ -243,11 +260,18 @@ pub struct GridSummary {
     /// Points per status label, in the order first seen.
     pub counts: Vec<(&'static str, usize)>,
     pub best: Option<BaseResult>,
+    /// With torque limits: the least torque scale s and where.
+    pub least_torque: Option<(f64, [f64; 2])>,
 }
 
 impl GridSummary {
     /// Adds one point; ties keep the earlier best.
     pub fn add(&mut self, p: &BaseResult) {
+        if let Some(s) = p.torque.map(|t| t.scale).filter(|s| s.is_finite()) {
+            if self.least_torque.is_none_or(|(b, _)| s < b) {
+                self.least_torque = Some((s, p.base()));
+            }
+        }
         let label = p.status.label();
         match self.counts.iter_mut().find(|(l, _)| *l == label) {
             Some((_, n)) => *n += 1,

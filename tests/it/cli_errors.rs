@@ -251,3 +251,64 @@ fn set_puts_a_value_over_the_params_file_or_says_what_is_wrong() {
     let out = door_opt(&["--set", "door.closer.preload=5", "reproduce"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn arm_limit_options_are_checked_and_recorded() {
+    use crate::support::{door_opt, door_opt_json, stderr};
+    for (args, says) in [
+        (vec!["--tau-max", "1.8"], "need two positive numbers"),
+        (vec!["--tau-max", "1.8,-3"], "need two positive numbers"),
+        (vec!["--tau-max", "a,b"], "need two positive numbers"),
+        (vec!["--heading", "north"], "need an angle in rad or `any`"),
+        (vec!["--heading", "inf"], "need an angle in rad or `any`"),
+    ] {
+        let mut a = vec!["optimize", "--base=-0.9,-0.9"];
+        a.extend(args.iter().copied());
+        let out = door_opt(&a);
+        assert_eq!(out.status.code(), Some(2), "{a:?}");
+        assert!(stderr(&out).contains(says), "{a:?}: {}", stderr(&out));
+    }
+    for (set, says) in [
+        ("arm.torque_max=0,3", "arm.torque_max[0]"),
+        ("arm.joint_min=1,0", "arm.joint_max[0]"),
+    ] {
+        let out = door_opt(&[
+            "--set",
+            set,
+            "--set",
+            "arm.joint_max=0.5,3",
+            "optimize",
+            "--base=-0.9,-0.9",
+        ]);
+        assert_eq!(out.status.code(), Some(2), "{set}");
+        assert!(stderr(&out).contains(says), "{set}: {}", stderr(&out));
+    }
+    let v = door_opt_json(&[
+        "optimize",
+        "--base=-0.911,-0.911",
+        "--tau-max",
+        "1.8,3.5",
+        "--json",
+    ]);
+    assert_eq!(v["arm"]["torque_max"][1].as_f64(), Some(3.5), "{v}");
+    assert_eq!(v["status"], "ok");
+    let t = &v["torque"];
+    assert!(
+        t["scale"].as_f64().unwrap() < 1.0 && t["peak"].as_f64().unwrap() <= 1.0 + 1e-9,
+        "{t}"
+    );
+    // A base out of its joint range: exit 1 with the status and the joint.
+    let out = door_opt(&[
+        "--set",
+        "arm.joint_min=-3,0.5",
+        "--set",
+        "arm.joint_max=3,3",
+        "optimize",
+        "--base=-0.9,-0.9",
+        "--json",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["status"], "out_of_range");
+    assert!(v["reason"].as_str().unwrap().contains("θ2"), "{v}");
+}

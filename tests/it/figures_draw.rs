@@ -78,6 +78,8 @@ pub(crate) fn map(
         cost_label: "J".into(),
         unit: "N²·m²·s".into(),
         door: None,
+        boundary: None,
+        optimum_label: None,
     }
 }
 

@@ -166,6 +166,12 @@ fn draw_swatch<DB: DrawingBackend>(
             let c = ((r[0] + r[2]) / 2, mid);
             root.draw(&Circle::new(c, 4, BLACK.filled()))?;
         }
+        Swatch::Boundary => {
+            root.draw(&PathElement::new(
+                vec![(r[0], mid), (r[2], mid)],
+                super::contours::BOUNDARY.stroke_width(3),
+            ))?;
+        }
     }
     Ok(())
 }

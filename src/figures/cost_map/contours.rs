@@ -128,3 +128,17 @@ pub(super) fn draw_isolines<DB: DrawingBackend>(
     }
     Ok(())
 }
+
+/// The bold level: a dark red line on a wider white one.
+pub(super) const BOUNDARY: RGBColor = RGBColor(200, 20, 40);
+
+pub(super) fn draw_boundary<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    lines: &[Isoline],
+) -> Result<(), FigureError> {
+    for piece in lines.iter().flat_map(|l| &l.pieces) {
+        root.draw(&PathElement::new(piece.clone(), WHITE.stroke_width(6)))?;
+        root.draw(&PathElement::new(piece.clone(), BOUNDARY.stroke_width(3)))?;
+    }
+    Ok(())
+}

@@ -62,6 +62,7 @@ pub(super) enum Swatch {
     Door,
     Knob,
     Hinge,
+    Boundary,
 }
 
 /// The placed parts of one cost map.
@@ -80,6 +81,8 @@ pub struct MapLayout {
     /// The door inside the window, in data coordinates [m].
     pub door: DoorOutline,
     pub(super) isolines: Vec<Isoline>,
+    /// The bold level, if any.
+    pub(super) boundary: Vec<Isoline>,
     pub(super) legend: Vec<(Swatch, String)>,
 }
 
@@ -116,7 +119,14 @@ impl MapLayout {
         marks.push(mark(MarkKind::Optimum, g.pt(o[0], o[1]), MARK_R + 2));
         named.push((
             marks.len() - 1,
-            format!("optimum ({:.*}, {:.*})", d, o[0], d, o[1]),
+            format!(
+                "{} ({:.*}, {:.*})",
+                map.optimum_label.as_deref().unwrap_or("optimum"),
+                d,
+                o[0],
+                d,
+                o[1]
+            ),
         ));
         for m in &marks {
             placer.block(m.rect);
@@ -200,6 +210,13 @@ impl MapLayout {
         if door.hinge.is_some() {
             legend.push((Swatch::Hinge, "hinge".to_owned()));
         }
+        let boundary = match &map.boundary {
+            Some(b) => {
+                legend.push((Swatch::Boundary, b.label.clone()));
+                isolines_px(map, scale, g, &[b.value])
+            }
+            None => Vec::new(),
+        };
 
         Self {
             plot: g.plot,
@@ -210,6 +227,7 @@ impl MapLayout {
             levels,
             door,
             isolines,
+            boundary,
             legend,
         }
     }

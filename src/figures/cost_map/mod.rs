@@ -156,6 +156,7 @@ impl Figure for MapFigure<'_> {
             (&self.x_edges, &self.y_edges),
         )?;
         contours::draw_isolines(root, &l.isolines)?;
+        contours::draw_boundary(root, &l.boundary)?;
         door::draw_door(root, &l.door, |x, y| g.pt(x, y))?;
         axes::draw_axes(root, g)?;
         marks::draw_marks(root, &l.marks)?;
