@@ -309,13 +309,16 @@ fn restore(coords: &Coordinates, bound: &Bounds<'_>, samples: &[Samples], x: Vec
         .iter()
         .zip(samples)
         .map(|(b, s)| {
-            // A bound the run kept within its instants only needs to stay
-            // strictly inside; it does along the segment (both ends are).
+            // A bound the run kept within its instants (to rounding) only
+            // needs to stay strictly inside; it does along the segment (both
+            // ends are). Otherwise its extremes go back to the sampled ones,
+            // or to the start's where the start itself is nearer the bound
+            // (the segment must end within every target).
             let balanced = s.measure(&y).min(b.wall(WALL_SLACK));
-            if b.measure(&y) <= balanced {
+            if b.measure(&y) <= balanced + 1e-12 * b.radius() {
                 b.wall(WALL_SLACK)
             } else {
-                balanced
+                balanced.max(b.measure(bound.start))
             }
         })
         .collect();
