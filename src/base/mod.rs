@@ -10,6 +10,7 @@
 //! an active set of one: a solve that passes it is redone within it.
 
 pub mod history;
+mod json;
 mod starts;
 pub mod status;
 mod torque;

@@ -13,7 +13,7 @@ use anyhow::anyhow;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
-use door::base::{BaseResult, BaseSolver, PointStatus};
+use door::base::{BaseSolver, PointStatus};
 use door::dynamics::Dynamics;
 use door::search::{refine, solve_rows, GridOptions, GridSpec, GridSummary, RefineOptions};
 
@@ -75,7 +75,7 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
                 if a.json {
                     let sep = if first { "" } else { "," };
                     first = false;
-                    let _ = write!(out, "{sep}{}", point_json(p));
+                    let _ = write!(out, "{sep}{}", p.point_json());
                 }
             }
         })
@@ -223,28 +223,6 @@ fn exit_status(summary: &GridSummary, spec: &GridSpec) -> CmdResult {
     Err(runtime(anyhow!(
         "no grid point could be solved: every point is unreachable, singular, unresolved or failed"
     )))
-}
-
-fn point_json(p: &BaseResult) -> serde_json::Value {
-    let rest_cost = match &p.status {
-        PointStatus::Singular { rest_cost, .. } => *rest_cost,
-        _ => None,
-    };
-    let mut v = json!({"x": p.x, "y": p.y, "cost": p.cost, "status": p.status.label(),
-           "reason": p.status.reason(), "rest_cost": rest_cost});
-    if let Some(t) = &p.torque {
-        v["torque_scale"] = json!(t.scale);
-        v["torque_peak"] = json!(t.peak);
-    }
-    if let Some(h) = &p.heading {
-        v["heading"] = json!([h.lo, h.hi]);
-        v["heading_used"] = json!(p.heading_used);
-    }
-    // Multi-start solves (a door with a closer) say how their starts ended.
-    if let Some(s) = p.report.as_ref().and_then(|r| r.starts.as_ref()) {
-        v["starts"] = json!(s);
-    }
-    v
 }
 
 fn progress_bar(n: u64) -> ProgressBar {
