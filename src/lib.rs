@@ -22,6 +22,7 @@ pub mod reproduce;
 pub mod search;
 pub mod singular;
 pub mod solve;
+pub mod sweep;
 pub mod text;
 
 pub use door_params as params;

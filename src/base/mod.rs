@@ -452,6 +452,10 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
     pub fn options(&self) -> &Options {
         &self.opts
     }
+    /// The task the solver was built for.
+    pub fn task(&self) -> &Task {
+        &self.task
+    }
     pub fn reachability(&self) -> &Reachability {
         &self.reach
     }
@@ -483,7 +487,20 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
     /// Solves the motion at `base`, optionally warm-started from a
     /// neighbour's `report.x`. Never panics.
     pub fn solve_at(&self, base: Base, warm: Option<&[f64]>) -> BaseResult {
-        self.solve_at_with(base, warm, None)
+        self.solve_at_with(base, warm, None, &[])
+    }
+
+    /// Solves the motion at `base` by continuation from `warms`: solutions
+    /// (`report.x`) of the same base in a neighbouring scenario and of a
+    /// neighbouring base. A multi-start solve runs the cubic and each warm
+    /// start instead of its structured starts; with no warms this is
+    /// [`BaseSolver::solve_at`].
+    pub fn solve_at_continued(&self, base: Base, warms: &[&[f64]]) -> BaseResult {
+        match warms {
+            [] => self.solve_at(base, None),
+            [w] if !self.multi_start() => self.solve_at(base, Some(w)),
+            _ => self.solve_at_with(base, None, None, warms),
+        }
     }
 
     /// Whether a solve runs several starts.
@@ -495,7 +512,7 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
     /// the free subspace: e.g. [`BaseSolver::structured_start`]), instead
     /// of the structured starts.
     pub fn solve_at_from(&self, base: Base, start: &[f64]) -> BaseResult {
-        self.solve_at_with(base, None, Some(start))
+        self.solve_at_with(base, None, Some(start), &[])
     }
 
     /// Start `k` of a multi-start solve in the free subspace (y).
@@ -508,7 +525,13 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
         self.free.project(&self.map.scale(phi))
     }
 
-    fn solve_at_with(&self, base: Base, warm: Option<&[f64]>, start: Option<&[f64]>) -> BaseResult {
+    fn solve_at_with(
+        &self,
+        base: Base,
+        warm: Option<&[f64]>,
+        start: Option<&[f64]>,
+        warms: &[&[f64]],
+    ) -> BaseResult {
         let result = |status, cost, report, nodes| BaseResult {
             x: base[0],
             y: base[1],
@@ -586,6 +609,9 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
                         let rep = self.solve_from(base, &setup, &self.bounds, y, warm, &solver);
                         let verdict = self.verdict(base, &rep);
                         (rep, verdict)
+                    }
+                    None if !warms.is_empty() => {
+                        self.run_continued(base, &setup, &self.bounds, warms)
                     }
                     None => self.run_solve(base, &setup, &self.bounds, warm),
                 };

@@ -94,7 +94,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
             let verdict = self.verdict(base, &rep);
             return (rep, verdict);
         }
-        let mut ends: Vec<(String, SolveReport, Option<String>)> = (0..n)
+        let mut ends: Vec<End> = (0..n)
             .map(|k| {
                 let (name, y) = if k == 0 {
                     ("cubic".to_owned(), feas.cubic.clone())
@@ -111,27 +111,57 @@ impl<D: Dynamics> BaseSolver<'_, D> {
             let verdict = self.verdict(base, &rep);
             ends.push(("neighbour".to_owned(), rep, verdict));
         }
-        let usable: Vec<f64> = ends
-            .iter()
-            .filter(|e| e.2.is_none())
-            .filter_map(|e| e.1.cost)
-            .collect();
-        let best_at = ends
-            .iter()
-            .enumerate()
-            .filter(|(_, e)| e.2.is_none() && e.1.cost.is_some())
-            .min_by(|a, b| a.1 .1.cost.unwrap().total_cmp(&b.1 .1.cost.unwrap()))
-            .map(|(i, _)| i)
-            .unwrap_or(0);
-        let spread = StartSpread {
-            count: ends.len(),
-            usable: usable.len(),
-            best: usable.iter().copied().reduce(f64::min),
-            worst: usable.iter().copied().reduce(f64::max),
-            winner: ends[best_at].0.clone(),
-        };
-        let (_, mut rep, verdict) = ends.swap_remove(best_at);
-        rep.starts = Some(spread);
-        (rep, verdict)
+        best_end(ends)
     }
+
+    /// The continuation solve of a sweep: from the cubic and from each of
+    /// `warms` (a neighbouring scenario's and a neighbouring base's
+    /// solutions), the best usable end kept.
+    pub(super) fn run_continued(
+        &self,
+        base: Base,
+        setup: &Setup<'_>,
+        feas: &Feasibility,
+        warms: &[&[f64]],
+    ) -> (SolveReport, Option<String>) {
+        let solver = self.opts.solver;
+        let mut ends: Vec<End> = Vec::with_capacity(warms.len() + 1);
+        let rep = self.solve_from(base, setup, feas, &feas.cubic, None, &solver);
+        ends.push(("cubic".to_owned(), rep.clone(), self.verdict(base, &rep)));
+        for (k, w) in warms.iter().enumerate() {
+            let rep = self.solve_from(base, setup, feas, w, None, &solver);
+            let verdict = self.verdict(base, &rep);
+            ends.push((format!("warm {}", k + 1), rep, verdict));
+        }
+        best_end(ends)
+    }
+}
+
+/// A start's name, its report and its verdict (None: usable).
+type End = (String, SolveReport, Option<String>);
+
+/// The best usable end, with how the ends spread.
+fn best_end(mut ends: Vec<End>) -> (SolveReport, Option<String>) {
+    let usable: Vec<f64> = ends
+        .iter()
+        .filter(|e| e.2.is_none())
+        .filter_map(|e| e.1.cost)
+        .collect();
+    let best_at = ends
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| e.2.is_none() && e.1.cost.is_some())
+        .min_by(|a, b| a.1 .1.cost.unwrap().total_cmp(&b.1 .1.cost.unwrap()))
+        .map(|(i, _)| i)
+        .unwrap_or(0);
+    let spread = StartSpread {
+        count: ends.len(),
+        usable: usable.len(),
+        best: usable.iter().copied().reduce(f64::min),
+        worst: usable.iter().copied().reduce(f64::max),
+        winner: ends[best_at].0.clone(),
+    };
+    let (_, mut rep, verdict) = ends.swap_remove(best_at);
+    rep.starts = Some(spread);
+    (rep, verdict)
 }

@@ -87,6 +87,21 @@ pub struct OptimizeArgs {
     /// Write even a very long CSV.
     #[arg(long)]
     pub yes: bool,
+    #[command(flatten)]
+    pub vary: VaryArgs,
+}
+
+/// Sweeps over params keys, for `optimize` and `grid`.
+#[derive(Args, Debug, Clone, Default)]
+pub struct VaryArgs {
+    /// Solve for every value of a scalar params key: KEY=MIN:MAX:STEP or
+    /// KEY=V1,V2,… (e.g. door.mass=15:45:10); repeated, the Cartesian product.
+    #[arg(long = "vary", value_name = "KEY=VALUES", allow_hyphen_values = true)]
+    pub vary: Vec<String>,
+    /// With --vary door.mass: scale door.inertia with the mass (I = I₀ m/m₀,
+    /// the same door in another material) instead of keeping it.
+    #[arg(long)]
+    pub vary_scale_inertia: bool,
 }
 
 /// Limits and solver choices `optimize` and `grid` share.
@@ -134,6 +149,19 @@ pub struct GridArgs {
     /// over ten minutes.
     #[arg(long)]
     pub yes: bool,
+    #[command(flatten)]
+    pub vary: VaryArgs,
+    /// With --vary: one base for every scenario, minimising the worst J
+    /// (worst), the worst J/J* against each scenario's own best (regret) or
+    /// the mean J (mean).
+    #[arg(long, value_name = "worst|regret|mean")]
+    pub robust: Option<String>,
+    /// With --vary --json: every scenario's points too.
+    #[arg(long)]
+    pub points: bool,
+    /// With --vary: draw the sweep figure (and the robust map) into DIR.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
 }
 
 #[derive(Args, Debug)]

@@ -84,6 +84,25 @@ impl Setup {
         })
     }
 
+    /// The same run for another model (a sweep's scenario): its evaluator,
+    /// its arm limits, and the command line's choices over them again.
+    pub fn for_source(&self, source: Source, a: &SolveArgs) -> Result<Setup, Failure> {
+        let kind = match self.evaluator {
+            Evaluator::Generated(_) => EvaluatorKind::Generated,
+            Evaluator::Handwritten(_) => EvaluatorKind::Handwritten,
+        };
+        let mut s = Setup {
+            evaluator: Evaluator::new(kind, &source.file.mechanism),
+            options: Options {
+                arm: source.file.limits,
+                ..self.options
+            },
+            source,
+        };
+        s.apply(a)?;
+        Ok(s)
+    }
+
     /// Applies the shared limits and solver choices, checked.
     pub fn apply(&mut self, a: &SolveArgs) -> CmdResult {
         self.options.fmax = check_fmax(a.fmax.as_deref())?;

@@ -22,7 +22,7 @@ use super::common::{num, runtime, usage, CmdResult, Setup};
 use super::optimize::merge;
 
 /// Grids estimated to run longer than this need `--yes`.
-const LONG_RUN_S: f64 = 600.0;
+pub const LONG_RUN_S: f64 = 600.0;
 /// Grids with more points than this need `--yes`.
 pub const LARGE_GRID: usize = 1_000_000;
 
@@ -32,6 +32,20 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
     let step = parse_number(&a.step, "step").map_err(|e| usage(anyhow!(e)))?;
     let spec = GridSpec { x, y, step };
     let n = spec.count().map_err(usage)?;
+    if !a.vary.vary.is_empty() {
+        return super::sweep::grid(c, a, spec, n);
+    }
+    let needs_vary = [
+        (a.robust.is_some(), "--robust"),
+        (a.points, "--points"),
+        (a.plot.is_some(), "--plot"),
+        (a.vary.vary_scale_inertia, "--vary-scale-inertia"),
+    ];
+    if let Some((_, flag)) = needs_vary.iter().find(|(on, _)| *on) {
+        return Err(usage(anyhow!(
+            "{flag} needs --vary KEY=VALUES (a sweep over a params key), e.g. --vary door.mass=15,32.1,45"
+        )));
+    }
     let mut setup = Setup::new(c)?;
     setup.apply(&a.solve)?;
     let fmax = setup.options.fmax;
@@ -180,7 +194,7 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
 }
 
 /// Every point status, in the order the output lists them.
-const STATUS_LABELS: [&str; 7] = [
+pub const STATUS_LABELS: [&str; 7] = [
     "ok",
     "unreachable",
     "out_of_range",
@@ -225,7 +239,7 @@ fn exit_status(summary: &GridSummary, spec: &GridSpec) -> CmdResult {
     )))
 }
 
-fn progress_bar(n: u64) -> ProgressBar {
+pub fn progress_bar(n: u64) -> ProgressBar {
     if !std::io::stderr().is_terminal() {
         return ProgressBar::hidden();
     }
@@ -238,7 +252,7 @@ fn progress_bar(n: u64) -> ProgressBar {
 
 /// Seconds the whole grid would take, from a few timed solves spread over
 /// it (no point list is built).
-fn estimate_seconds<D: Dynamics>(opt: &BaseSolver<'_, D>, spec: &GridSpec, n: usize) -> f64 {
+pub fn estimate_seconds<D: Dynamics>(opt: &BaseSolver<'_, D>, spec: &GridSpec, n: usize) -> f64 {
     if n <= 2000 {
         return 0.0;
     }

@@ -7,3 +7,4 @@ pub mod optimize;
 pub mod plot;
 pub mod reproduce;
 pub mod singular;
+pub mod sweep;

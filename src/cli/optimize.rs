@@ -15,6 +15,14 @@ pub const MAX_SAMPLES: usize = 100_001;
 
 pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
     let base = parse_point(&a.base, "base").map_err(|e| usage(anyhow!(e)))?;
+    if !a.vary.vary.is_empty() {
+        return super::sweep::optimize(c, a, base);
+    }
+    if a.vary.vary_scale_inertia {
+        return Err(usage(anyhow!(
+            "--vary-scale-inertia needs --vary door.mass=…"
+        )));
+    }
     if a.samples < 2 {
         return Err(usage(anyhow!("--samples {}: need at least 2", a.samples)));
     }

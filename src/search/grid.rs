@@ -186,7 +186,17 @@ impl Default for GridOptions {
 /// A progress callback: called once per finished point, from any thread.
 pub type Progress<'p> = &'p (dyn Fn() + Sync);
 
-/// One row of the grid, each solve warm-started from its left neighbour.
+/// A solved point's motion (`report.x`), to warm-start another solve.
+fn solution(p: &BaseResult) -> Option<&[f64]> {
+    match p.status.is_ok() {
+        true => p.report.as_ref().map(|rep| rep.x.as_slice()),
+        false => None,
+    }
+}
+
+/// One row of the grid, each solve warm-started from its left neighbour
+/// (and, in a sweep, continued from the same point of `parent`, the grid
+/// of a neighbouring scenario).
 fn solve_row<D: Dynamics>(
     opt: &BaseSolver<'_, D>,
     spec: &GridSpec,
@@ -194,16 +204,19 @@ fn solve_row<D: Dynamics>(
     progress: Option<Progress<'_>>,
     j: usize,
     nx: usize,
+    parent: Option<&[BaseResult]>,
 ) -> Vec<BaseResult> {
     let mut row: Vec<BaseResult> = Vec::with_capacity(nx);
     for i in 0..nx {
-        let warm = match row.last() {
-            Some(prev) if gopts.warm_start && prev.status.is_ok() => {
-                prev.report.as_ref().map(|rep| rep.x.clone())
+        let left = row.last().filter(|_| gopts.warm_start).and_then(solution);
+        let r = match parent {
+            None => opt.solve_at(spec.point(i, j), left),
+            Some(par) => {
+                let warms: Vec<&[f64]> =
+                    solution(&par[j * nx + i]).into_iter().chain(left).collect();
+                opt.solve_at_continued(spec.point(i, j), &warms)
             }
-            _ => None,
         };
-        let r = opt.solve_at(spec.point(i, j), warm.as_deref());
         if let Some(p) = progress {
             p();
         }
@@ -227,7 +240,7 @@ pub fn solve_rows<D: Dynamics>(
     for start in (0..ny).step_by(chunk) {
         let rows: Vec<Vec<BaseResult>> = (start..(start + chunk).min(ny))
             .into_par_iter()
-            .map(|j| solve_row(opt, spec, gopts, progress, j, nx))
+            .map(|j| solve_row(opt, spec, gopts, progress, j, nx, None))
             .collect();
         for (k, row) in rows.into_iter().enumerate() {
             on_row(start + k, row);
@@ -245,6 +258,31 @@ pub fn solve_grid<D: Dynamics>(
 ) -> Result<GridResult, GridError> {
     let mut points = Vec::with_capacity(spec.count()?);
     solve_rows(opt, spec, gopts, progress, |_, row| points.extend(row))?;
+    let best = best_index(&points);
+    Ok(GridResult {
+        spec: *spec,
+        points,
+        best,
+    })
+}
+
+/// Solves every point of the grid by continuation from `parent`, the same
+/// grid solved for a neighbouring scenario (see
+/// [`BaseSolver::solve_at_continued`]).
+pub fn solve_grid_continued<D: Dynamics>(
+    opt: &BaseSolver<'_, D>,
+    spec: &GridSpec,
+    parent: &GridResult,
+    progress: Option<Progress<'_>>,
+) -> Result<GridResult, GridError> {
+    let (nx, ny) = spec.shape()?;
+    assert_eq!(parent.spec, *spec, "a continuation needs the same grid");
+    let gopts = GridOptions::default();
+    let rows: Vec<Vec<BaseResult>> = (0..ny)
+        .into_par_iter()
+        .map(|j| solve_row(opt, spec, &gopts, progress, j, nx, Some(&parent.points)))
+        .collect();
+    let points: Vec<BaseResult> = rows.into_iter().flatten().collect();
     let best = best_index(&points);
     Ok(GridResult {
         spec: *spec,

@@ -7,5 +7,8 @@ pub mod grid;
 pub mod refine;
 
 pub use coarse_to_fine::{coarse_to_fine, fine_spec};
-pub use grid::{solve_grid, solve_rows, GridError, GridOptions, GridResult, GridSpec, GridSummary};
+pub use grid::{
+    solve_grid, solve_grid_continued, solve_rows, GridError, GridOptions, GridResult, GridSpec,
+    GridSummary,
+};
 pub use refine::{refine, RefineOptions, RefineStop, Refined};

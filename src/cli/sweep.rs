@@ -1,0 +1,557 @@
+//! `--vary` on `grid` and `optimize`: every scenario of a sweep over params
+//! keys, solved by continuation, and with `--robust` the one base for all.
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{anyhow, Context};
+use serde_json::{json, Value};
+
+use door::base::{BaseResult, BaseSolver};
+use door::dynamics::evaluator::Evaluator;
+use door::dynamics::{Base, Dynamics};
+use door::figures::{Door, FigureSet};
+use door::search::{refine, GridSpec, RefineOptions, Refined};
+use door::sweep::figures::{robust_map, sweep_figure};
+use door::sweep::{
+    load_scenarios, nominal_index, refine_robust, sweep_grid, Robust, RobustKind, Scenario,
+    ScenarioGrid, Vary,
+};
+
+use super::args::{Common, GridArgs, OptimizeArgs, SolveArgs, VaryArgs};
+use super::common::{check_output_dir, num, runtime, usage, CmdResult, Failure, Setup};
+use super::grid::{estimate_seconds, progress_bar, LARGE_GRID, LONG_RUN_S, STATUS_LABELS};
+
+/// The nominal run, and every scenario with its own run.
+struct Sweep {
+    nominal: Setup,
+    varies: Vec<Vary>,
+    scenarios: Vec<Scenario>,
+    setups: Vec<Setup>,
+    /// The scenario that is the nominal file, if the sweep holds it.
+    nominal_at: Option<usize>,
+}
+
+fn load(c: &Common, v: &VaryArgs, solve: &SolveArgs) -> Result<Sweep, Failure> {
+    let varies = v
+        .vary
+        .iter()
+        .map(|t| Vary::parse(t))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| usage(anyhow!(e)))?;
+    let mut nominal = Setup::new(c)?;
+    nominal.apply(solve)?;
+    let sets = c
+        .sets
+        .iter()
+        .map(|t| door::params::Set::parse(t))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| usage(anyhow!(e)))?;
+    let (file, loaded) = load_scenarios(c.params.as_deref(), &sets, &varies, v.vary_scale_inertia)
+        .map_err(|e| usage(anyhow!(e)))?;
+    let nominal_at = nominal_index(&file, &loaded);
+    let mut scenarios = Vec::with_capacity(loaded.len());
+    let mut setups = Vec::with_capacity(loaded.len());
+    for (s, src) in loaded {
+        setups.push(nominal.for_source(src, solve)?);
+        scenarios.push(s);
+    }
+    Ok(Sweep {
+        nominal,
+        varies,
+        scenarios,
+        setups,
+        nominal_at,
+    })
+}
+
+/// Runs `$body` with `$models: Vec<&D>`, every scenario's evaluator.
+macro_rules! with_models {
+    ($setups:expr, $models:ident => $body:expr) => {
+        match $setups.first().map(|s| &s.evaluator) {
+            Some(Evaluator::Handwritten(_)) => {
+                let $models: Vec<_> = $setups
+                    .iter()
+                    .filter_map(|s| match &s.evaluator {
+                        Evaluator::Handwritten(h) => Some(h),
+                        _ => None,
+                    })
+                    .collect();
+                $body
+            }
+            _ => {
+                let $models: Vec<_> = $setups
+                    .iter()
+                    .filter_map(|s| match &s.evaluator {
+                        Evaluator::Generated(g) => Some(g),
+                        _ => None,
+                    })
+                    .collect();
+                $body
+            }
+        }
+    };
+}
+
+fn solvers<'a, D: Dynamics>(models: &[&'a D], setups: &[Setup]) -> Vec<BaseSolver<'a, D>> {
+    models
+        .iter()
+        .zip(setups)
+        .map(|(d, s)| {
+            let f = &s.source.file;
+            BaseSolver::new(*d, &f.mechanism, &f.task, s.options)
+        })
+        .collect()
+}
+
+fn values_json(s: &Scenario) -> Value {
+    Value::Object(
+        s.values
+            .iter()
+            .map(|(k, v)| (k.clone(), json!(v)))
+            .collect(),
+    )
+}
+
+fn counts_json(g: &door::search::GridResult) -> Value {
+    Value::Object(
+        STATUS_LABELS
+            .iter()
+            .map(|l| ((*l).to_owned(), json!(g.count(l))))
+            .collect(),
+    )
+}
+
+fn door_of(s: &Setup) -> Door {
+    Door {
+        length: s.source.file.mechanism.l3,
+        final_angle: s.source.file.task.final_angle,
+    }
+}
+
+/// `grid --vary …`.
+pub fn grid(c: &Common, a: &GridArgs, spec: GridSpec, n: usize) -> CmdResult {
+    let robust = a
+        .robust
+        .as_deref()
+        .map(RobustKind::parse)
+        .transpose()
+        .map_err(|e| usage(anyhow!(e)))?;
+    if let Some(dir) = &a.plot {
+        check_output_dir(dir, "plot")?;
+    }
+    let sw = load(c, &a.vary, &a.solve)?;
+    let count = sw.scenarios.len();
+    let total = n.saturating_mul(count);
+    with_models!(&sw.setups, models => {
+        let solvers = solvers(&models, &sw.setups);
+        if !a.yes {
+            let est = estimate_seconds(&solvers[0], &spec, total.min(n * 64)) * count as f64
+                / (total.min(n * 64) as f64 / n as f64);
+            if total > LARGE_GRID || est > LONG_RUN_S {
+                return Err(usage(anyhow!(
+                    "this sweep solves {n} points in each of {count} scenarios ({total} solves) and \
+                     would take about {:.0} s on this machine; use a coarser --step, fewer \
+                     --vary values, or pass --yes to run it anyway",
+                    est
+                )));
+            }
+        }
+        let bar = progress_bar(total as u64);
+        let tick = || bar.inc(1);
+        let start = Instant::now();
+        let grids = sweep_grid(&solvers, &sw.scenarios, &spec, Some(&tick)).map_err(usage)?;
+        bar.finish_and_clear();
+        let refined: Vec<Option<Refined>> = grids
+            .iter()
+            .zip(&solvers)
+            .map(|(g, opt)| match (a.refine && robust.is_none(), g.grid.best()) {
+                (true, Some(b)) => refine(opt, b, &RefineOptions::default()).ok(),
+                _ => None,
+            })
+            .collect();
+        let plain: Vec<door::search::GridResult> = grids.iter().map(|g| g.grid.clone()).collect();
+        let rob = robust.map(|k| Robust::new(k, &plain));
+        let rob_refined = match (&rob, a.refine) {
+            (Some(r), true) => r.best.and_then(|k| {
+                let optima: Option<Vec<f64>> = r.optima.iter().copied().collect();
+                let warms: Vec<Option<Vec<f64>>> = plain
+                    .iter()
+                    .map(|g| g.points[k].report.as_ref().map(|rep| rep.x.clone()))
+                    .collect();
+                let p = &r.points[k];
+                refine_robust(&solvers, r.kind, &optima?, [p.x, p.y], &warms, spec.step)
+            }),
+            _ => None,
+        };
+        let elapsed = start.elapsed().as_secs_f64();
+        let out = Outcome { sw: &sw, grids: &grids, refined: &refined, robust: rob.as_ref(),
+                            robust_refined: rob_refined.as_ref(), spec, n, elapsed };
+        if let Some(dir) = &a.plot {
+            out.plot(dir, a)?;
+        }
+        if a.json {
+            println!("{}", out.json(a.points));
+        } else {
+            print!("{}", out.text());
+        }
+        out.exit_status()
+    })
+}
+
+/// Everything a sweep grid found.
+struct Outcome<'a> {
+    sw: &'a Sweep,
+    grids: &'a [ScenarioGrid],
+    refined: &'a [Option<Refined>],
+    robust: Option<&'a Robust>,
+    robust_refined: Option<&'a door::sweep::RobustRefined>,
+    spec: GridSpec,
+    n: usize,
+    elapsed: f64,
+}
+
+impl Outcome<'_> {
+    fn sweep_line(&self) -> String {
+        let keys: Vec<String> = self
+            .sw
+            .varies
+            .iter()
+            .map(|v| {
+                let vals: Vec<String> = v.values.iter().map(|x| num(*x)).collect();
+                format!("{} in {{{}}}", v.key, vals.join(", "))
+            })
+            .collect();
+        format!(
+            "sweep: {} = {} scenarios{}",
+            keys.join(" x "),
+            self.sw.scenarios.len(),
+            if self
+                .sw
+                .setups
+                .iter()
+                .any(|s| s.source.origin.contains("door.inertia"))
+            {
+                " (door.inertia scaled with door.mass)"
+            } else {
+                ""
+            }
+        )
+    }
+
+    fn text(&self) -> String {
+        let mut t = String::new();
+        let s = &self.sw.nominal;
+        t += &format!(
+            "{}\n{}\n{}\n{}\n",
+            s.describe(),
+            s.describe_door(),
+            s.describe_arm(),
+            self.sweep_line()
+        );
+        t += &format!(
+            "grid x {}:{} y {}:{} step {}: {} points per scenario, {} solves in {:.3} s\n",
+            num(self.spec.x.0),
+            num(self.spec.x.1),
+            num(self.spec.y.0),
+            num(self.spec.y.1),
+            num(self.spec.step),
+            self.n,
+            self.n * self.grids.len(),
+            self.elapsed
+        );
+        for (k, (sc, g)) in self.sw.scenarios.iter().zip(self.grids).enumerate() {
+            let best = match g.grid.best() {
+                Some(b) => format!(
+                    "best ({:.4}, {:.4}) m, J* = {:.6}",
+                    b.x,
+                    b.y,
+                    b.cost.unwrap_or(f64::NAN)
+                ),
+                None => "best: none (no base works)".to_owned(),
+            };
+            let counts: Vec<String> = STATUS_LABELS
+                .iter()
+                .filter(|l| g.grid.count(l) > 0)
+                .map(|l| format!("{} {l}", g.grid.count(l)))
+                .collect();
+            t += &format!("  [{k}] {}: {best} ({})", sc.label(), counts.join(", "));
+            if let Some(r) = &self.refined[k] {
+                t += &format!("; refined ({:.6}, {:.6}) m, J = {:.6}", r.x, r.y, r.cost);
+            }
+            t += "\n";
+        }
+        if let Some(r) = self.robust {
+            t += &self.robust_text(r);
+        }
+        t
+    }
+
+    fn robust_text(&self, r: &Robust) -> String {
+        let mut t = String::new();
+        let count = self.grids.len();
+        t += &format!(
+            "robust ({}: {}): {} of {} bases work in all {count} scenarios\n",
+            r.kind.name(),
+            r.kind.describe(),
+            r.works_everywhere(),
+            self.n
+        );
+        let Some(b) = r.best() else {
+            let most = r.points.iter().map(|p| p.works).max().unwrap_or(0);
+            t += &format!(
+                "robust base: none (no base works in every scenario; the most any base works in is {most} of {count})\n"
+            );
+            return t;
+        };
+        t += &format!(
+            "robust base: ({:.4}, {:.4}) m, score {:.6}\n",
+            b.x,
+            b.y,
+            b.score.unwrap_or(f64::NAN)
+        );
+        for (k, sc) in self.sw.scenarios.iter().enumerate() {
+            let (c, o) = (b.costs[k], r.optima[k]);
+            if let (Some(c), Some(o)) = (c, o) {
+                t += &format!(
+                    "  [{k}] {}: J = {c:.6} against J* = {o:.6} (ratio {:.4})\n",
+                    sc.label(),
+                    c / o
+                );
+            }
+        }
+        if let Some(k) = self.sw.nominal_at {
+            if let Some(nb) = self.grids[k].grid.best {
+                let p = &r.points[nb];
+                match p.score {
+                    Some(s) => t += &format!(
+                        "nominal optimum ({:.4}, {:.4}) m (scenario [{k}], the params file's own): score {s:.6}\n",
+                        p.x, p.y
+                    ),
+                    None => t += &format!(
+                        "nominal optimum ({:.4}, {:.4}) m (scenario [{k}]): not robust, works in {} of {count} scenarios\n",
+                        p.x, p.y, p.works
+                    ),
+                }
+            }
+        }
+        if let Some(rr) = self.robust_refined {
+            t += &format!(
+                "refined robust base: ({:.6}, {:.6}) m, score {:.6} ({} iterations, {} bases solved)\n",
+                rr.x, rr.y, rr.score, rr.iterations, rr.evaluations
+            );
+        }
+        t
+    }
+
+    fn json(&self, points: bool) -> Value {
+        let scenarios: Vec<Value> = self
+            .sw
+            .scenarios
+            .iter()
+            .zip(self.grids)
+            .zip(self.sw.setups.iter().zip(self.refined))
+            .map(|((sc, g), (setup, refd))| {
+                let mut v = json!({
+                    "values": values_json(sc),
+                    "params": setup.source.origin,
+                    "evaluator": setup.evaluator_name(),
+                    "best": g.grid.best().map(|b| json!({"x": b.x, "y": b.y, "cost": b.cost})),
+                    "refined": refd.as_ref().map(|r| json!({"x": r.x, "y": r.y, "cost": r.cost,
+                        "iterations": r.iterations, "stop": r.stop})),
+                    "counts": counts_json(&g.grid),
+                    "singular_location": g.singular_location,
+                    "continued": g.continued,
+                    "elapsed_s": g.elapsed_s,
+                });
+                if points {
+                    v["points"] =
+                        Value::Array(g.grid.points.iter().map(BaseResult::point_json).collect());
+                }
+                v
+            })
+            .collect();
+        let mut v = self.sw.nominal.run_json();
+        v["vary"] = json!(self.sw.varies);
+        v["grid"] = json!({"x": [self.spec.x.0, self.spec.x.1], "y": [self.spec.y.0, self.spec.y.1],
+                           "step": self.spec.step, "points": self.n});
+        v["scenarios"] = Value::Array(scenarios);
+        v["robust"] = match self.robust {
+            None => Value::Null,
+            Some(r) => {
+                let nominal = self.sw.nominal_at.and_then(|k| {
+                    let nb = self.grids[k].grid.best?;
+                    let p = &r.points[nb];
+                    Some(json!({"scenario": k, "x": p.x, "y": p.y, "score": p.score, "works": p.works}))
+                });
+                let mut o = json!({
+                    "kind": r.kind,
+                    "works_everywhere": r.works_everywhere(),
+                    "base": r.best().map(|b| json!({"x": b.x, "y": b.y, "score": b.score,
+                        "costs": b.costs, "optima": r.optima,
+                        "ratios": b.costs.iter().zip(&r.optima).map(|(c, o)| match (c, o) {
+                            (Some(c), Some(o)) => Some(c / o),
+                            _ => None,
+                        }).collect::<Vec<_>>()})),
+                    "nominal": nominal,
+                    "refined": self.robust_refined,
+                });
+                if points {
+                    o["points"] = Value::Array(
+                        r.points
+                            .iter()
+                            .map(|p| {
+                                json!({"x": p.x, "y": p.y,
+                        "score": p.score, "works": p.works})
+                            })
+                            .collect(),
+                    );
+                }
+                o
+            }
+        };
+        v["elapsed_s"] = json!(self.elapsed);
+        v
+    }
+
+    fn plot(&self, dir: &Path, a: &GridArgs) -> Result<(), Failure> {
+        let mut set = FigureSet::default();
+        let keys: Vec<&str> = self.sw.varies.iter().map(|v| v.key.as_str()).collect();
+        if let Some(h) = sweep_figure(
+            &format!("Best base and J* against {}", keys.join(" and ")),
+            &self.sw.varies,
+            &self.sw.scenarios,
+            self.grids,
+        ) {
+            set.histories.push(("sweep".to_owned(), h));
+        }
+        if let Some(r) = self.robust {
+            let plain: Vec<_> = self.grids.iter().map(|g| g.grid.clone()).collect();
+            let s = self.grids.first().and_then(|g| g.singular_location);
+            let title = format!(
+                "Robust placement ({}) over {} scenarios",
+                r.kind.name(),
+                self.grids.len()
+            );
+            if let Some(m) = robust_map(&title, r, &plain, s, Some(door_of(&self.sw.nominal))) {
+                set.maps.push(("robust_map".to_owned(), m));
+            }
+        }
+        let _ = a;
+        if set.maps.is_empty() && set.histories.is_empty() {
+            eprintln!("note: nothing to draw (the sweep figure needs one or two varied keys and a best base)");
+            return Ok(());
+        }
+        let files = door::figures::draw_all(&set, dir)
+            .context("drawing the sweep figures")
+            .map_err(runtime)?;
+        for f in files {
+            eprintln!("wrote {}", f.display());
+        }
+        Ok(())
+    }
+
+    /// 0 when every scenario has a best base (with --robust: when there is
+    /// a robust base); 1 otherwise.
+    fn exit_status(&self) -> CmdResult {
+        if let Some(r) = self.robust {
+            return match r.best {
+                Some(_) => Ok(()),
+                None => Err(runtime(anyhow!(
+                    "no base of the grid works in every scenario, so none is robust"
+                ))),
+            };
+        }
+        let missing: Vec<String> = self
+            .sw
+            .scenarios
+            .iter()
+            .zip(self.grids)
+            .filter(|(_, g)| g.grid.best.is_none())
+            .map(|(s, _)| s.label())
+            .collect();
+        match missing.is_empty() {
+            true => Ok(()),
+            false => Err(runtime(anyhow!(
+                "no base works in {} of {} scenarios: {}",
+                missing.len(),
+                self.grids.len(),
+                missing.join("; ")
+            ))),
+        }
+    }
+}
+
+/// `optimize --vary …`: the motion at one base in every scenario, each
+/// continued from its parent scenario's.
+pub fn optimize(c: &Common, a: &OptimizeArgs, base: Base) -> CmdResult {
+    if a.csv.is_some() {
+        return Err(usage(anyhow!(
+            "--csv writes one motion; with --vary there is one per scenario: drop --csv, or run \
+             optimize with --set for the scenario you want"
+        )));
+    }
+    let sw = load(c, &a.vary, &a.solve)?;
+    with_models!(&sw.setups, models => {
+        let solvers = solvers(&models, &sw.setups);
+        let start = Instant::now();
+        let mut results: Vec<BaseResult> = Vec::with_capacity(solvers.len());
+        for (opt, sc) in solvers.iter().zip(&sw.scenarios) {
+            let warm: Vec<&[f64]> = sc
+                .parent
+                .filter(|&p| solvers[p].task() == opt.task())
+                .and_then(|p| results[p].report.as_ref().filter(|_| results[p].status.is_ok()))
+                .map(|rep| rep.x.as_slice())
+                .into_iter()
+                .collect();
+            results.push(opt.solve_at_continued(base, &warm));
+        }
+        let elapsed = start.elapsed().as_secs_f64();
+        if a.json {
+            let mut v = sw.nominal.run_json();
+            v["base"] = json!({"x": base[0], "y": base[1]});
+            v["vary"] = json!(sw.varies);
+            v["scenarios"] = Value::Array(
+                sw.scenarios
+                    .iter()
+                    .zip(&results)
+                    .zip(&sw.setups)
+                    .map(|((sc, r), s)| {
+                        let mut p = r.point_json();
+                        p["values"] = values_json(sc);
+                        p["evaluator"] = json!(s.evaluator_name());
+                        p["phi"] = json!(r.report.as_ref().map(|rep| &rep.phi));
+                        p
+                    })
+                    .collect(),
+            );
+            v["elapsed_s"] = json!(elapsed);
+            println!("{v}");
+        } else {
+            let s = &sw.nominal;
+            println!("base ({}, {}) m", num(base[0]), num(base[1]));
+            println!("{}\n{}\n{}", s.describe(), s.describe_door(), s.describe_arm());
+            let keys: Vec<String> = sw.varies.iter().map(|v| v.key.clone()).collect();
+            println!("sweep over {}: {} scenarios in {elapsed:.3} s", keys.join(", "), results.len());
+            for (k, (sc, r)) in sw.scenarios.iter().zip(&results).enumerate() {
+                let what = match r.cost.filter(|_| r.status.is_ok()) {
+                    Some(j) => format!("J = {j:.6} N^2 m^2 s"),
+                    None => format!("{}: {}", r.status.label(), r.status.reason().unwrap_or_default()),
+                };
+                println!("  [{k}] {}: {what}", sc.label());
+            }
+        }
+        let bad = results.iter().filter(|r| !r.status.is_ok()).count();
+        match bad {
+            0 => Ok(()),
+            _ if results.iter().all(|r| r.status.label() == "unreachable") => Err(usage(anyhow!(
+                "--base {}: out of reach in every scenario",
+                a.base
+            ))),
+            _ => Err(runtime(anyhow!(
+                "no optimum at this base in {bad} of {} scenarios",
+                results.len()
+            ))),
+        }
+    })
+}

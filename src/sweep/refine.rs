@@ -1,0 +1,110 @@
+//! Continuous refinement of the robust base: Nelder–Mead (argmin) on the
+//! robust score, each evaluation solving every scenario at the trial base
+//! (warm-started from the robust grid point's motions). The score is a
+//! maximum over scenarios, kinked where two of them tie, so the simplex
+//! search is used rather than the gradient refinement of one scenario.
+
+use argmin::core::{CostFunction, Error, Executor, State};
+use argmin::solver::neldermead::NelderMead;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::base::BaseSolver;
+use crate::dynamics::{Base, Dynamics};
+
+use super::robust::RobustKind;
+
+/// The refined robust base.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RobustRefined {
+    pub x: f64,
+    pub y: f64,
+    pub score: f64,
+    /// J(b, s) per scenario at the refined base.
+    pub costs: Vec<f64>,
+    pub iterations: u64,
+    /// Bases at which every scenario was solved.
+    pub evaluations: usize,
+}
+
+struct Score<'s, 'a, D: Dynamics> {
+    solvers: &'s [BaseSolver<'a, D>],
+    kind: RobustKind,
+    optima: &'s [f64],
+    warms: &'s [Option<Vec<f64>>],
+    evaluations: std::sync::atomic::AtomicUsize,
+}
+
+impl<D: Dynamics> Score<'_, '_, D> {
+    /// Every scenario's J at `b`, or None where one does not work.
+    fn costs(&self, b: Base) -> Option<Vec<f64>> {
+        self.evaluations
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        self.solvers
+            .par_iter()
+            .zip(self.warms)
+            .map(|(opt, w)| {
+                let r = opt.solve_at(b, w.as_deref());
+                r.cost.filter(|_| r.status.is_ok())
+            })
+            .collect()
+    }
+}
+
+impl<D: Dynamics> CostFunction for Score<'_, '_, D> {
+    type Param = Vec<f64>;
+    type Output = f64;
+    fn cost(&self, p: &Vec<f64>) -> Result<f64, Error> {
+        // A base that fails any scenario is not robust: no finite score.
+        Ok(self
+            .costs([p[0], p[1]])
+            .map_or(f64::INFINITY, |c| self.kind.score(&c, self.optima)))
+    }
+}
+
+/// Refines from the robust grid point `start`, with a first simplex of
+/// side `step / 2`; `warms[s]` is scenario s's motion there.
+pub fn refine_robust<D: Dynamics>(
+    solvers: &[BaseSolver<'_, D>],
+    kind: RobustKind,
+    optima: &[f64],
+    start: Base,
+    warms: &[Option<Vec<f64>>],
+    step: f64,
+) -> Option<RobustRefined> {
+    let h = 0.5 * step;
+    let simplex = vec![
+        vec![start[0], start[1]],
+        vec![start[0] + h, start[1]],
+        vec![start[0], start[1] + h],
+    ];
+    let problem = Score {
+        solvers,
+        kind,
+        optima,
+        warms,
+        evaluations: 0.into(),
+    };
+    let solver = NelderMead::new(simplex).with_sd_tolerance(1e-10).ok()?;
+    let res = Executor::new(problem, solver)
+        .configure(|s| s.max_iters(80))
+        .run()
+        .ok()?;
+    let state = res.state();
+    let best = state.get_best_param()?.clone();
+    let iterations = state.get_iter();
+    let problem = res.problem.problem.as_ref()?;
+    let b = [best[0], best[1]];
+    let costs = problem.costs(b)?;
+    let score = kind.score(&costs, optima);
+    Some(RobustRefined {
+        x: b[0],
+        y: b[1],
+        score,
+        costs,
+        iterations,
+        evaluations: problem
+            .evaluations
+            .load(std::sync::atomic::Ordering::Relaxed),
+    })
+}
