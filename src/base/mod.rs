@@ -490,16 +490,24 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
         self.solve_at_with(base, warm, None, &[])
     }
 
-    /// Solves the motion at `base` by continuation from `warms`: solutions
-    /// (`report.x`) of the same base in a neighbouring scenario and of a
-    /// neighbouring base. A multi-start solve runs the cubic and each warm
-    /// start instead of its structured starts; with no warms this is
-    /// [`BaseSolver::solve_at`].
-    pub fn solve_at_continued(&self, base: Base, warms: &[&[f64]]) -> BaseResult {
-        match warms {
+    /// Solves the motion at `base` by continuation from `starts`: motions
+    /// (Φ, physical units) of the same base in a neighbouring scenario and
+    /// of a neighbouring base. A multi-start solve runs the cubic and each
+    /// of them instead of its structured starts (so a single-start solve
+    /// runs the cubic too: the paper's door has a second minimum at a few
+    /// bases); with none this is [`BaseSolver::solve_at`].
+    pub fn solve_at_continued(&self, base: Base, starts: &[&[f64]]) -> BaseResult {
+        let ys: Vec<Vec<f64>> = starts
+            .iter()
+            .filter(|phi| phi.len() == self.map.n_params())
+            .map(|phi| self.coordinates_of(phi))
+            .collect();
+        match ys.as_slice() {
             [] => self.solve_at(base, None),
-            [w] if !self.multi_start() => self.solve_at(base, Some(w)),
-            _ => self.solve_at_with(base, None, None, warms),
+            _ => {
+                let refs: Vec<&[f64]> = ys.iter().map(Vec::as_slice).collect();
+                self.solve_at_with(base, None, None, &refs)
+            }
         }
     }
 

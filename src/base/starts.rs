@@ -25,6 +25,12 @@ pub const WARPS: [(&str, f64); 5] = [
     ("earlier", 0.4),
     ("later", 2.5),
 ];
+/// The structured starts a continued solve runs besides the cubic and its
+/// warm starts (unless `--starts` asks for all): "late", "later" and
+/// "random 1", the winners of the full 8-start solve at most of the bases
+/// where continuation alone ended in a worse minimum (the paper's door,
+/// mass 5–45 kg × preload 5 and 10 N m, coarse grid; see BENCHMARKS.md).
+const CONTINUED: [usize; 3] = [2, 4, 5];
 /// Starts by default for a door with a closer or friction, and at most.
 pub const AUTO_STARTS_WITH_CLOSER: usize = 8;
 pub const MAX_STARTS: usize = 64;
@@ -125,9 +131,20 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         warms: &[&[f64]],
     ) -> (SolveReport, Option<String>) {
         let solver = self.opts.solver;
-        let mut ends: Vec<End> = Vec::with_capacity(warms.len() + 1);
+        let mut ends: Vec<End> = Vec::with_capacity(warms.len() + 1 + CONTINUED.len());
         let rep = self.solve_from(base, setup, feas, &feas.cubic, None, &solver);
         ends.push(("cubic".to_owned(), rep.clone(), self.verdict(base, &rep)));
+        // With --starts N given, every structured start runs as well.
+        let structured: Vec<usize> = match self.opts.starts {
+            Some(n) => (1..n).collect(),
+            None => CONTINUED.to_vec(),
+        };
+        for k in structured.into_iter().filter(|&k| k < self.start_count()) {
+            let (name, y) = candidate(&self.map, setup.sub, k);
+            let rep = self.solve_from(base, setup, feas, &y, None, &solver);
+            let verdict = self.verdict(base, &rep);
+            ends.push((name, rep, verdict));
+        }
         for (k, w) in warms.iter().enumerate() {
             let rep = self.solve_from(base, setup, feas, w, None, &solver);
             let verdict = self.verdict(base, &rep);

@@ -501,7 +501,7 @@ pub fn optimize(c: &Common, a: &OptimizeArgs, base: Base) -> CmdResult {
                 .parent
                 .filter(|&p| solvers[p].task() == opt.task())
                 .and_then(|p| results[p].report.as_ref().filter(|_| results[p].status.is_ok()))
-                .map(|rep| rep.x.as_slice())
+                .map(|rep| rep.phi.as_slice())
                 .into_iter()
                 .collect();
             results.push(opt.solve_at_continued(base, &warm));

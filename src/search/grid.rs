@@ -194,6 +194,14 @@ fn solution(p: &BaseResult) -> Option<&[f64]> {
     }
 }
 
+/// A solved point's motion Φ, to start a solve in another scenario.
+fn motion(p: &BaseResult) -> Option<&[f64]> {
+    match p.status.is_ok() {
+        true => p.report.as_ref().map(|rep| rep.phi.as_slice()),
+        false => None,
+    }
+}
+
 /// One row of the grid, each solve warm-started from its left neighbour
 /// (and, in a sweep, continued from the same point of `parent`, the grid
 /// of a neighbouring scenario).
@@ -212,9 +220,10 @@ fn solve_row<D: Dynamics>(
         let r = match parent {
             None => opt.solve_at(spec.point(i, j), left),
             Some(par) => {
-                let warms: Vec<&[f64]> =
-                    solution(&par[j * nx + i]).into_iter().chain(left).collect();
-                opt.solve_at_continued(spec.point(i, j), &warms)
+                let left = row.last().and_then(motion);
+                let starts: Vec<&[f64]> =
+                    motion(&par[j * nx + i]).into_iter().chain(left).collect();
+                opt.solve_at_continued(spec.point(i, j), &starts)
             }
         };
         if let Some(p) = progress {

@@ -40,3 +40,4 @@ mod remarks_physics;
 mod robustness_props;
 mod search_grid;
 mod singular_histories;
+mod sweep;
