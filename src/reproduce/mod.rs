@@ -4,6 +4,7 @@
 pub mod actuator;
 pub mod figure_data;
 pub mod real_doors;
+pub mod robust;
 pub mod rows;
 pub mod summary;
 
@@ -31,6 +32,7 @@ use figure_data::{
     cost_map, door_angle, forces, poses, real_doors_sweep, torque_map, torques, torques_limited,
 };
 use real_doors::{real_doors, RealDoor, SHOWN_SIZE};
+use robust::{robust_placement, RobustPlacement};
 use rows::{summary_rows, Results, PAPER_BASE};
 use summary::Summary;
 
@@ -189,6 +191,7 @@ pub struct Reproduction {
     pub real_doors: Vec<RealDoor>,
     /// The paper's arm with torque limits below its optimum's peaks.
     pub actuator_limits: ActuatorLimits,
+    pub robust_placement: RobustPlacement,
     #[serde(skip)]
     pub figures: FigureSet,
 }
@@ -387,6 +390,7 @@ fn run<D: Dynamics, L: Dynamics>(
         .and_then(|b| refined_peaks(&limited, b, Some(FMAX)));
     let doors = real_doors(make, base_opts, SAMPLES);
     let act = actuator_limits(make, (&f.mechanism, &f.task), &COARSE, base_opts, SAMPLES);
+    let robust = robust_placement(make, base_opts);
     let rows = summary_rows(&Results {
         paper: &paper,
         cubic: &cubic_s,
@@ -402,10 +406,17 @@ fn run<D: Dynamics, L: Dynamics>(
         printed_i1: printed_j,
         real_doors: &doors,
         actuator: &act,
+        robust: &robust,
     });
     actuator_figures(
         &mut figures,
         &act,
+        s_loc,
+        paper_door_of(&f.mechanism, &f.task),
+    );
+    robust_figures(
+        &mut figures,
+        &robust,
         s_loc,
         paper_door_of(&f.mechanism, &f.task),
     );
@@ -496,6 +507,7 @@ fn run<D: Dynamics, L: Dynamics>(
         singular,
         real_doors: doors,
         actuator_limits: act,
+        robust_placement: robust,
         figures,
     }
 }
@@ -508,6 +520,32 @@ fn paper_door_of(
         length: m.l3,
         final_angle: t.final_angle,
     })
+}
+
+/// The robust-placement figures: the sweep figure and the regret map.
+fn robust_figures(
+    figures: &mut FigureSet,
+    r: &RobustPlacement,
+    s_loc: Option<Base>,
+    door: Option<crate::figures::Door>,
+) {
+    use crate::sweep::figures::{robust_map, sweep_figure};
+    let n = r.scenarios.len();
+    if let Some(h) = sweep_figure(
+        "Best base and J* against the door's mass, per closer preload (Δ = 0.1 m grid)",
+        &r.varies,
+        &r.scenarios,
+        &r.grids,
+    ) {
+        figures.histories.push(("robust_sweep".into(), h));
+    }
+    let plain: Vec<_> = r.grids.iter().map(|g| g.grid.clone()).collect();
+    let title = format!(
+        "Regret max J/J* over {n} doors (mass 5–45 kg, closer 0–10 N·m); coloured: works for all"
+    );
+    if let Some(m) = robust_map(&title, &r.regret, &plain, s_loc, door) {
+        figures.maps.push(("robust_regret_map".into(), m));
+    }
 }
 
 /// The actuator-limits figures: the torque scale over the base plane

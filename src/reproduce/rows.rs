@@ -34,6 +34,8 @@ pub struct Results<'a> {
     pub real_doors: &'a [super::RealDoor],
     /// The actuator-limits section.
     pub actuator: &'a super::ActuatorLimits,
+    /// The robust-placement section.
+    pub robust: &'a super::RobustPlacement,
 }
 
 /// The light-door params file, as the commands name it (from the
@@ -390,7 +392,65 @@ pub fn summary_rows(r: &Results<'_>) -> Vec<Row> {
     }
     real_door_rows(&mut rows, r.real_doors);
     actuator_rows(&mut rows, r);
+    robust_rows(&mut rows, r.robust);
     rows
+}
+
+/// The robust-placement rows: the regret-robust base and the nominal
+/// optimum's worst ratio, on the same twelve grids.
+fn robust_rows(rows: &mut Vec<Row>, r: &super::RobustPlacement) {
+    use super::robust::{GRID, VARY};
+    let sec = "Robust placement";
+    let vary: String = VARY.iter().map(|v| format!(" --vary {v}")).collect();
+    let cmd = grid_command("", &GRID, &format!("{vary} --robust regret"));
+    let n = r.scenarios.len();
+    let optima: Vec<f64> = r.regret.optima.iter().flatten().copied().collect();
+    if let (Some(first), Some(last), true) = (optima.first(), optima.last(), optima.len() == n) {
+        rows.push(
+            Row::new(
+                sec,
+                "mass {5, 15, 32.1, 45} kg × closer preload {0, 5, 10} N m: own best J* on the grid of the lightest free door and of the heaviest with the strongest closer [N²m²s]",
+                None,
+                format!("{first:.4} (5 kg, no closer); {last:.4} (45 kg, 10 N m)"),
+                cmd.clone(),
+            )
+            .values([*first, *last])
+            .checked(&cmd, &["/robust/base/optima/0", &format!("/robust/base/optima/{}", n - 1)]),
+        );
+    }
+    if let Some(b) = r.regret.best() {
+        let score = b.score.unwrap_or(f64::NAN);
+        rows.push(
+            Row::new(
+                sec,
+                "robust base under regret (x_b, y_b) [m], its worst J/J*, and bases that work for all doors",
+                None,
+                format!(
+                    "{}, worst J/J* = {score:.4}; {} of {}",
+                    point([b.x, b.y]),
+                    r.regret.works_everywhere(),
+                    r.regret.points.len()
+                ),
+                cmd.clone(),
+            )
+            .values([b.x, b.y, score, r.regret.works_everywhere() as f64])
+            .checked(&cmd, &["/robust/base/x", "/robust/base/y", "/robust/base/score", "/robust/works_everywhere"]),
+        );
+    }
+    if let Some((k, Some(score))) = r.nominal_optimum() {
+        let p = &r.regret.points[k];
+        rows.push(
+            Row::new(
+                sec,
+                "the nominal optimum (the paper's door alone) (x_b, y_b) [m] and its worst J/J* over the twelve doors",
+                None,
+                format!("{}, worst J/J* = {score:.4}", point([p.x, p.y])),
+                cmd.clone(),
+            )
+            .values([p.x, p.y, score])
+            .checked(&cmd, &["/robust/nominal/x", "/robust/nominal/y", "/robust/nominal/score"]),
+        );
+    }
 }
 
 /// The actuator-limits rows.
