@@ -490,25 +490,35 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
         self.solve_at_with(base, warm, None, &[])
     }
 
-    /// Solves the motion at `base` by continuation from `starts`: motions
-    /// (Φ, physical units) of the same base in a neighbouring scenario and
-    /// of a neighbouring base. A multi-start solve runs the cubic and each
-    /// of them instead of its structured starts (so a single-start solve
-    /// runs the cubic too: the paper's door has a second minimum at a few
-    /// bases); with none this is [`BaseSolver::solve_at`].
-    pub fn solve_at_continued(&self, base: Base, starts: &[&[f64]]) -> BaseResult {
-        let ys: Vec<Vec<f64>> = starts
-            .iter()
+    /// Solves the motion at `base` by continuation: from `parent`, the
+    /// motion (Φ) of the same base in a neighbouring scenario, and from
+    /// `left`, the solved neighbouring base of this scenario. A multi-start
+    /// solve runs the cubic, a few structured starts and both instead of
+    /// all its structured starts; a single-start one starts from the parent
+    /// or the neighbour, whichever costs less there (as any warm start).
+    pub fn solve_at_continued(
+        &self,
+        base: Base,
+        parent: Option<&[f64]>,
+        left: Option<&BaseResult>,
+    ) -> BaseResult {
+        let left = left
+            .filter(|r| r.status.is_ok())
+            .and_then(|r| r.report.as_ref());
+        let parent = parent
             .filter(|phi| phi.len() == self.map.n_params())
-            .map(|phi| self.coordinates_of(phi))
-            .collect();
-        match ys.as_slice() {
-            [] => self.solve_at(base, None),
-            _ => {
-                let refs: Vec<&[f64]> = ys.iter().map(Vec::as_slice).collect();
-                self.solve_at_with(base, None, None, &refs)
-            }
+            .map(|phi| self.coordinates_of(phi));
+        let Some(y) = parent else {
+            return self.solve_at(base, left.map(|r| r.x.as_slice()));
+        };
+        if !self.multi_start() {
+            return self.solve_at_with(base, left.map(|r| r.x.as_slice()), Some(&y), &[]);
         }
+        let own = left.map(|r| self.coordinates_of(&r.phi));
+        let ys: Vec<&[f64]> = std::iter::once(y.as_slice())
+            .chain(own.as_deref())
+            .collect();
+        self.solve_at_with(base, None, None, &ys)
     }
 
     /// Whether a solve runs several starts.

@@ -497,14 +497,13 @@ pub fn optimize(c: &Common, a: &OptimizeArgs, base: Base) -> CmdResult {
         let start = Instant::now();
         let mut results: Vec<BaseResult> = Vec::with_capacity(solvers.len());
         for (opt, sc) in solvers.iter().zip(&sw.scenarios) {
-            let warm: Vec<&[f64]> = sc
+            let parent: Option<&[f64]> = sc
                 .parent
                 .filter(|&p| solvers[p].task() == opt.task())
                 .and_then(|p| results[p].report.as_ref().filter(|_| results[p].status.is_ok()))
-                .map(|rep| rep.phi.as_slice())
-                .into_iter()
-                .collect();
-            results.push(opt.solve_at_continued(base, &warm));
+                .map(|rep| rep.phi.as_slice());
+            let r = opt.solve_at_continued(base, parent, None);
+            results.push(r);
         }
         let elapsed = start.elapsed().as_secs_f64();
         if a.json {

@@ -220,10 +220,7 @@ fn solve_row<D: Dynamics>(
         let r = match parent {
             None => opt.solve_at(spec.point(i, j), left),
             Some(par) => {
-                let left = row.last().and_then(motion);
-                let starts: Vec<&[f64]> =
-                    motion(&par[j * nx + i]).into_iter().chain(left).collect();
-                opt.solve_at_continued(spec.point(i, j), &starts)
+                opt.solve_at_continued(spec.point(i, j), motion(&par[j * nx + i]), row.last())
             }
         };
         if let Some(p) = progress {
