@@ -405,6 +405,16 @@ fn functions(
     );
     add(
         a,
+        "torque_force_lanes",
+        "`torque_force` for `math::LANES` samples at once (lane l of each input and output \
+         is sample l), bit-identical to it lane by lane: what array front ends (the Python \
+         package) evaluate.",
+        vec![p(), x_lanes()],
+        named(&layout::TORQUE_FORCE, 0),
+        values[6..10].to_vec(),
+    );
+    add(
+        a,
         "limit_terms",
         "The line of consistent torques and the door's generalised force, with their \
          partials w.r.t. [φ, φ̇, φ̈, x_b, y_b].",

@@ -417,6 +417,51 @@ impl Model {
             Model::Generic(p) => generic::torque_grad_state_lanes(p, x),
         }
     }
+    /// `torque_force` for `math::LANES` samples at once (lane l of each input and output is sample l), bit-identical to it lane by lane: what array front ends (the Python package) evaluate.
+    pub fn torque_force_lanes(&self, x: &[math::Lanes; 5]) -> TorqueForce<math::Lanes> {
+        match self {
+            Model::DoorCloser(p) => door_closer::torque_force_lanes(p, x),
+            Model::LightDoor(p) => light_door::torque_force_lanes(p, x),
+            Model::Paper(p) => paper::torque_force_lanes(p, x),
+            Model::Generic(p) => generic::torque_force_lanes(p, x),
+        }
+    }
+    /// [`Model::torque_force_lanes`] compiled for avx2.
+    ///
+    /// # Safety
+    ///
+    /// The CPU must have avx2 (`is_x86_feature_detected!`).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    pub fn torque_force_lanes_avx2(
+        &self,
+        x: &[math::Lanes; 5],
+    ) -> TorqueForce<math::Lanes> {
+        match self {
+            Model::DoorCloser(p) => door_closer::torque_force_lanes(p, x),
+            Model::LightDoor(p) => light_door::torque_force_lanes(p, x),
+            Model::Paper(p) => paper::torque_force_lanes(p, x),
+            Model::Generic(p) => generic::torque_force_lanes(p, x),
+        }
+    }
+    /// [`Model::torque_force_lanes`] compiled for avx512f.
+    ///
+    /// # Safety
+    ///
+    /// The CPU must have avx512f (`is_x86_feature_detected!`).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    pub fn torque_force_lanes_avx512(
+        &self,
+        x: &[math::Lanes; 5],
+    ) -> TorqueForce<math::Lanes> {
+        match self {
+            Model::DoorCloser(p) => door_closer::torque_force_lanes(p, x),
+            Model::LightDoor(p) => light_door::torque_force_lanes(p, x),
+            Model::Paper(p) => paper::torque_force_lanes(p, x),
+            Model::Generic(p) => generic::torque_force_lanes(p, x),
+        }
+    }
     /// The line of consistent torques and the door's generalised force, with their partials w.r.t. [φ, φ̇, φ̈, x_b, y_b].
     #[inline]
     pub fn limit_terms(&self, x: &[f64; 5]) -> LimitTerms<f64, 5> {

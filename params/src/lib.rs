@@ -7,11 +7,16 @@
 
 mod error;
 mod schema;
+mod table;
 mod validate;
 
 use std::path::Path;
 
 pub use error::ParamsError;
+pub use table::parse_table;
+/// The TOML crate the tables of [`parse_table`] and
+/// [`ParamsFile::to_table`] come from.
+pub use toml;
 
 /// Physical parameters of the arm and door, SI units.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -104,6 +104,11 @@ pub(crate) fn read_with(text: &str, sets: &[(String, toml::Value)]) -> Result<Ra
         }
         t.insert(last.to_owned(), value.clone());
     }
+    read_table(table)
+}
+
+/// Reads an already parsed table (a file's, or one a front end built).
+pub(crate) fn read_table(table: toml::Table) -> Result<Raw, Fault> {
     serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
         let path = e.path().to_string();
         fault(&path, e.inner().message())

@@ -1,21 +1,27 @@
-//! One base's result as the CLI's grid JSON point (shared by every front
-//! end, so they cannot drift apart).
+//! One base's result as JSON: the grid point of `door-opt grid --json` and
+//! the fields of `door-opt optimize --json` (shared by every front end, so
+//! they cannot drift apart).
 
 use serde_json::{json, Value};
 
+use super::history::Peaks;
 use super::{BaseResult, PointStatus};
 
 impl BaseResult {
+    /// The rest-enforced cost at a singular base, where there is one.
+    pub fn rest_cost(&self) -> Option<f64> {
+        match &self.status {
+            PointStatus::Singular { rest_cost, .. } => *rest_cost,
+            _ => None,
+        }
+    }
+
     /// `{"x", "y", "cost", "status", "reason", "rest_cost", …}`: the torque
     /// scale and peak, the heading interval and the starts where they exist.
     pub fn point_json(&self) -> Value {
-        let rest_cost = match &self.status {
-            PointStatus::Singular { rest_cost, .. } => *rest_cost,
-            _ => None,
-        };
         let mut v = json!({"x": self.x, "y": self.y, "cost": self.cost,
                "status": self.status.label(), "reason": self.status.reason(),
-               "rest_cost": rest_cost});
+               "rest_cost": self.rest_cost()});
         if let Some(t) = &self.torque {
             v["torque_scale"] = json!(t.scale);
             v["torque_peak"] = json!(t.peak);
@@ -29,5 +35,34 @@ impl BaseResult {
             v["starts"] = json!(s);
         }
         v
+    }
+
+    /// The solve's fields of `door-opt optimize --json` (all but the run's
+    /// description and the CSV's): status, costs, Φ, the solver's counts,
+    /// the torque scale, the heading and the peaks of the solved motion.
+    pub fn optimize_json(&self, min_fmax: Option<f64>, peaks: Option<&Peaks>) -> Value {
+        let report = self.report.as_ref();
+        json!({
+            "base": {"x": self.x, "y": self.y},
+            "status": self.status.label(),
+            "reason": self.status.reason(),
+            "min_fmax": min_fmax,
+            "cost": self.cost,
+            "rest_cost": self.rest_cost(),
+            "phi": report.map(|rep| &rep.phi),
+            "iterations": report.map(|rep| rep.iterations),
+            "cost_evals": report.map(|rep| rep.cost_evals),
+            "grad_evals": report.map(|rep| rep.grad_evals),
+            "stop": report.map(|rep| &rep.stop),
+            "starts_summary": report.and_then(|rep| rep.starts.as_ref()),
+            "torque": self.torque,
+            "heading": self.heading,
+            "heading_used": self.heading_used,
+            "peak_force_norm": peaks.and_then(|p| p.force).map(|f| f.0),
+            "peak_force_norm_t": peaks.and_then(|p| p.force).map(|f| f.1),
+            "peak_joint_torque": peaks.and_then(|p| p.torque).map(|f| f.0),
+            "peak_joint_torque_t": peaks.and_then(|p| p.torque).map(|f| f.1),
+            "peak_torque": peaks.map(|p| p.joints.map(|j| j.map(|j| j.0))),
+        })
     }
 }

@@ -1,7 +1,7 @@
 //! One base location end to end: reachability → quadrature rule → motion
-//! solve → checks → status ([`status`]); and the time histories of a
-//! solved motion ([`history`]). The entry point the grid, the refinement
-//! and the CLI use.
+//! solve → checks → status ([`status`]); the time histories of a solved
+//! motion ([`history`], [`solved`]); the results as JSON. The entry point
+//! the grid, the refinement, the CLI and the Python package use.
 //!
 //! With a force limit (Sec. VII) the cost applies it per node, the motion
 //! is constrained to |K₃(t)| < F_max l3 (base-independent, so its min–max
@@ -11,6 +11,8 @@
 
 pub mod history;
 mod json;
+mod run_json;
+pub mod solved;
 mod starts;
 pub mod status;
 mod torque;
@@ -31,6 +33,7 @@ use crate::motion::{
 use crate::solve::{solve, Bounds, Coordinates, Setup, SolveReport, SolverOptions, StopReason};
 
 use history::sample_at;
+pub use solved::SolvedMotion;
 pub use starts::{AUTO_STARTS_WITH_CLOSER, MAX_STARTS, WARPS};
 pub use status::PointStatus;
 pub use torque::TorqueInfo;

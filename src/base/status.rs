@@ -45,6 +45,17 @@ pub enum PointStatus {
 }
 
 impl PointStatus {
+    /// Every label, in the order reports list them.
+    pub const LABELS: [&'static str; 7] = [
+        "ok",
+        "unreachable",
+        "out_of_range",
+        "singular",
+        "infeasible",
+        "unresolved",
+        "failed",
+    ];
+
     /// "ok", "unreachable", "out_of_range", "singular", "infeasible",
     /// "unresolved" or "failed".
     pub fn label(&self) -> &'static str {

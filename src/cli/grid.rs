@@ -11,11 +11,12 @@ use std::time::Instant;
 
 use anyhow::anyhow;
 use indicatif::{ProgressBar, ProgressStyle};
-use serde_json::json;
 
 use door::base::{BaseSolver, PointStatus};
 use door::dynamics::Dynamics;
-use door::search::{refine, solve_rows, GridOptions, GridSpec, GridSummary, RefineOptions};
+use door::search::{
+    grid_json, refine, solve_rows, GridOptions, GridSpec, GridSummary, RefineOptions,
+};
 
 use super::args::{parse_number, parse_range, Common, GridArgs};
 use super::common::{num, runtime, usage, CmdResult, Setup};
@@ -57,7 +58,6 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
         let tick = || bar.inc(1);
         let start = Instant::now();
         let mut summary = GridSummary::default();
-        let mut lowest_rest: Option<(f64, [f64; 2])> = None;
         let stdout = std::io::stdout();
         let mut out = std::io::BufWriter::new(stdout.lock());
         let mut first = true;
@@ -67,11 +67,6 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
         solve_rows(&opt, &spec, &GridOptions::default(), Some(&tick), |_, row| {
             for p in &row {
                 summary.add(p);
-                if let PointStatus::Singular { rest_cost: Some(c), .. } = &p.status {
-                    if lowest_rest.is_none_or(|(b, _)| *c < b) {
-                        lowest_rest = Some((*c, p.base()));
-                    }
-                }
                 if a.json {
                     let sep = if first { "" } else { "," };
                     first = false;
@@ -87,25 +82,9 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
             _ => None,
         };
         let elapsed = start.elapsed().as_secs_f64();
-        // Every status, 0 where none.
-        let counts: serde_json::Map<String, serde_json::Value> = STATUS_LABELS
-            .iter()
-            .map(|l| ((*l).to_owned(), json!(summary.count(l))))
-            .collect();
         if a.json {
             let mut v = setup.run_json();
-            merge(&mut v, json!({
-                "best": best.as_ref().map(|b| json!({"x": b.x, "y": b.y, "cost": b.cost})),
-                "refined": refined.as_ref().map(|r| json!({
-                    "x": r.x, "y": r.y, "cost": r.cost, "iterations": r.iterations,
-                    "stop": r.stop, "grad_norm": r.grad_norm})),
-                "lowest_rest_cost": lowest_rest.map(|(c, b)| json!({"x": b[0], "y": b[1], "rest_cost": c})),
-                "least_torque": summary.least_torque.map(|(s, b)| json!({"x": b[0], "y": b[1], "scale": s})),
-                "counts": counts,
-                "min_fmax": opt.min_fmax(),
-                "grid": {"x": [x.0, x.1], "y": [y.0, y.1], "step": step, "points": n},
-                "elapsed_s": elapsed,
-            }));
+            merge(&mut v, grid_json(&summary, refined.as_ref(), &spec, opt.min_fmax(), elapsed));
             // The points came first; the rest of the object follows.
             let rest = v.to_string();
             let _ = write!(out, "],{}", &rest[1..]);
@@ -122,7 +101,7 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
                     opt.min_fmax().unwrap_or(f64::NAN)
                 );
             }
-            let listed: Vec<String> = STATUS_LABELS
+            let listed: Vec<String> = PointStatus::LABELS
                 .iter()
                 .map(|l| format!("{} {l}", summary.count(l)))
                 .collect();
@@ -155,7 +134,7 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
                     let _ = writeln!(out, "best grid point: none (no point could be solved)");
                 }
             }
-            if let Some((c, b)) = lowest_rest {
+            if let Some((c, b)) = summary.lowest_rest {
                 let _ = writeln!(
                     out,
                     "lowest rest-enforced cost at a singular point: J = {c:.6} N^2 m^2 s at \
@@ -178,17 +157,6 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
         exit_status(&summary, &spec)
     })
 }
-
-/// Every point status, in the order the output lists them.
-const STATUS_LABELS: [&str; 7] = [
-    "ok",
-    "unreachable",
-    "out_of_range",
-    "singular",
-    "infeasible",
-    "unresolved",
-    "failed",
-];
 
 /// One grid rule for the exit code: 0 when the grid has a best point; 2
 /// when no point can reach the knob (the region is bad input); 1 otherwise.

@@ -3,9 +3,8 @@
 use anyhow::{anyhow, Context};
 use serde_json::json;
 
-use door::base::history::{history, history_limited, to_csv, Instants};
-use door::base::{BaseResult, BaseSolver, PointStatus};
-use door::dynamics::Dynamics;
+use door::base::history::to_csv;
+use door::base::{BaseSolver, PointStatus, SolvedMotion};
 
 use super::args::{parse_point, Common, OptimizeArgs};
 use super::common::{check_output_file, num, runtime, usage, CmdResult, Setup};
@@ -36,7 +35,7 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
     door::with_evaluator!(&setup.evaluator, d => {
         let opt = BaseSolver::new(d, &file.mechanism, &file.task, setup.options);
         let r = opt.solve_at(base, None);
-        let motion = Motion::of(&opt, d, &r, fmax, a.samples);
+        let motion = SolvedMotion::of(&opt, &r, a.samples);
         let csv = match (&a.csv, &motion) {
             (Some(path), Ok(m)) => {
                 door::io::write_atomic(path, to_csv(&m.history).as_bytes())
@@ -49,34 +48,12 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
         let no_motion = motion.as_ref().err().cloned();
         let m = motion.ok();
         let report = r.report.as_ref();
-        let rest_cost = match &r.status {
-            PointStatus::Singular { rest_cost, .. } => *rest_cost,
-            _ => None,
-        };
+        let rest_cost = r.rest_cost();
         let pk = m.as_ref().map(|m| m.peaks);
         if a.json {
             let mut v = setup.run_json();
+            merge(&mut v, r.optimize_json(opt.min_fmax(), pk.as_ref()));
             let fields = json!({
-                "base": {"x": base[0], "y": base[1]},
-                "status": r.status.label(),
-                "reason": r.status.reason(),
-                "min_fmax": opt.min_fmax(),
-                "cost": r.cost,
-                "rest_cost": rest_cost,
-                "phi": report.map(|rep| &rep.phi),
-                "iterations": report.map(|rep| rep.iterations),
-                "cost_evals": report.map(|rep| rep.cost_evals),
-                "grad_evals": report.map(|rep| rep.grad_evals),
-                "stop": report.map(|rep| &rep.stop),
-                "starts_summary": report.and_then(|rep| rep.starts.as_ref()),
-                "torque": r.torque,
-                "heading": r.heading,
-                "heading_used": r.heading_used,
-                "peak_force_norm": pk.and_then(|p| p.force).map(|f| f.0),
-                "peak_force_norm_t": pk.and_then(|p| p.force).map(|f| f.1),
-                "peak_joint_torque": pk.and_then(|p| p.torque).map(|f| f.0),
-                "peak_joint_torque_t": pk.and_then(|p| p.torque).map(|f| f.1),
-                "peak_torque": pk.map(|p| p.joints.map(|j| j.map(|j| j.0))),
                 "csv": csv,
                 "csv_note": a.csv.as_ref().and(no_motion.as_ref()),
             });
@@ -156,42 +133,6 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
             s => Err(runtime(anyhow!("no optimum at this base: {s}"))),
         }
     })
-}
-
-/// A solved motion's time histories and peaks.
-struct Motion {
-    history: Vec<door::base::history::Instant>,
-    peaks: door::base::history::Peaks,
-}
-
-impl Motion {
-    /// The motion of an `ok` solve, or of the rest-enforced solve at a
-    /// singular base; else why there is none.
-    fn of<D: Dynamics>(
-        opt: &BaseSolver<'_, D>,
-        d: &D,
-        r: &BaseResult,
-        fmax: Option<f64>,
-        samples: usize,
-    ) -> Result<Motion, String> {
-        let solved = match &r.status {
-            PointStatus::Ok => true,
-            PointStatus::Singular { rest_cost, .. } => rest_cost.is_some(),
-            _ => false,
-        };
-        let rep = match (&r.report, solved) {
-            (Some(rep), true) => rep,
-            _ => return Err(format!("there is no solved motion ({})", r.status.label())),
-        };
-        let traj = opt.trajectory(&rep.phi);
-        let t = opt.spline().duration();
-        let history = match fmax {
-            Some(f) => history_limited(d, &traj, r.base(), t, samples, f),
-            None => history(d, &traj, r.base(), t, samples),
-        };
-        let peaks = Instants::new(d, &traj, r.base(), t, fmax).refined_peaks(&history);
-        Ok(Motion { history, peaks })
-    }
 }
 
 /// Φ as text: for cubic splines only the knots (e_i = f_i = 0).

@@ -10,7 +10,7 @@ use generated::Model;
 
 use super::{
     Base, DoorState, FourthDerivativeTerms, Joints, Kernel, LimitTerms, Mechanics, Sample,
-    SampleGrad, TorqueGrad, LANES,
+    SampleGrad, TorqueForce, TorqueGrad, LANES,
 };
 
 /// The generated evaluators for one mechanism.
@@ -121,6 +121,21 @@ impl Kernel for GeneratedModel {
 
     fn sample_grad(&self, s: &DoorState, base: &Base) -> SampleGrad {
         self.model.kernel_grad(&input(s, base))
+    }
+
+    fn torque_force_states(&self, s: &[DoorState; LANES], base: &Base) -> [TorqueForce; LANES] {
+        let x = lanes_input(s, base);
+        let k = batched!(
+            self.model,
+            &x,
+            torque_force_lanes,
+            torque_force_lanes_avx2,
+            torque_force_lanes_avx512
+        );
+        std::array::from_fn(|l| TorqueForce {
+            tau: k.tau.map(|v| v.0[l]),
+            force: k.force.map(|v| v.0[l]),
+        })
     }
 
     fn torque_grad_states(&self, s: &[DoorState; LANES], base: &Base) -> [TorqueGrad; LANES] {

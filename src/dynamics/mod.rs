@@ -33,6 +33,8 @@ pub type Partials = [f64; 5];
 
 /// Everything one time sample gives: θ, θ̇, θ̈, τ and F.
 pub type Sample = ::generated::Kernel<f64>;
+/// τ and F alone: a sample without θ, θ̇, θ̈.
+pub type TorqueForce = ::generated::TorqueForce<f64>;
 /// A sample with ∂τ and ∂F with respect to [φ, φ̇, φ̈, x_b, y_b].
 pub type SampleGrad = ::generated::KernelGrad<f64, 5>;
 /// τ with its partials with respect to the door state [φ, φ̇, φ̈].
@@ -62,6 +64,18 @@ pub trait Kernel: Sync + Send {
     fn sample(&self, s: &DoorState, base: &Base) -> Sample;
     /// One sample with ∂τ and ∂F with respect to [φ, φ̇, φ̈, x_b, y_b].
     fn sample_grad(&self, s: &DoorState, base: &Base) -> SampleGrad;
+    /// τ and F at [`LANES`] states at once: what array front ends (the
+    /// Python package) evaluate. The default takes them from
+    /// [`Kernel::sample`].
+    fn torque_force_states(&self, s: &[DoorState; LANES], base: &Base) -> [TorqueForce; LANES] {
+        s.map(|s| {
+            let k = self.sample(&s, base);
+            TorqueForce {
+                tau: k.tau,
+                force: k.force,
+            }
+        })
+    }
     /// τ and ∂τ/∂[φ, φ̇, φ̈] at [`LANES`] states at once: all that the cost
     /// gradient and its Gauss–Newton matrix need. The default takes them
     /// from [`Kernel::sample_grad`].

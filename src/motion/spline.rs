@@ -24,6 +24,16 @@ pub enum SplineKind {
     Cubic,
 }
 
+impl SplineKind {
+    /// "quintic" or "cubic", as the CLI's `--spline` spells it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            SplineKind::Quintic => "quintic",
+            SplineKind::Cubic => "cubic",
+        }
+    }
+}
+
 /// The affine map Φ̂ → all piece coefficients, for one (n, T, φ_T).
 ///
 /// Φ̂ is Φ with e_i, f_i scaled by h⁴, h⁵; the map is built once by solving

@@ -7,7 +7,7 @@
 
 use rayon::prelude::*;
 
-use crate::base::{BaseResult, BaseSolver};
+use crate::base::{BaseResult, BaseSolver, PointStatus};
 use crate::dynamics::{Base, Dynamics};
 use crate::text::num;
 
@@ -262,6 +262,9 @@ pub struct GridSummary {
     pub best: Option<BaseResult>,
     /// With torque limits: the least torque scale s and where.
     pub least_torque: Option<(f64, [f64; 2])>,
+    /// The lowest rest-enforced cost at a singular point, and where (never
+    /// a candidate optimum; information only).
+    pub lowest_rest: Option<(f64, [f64; 2])>,
 }
 
 impl GridSummary {
@@ -270,6 +273,14 @@ impl GridSummary {
         if let Some(s) = p.torque.map(|t| t.scale).filter(|s| s.is_finite()) {
             if self.least_torque.is_none_or(|(b, _)| s < b) {
                 self.least_torque = Some((s, p.base()));
+            }
+        }
+        if let PointStatus::Singular {
+            rest_cost: Some(c), ..
+        } = &p.status
+        {
+            if self.lowest_rest.is_none_or(|(b, _)| *c < b) {
+                self.lowest_rest = Some((*c, p.base()));
             }
         }
         let label = p.status.label();

@@ -1,11 +1,13 @@
 //! Where to park: the grid search over base locations (Sec. IV-B), the
 //! paper's coarse-to-fine pair of grids, and the continuous refinement of
-//! the best grid point.
+//! the best grid point; and a grid's summary as JSON.
 
 pub mod coarse_to_fine;
 pub mod grid;
+pub mod json;
 pub mod refine;
 
 pub use coarse_to_fine::{coarse_to_fine, fine_spec};
 pub use grid::{solve_grid, solve_rows, GridError, GridOptions, GridResult, GridSpec, GridSummary};
+pub use json::grid_json;
 pub use refine::{refine, RefineOptions, RefineStop, Refined};

@@ -1,6 +1,7 @@
-//! The batched kernels (`torque_grad_states` and `limit_terms_states`,
-//! `math::LANES` samples per call, wide vectors where the CPU has them)
-//! give the same bits as the scalar functions on every lane.
+//! The batched kernels (`torque_force_states`, `torque_grad_states` and
+//! `limit_terms_states`, `math::LANES` samples per call, wide vectors where
+//! the CPU has them) give the same bits as the scalar functions on every
+//! lane.
 
 use door::dynamics::generated::GeneratedModel;
 use door::dynamics::{state_columns, Kernel, LANES};
@@ -23,6 +24,13 @@ proptest! {
         let base = [-0.911, -0.911];
         let states: [[f64; 3]; LANES] = std::array::from_fn(|l| [phi[l], phi_d[l], phi_dd[l]]);
         let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let batch = g.torque_force_states(&states, &base);
+        for (s, b) in states.iter().zip(&batch) {
+            let k = g.model().torque_force(&[s[0], s[1], s[2], base[0], base[1]]);
+            let want = [k.tau[0], k.tau[1], k.force[0], k.force[1]];
+            let got = [b.tau[0], b.tau[1], b.force[0], b.force[1]];
+            prop_assert_eq!(bits(&got), bits(&want));
+        }
         let batch = g.torque_grad_states(&states, &base);
         for (s, b) in states.iter().zip(&batch) {
             let k = g.model().torque_grad_state(&[s[0], s[1], s[2], base[0], base[1]]);

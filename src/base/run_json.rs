@@ -1,0 +1,52 @@
+//! What a run ran with, as the JSON fields every `door-opt` output starts
+//! from (and the Python package's `to_dict()`): params, evaluator, spline,
+//! limits, door model.
+
+use door_params::{Mechanism, Source};
+use serde_json::{json, Value};
+
+use super::Options;
+
+impl Options {
+    /// `params`, `evaluator`, `spline`, `segments`, `fmax`, `door`,
+    /// `door_stop`, `starts` and `arm`.
+    pub fn run_json(&self, source: &Source, evaluator: &str) -> Value {
+        json!({
+            "params": source.origin,
+            "evaluator": evaluator,
+            "spline": self.kind.name(),
+            "segments": source.file.task.segments,
+            "fmax": self.fmax,
+            "door": door_json(&source.file.mechanism),
+            "door_stop": self.door_stop,
+            "starts": self.starts,
+            "arm": arm_json(self),
+        })
+    }
+}
+
+/// The arm's limits as JSON (null where unlimited).
+fn arm_json(o: &Options) -> Value {
+    let a = &o.arm;
+    let fin = |v: f64| v.is_finite().then_some(v);
+    json!({
+        "torque_max": a.torque_max,
+        "joint_min": a.joint_min.map(fin),
+        "joint_max": a.joint_max.map(fin),
+        "base_heading": (!o.heading_any).then_some(a.base_heading),
+        "heading_any": o.heading_any,
+    })
+}
+
+/// The door model as JSON: free, or its closer and friction numbers.
+fn door_json(m: &Mechanism) -> Value {
+    json!({
+        "model": m.door_model(),
+        "free": m.door_is_free(),
+        "closer": {"preload": m.closer_preload, "stiffness": m.closer_stiffness,
+                   "damping": m.closer_damping},
+        "friction": {"viscous": m.friction_viscous, "coulomb": m.friction_coulomb,
+                     "smoothing": m.friction_smoothing},
+        "hinge_inertia": m.hinge_inertia(),
+    })
+}

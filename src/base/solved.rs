@@ -1,0 +1,57 @@
+//! The motion a solve found, sampled for a report: its time histories
+//! (with θ) on a uniform grid and their true peaks.
+
+use crate::dynamics::{Dynamics, Joints};
+
+use super::history::{history, history_limited, sample_at, Instant, Instants, Peaks};
+use super::{BaseResult, BaseSolver, PointStatus};
+
+/// A solved motion's time histories and peaks.
+pub struct SolvedMotion {
+    pub history: Vec<Instant>,
+    /// θ at each instant of `history` (None where not finite).
+    pub theta: Vec<Option<Joints>>,
+    pub peaks: Peaks,
+}
+
+impl SolvedMotion {
+    /// The motion of an `ok` solve, or of the rest-enforced solve at a
+    /// singular base, at `samples` instants (with the solver's force limit,
+    /// if any); else why there is none.
+    pub fn of<D: Dynamics>(
+        opt: &BaseSolver<'_, D>,
+        r: &BaseResult,
+        samples: usize,
+    ) -> Result<SolvedMotion, String> {
+        let solved = match &r.status {
+            PointStatus::Ok => true,
+            PointStatus::Singular { rest_cost, .. } => rest_cost.is_some(),
+            _ => false,
+        };
+        let rep = match (&r.report, solved) {
+            (Some(rep), true) => rep,
+            _ => return Err(format!("there is no solved motion ({})", r.status.label())),
+        };
+        let d = opt.dynamics();
+        let fmax = opt.options().fmax;
+        let traj = opt.trajectory(&rep.phi);
+        let t = opt.spline().duration();
+        let history = match fmax {
+            Some(f) => history_limited(d, &traj, r.base(), t, samples, f),
+            None => history(d, &traj, r.base(), t, samples),
+        };
+        let peaks = Instants::new(d, &traj, r.base(), t, fmax).refined_peaks(&history);
+        let theta = history
+            .iter()
+            .map(|i| {
+                let th = sample_at(d, &traj, r.base(), t, i.t).theta;
+                th.iter().all(|v| v.is_finite()).then_some(th)
+            })
+            .collect();
+        Ok(SolvedMotion {
+            history,
+            theta,
+            peaks,
+        })
+    }
+}
