@@ -33,6 +33,7 @@ use crate::motion::{
 use crate::solve::{solve, Bounds, Coordinates, Setup, SolveReport, SolverOptions, StopReason};
 
 use history::sample_at;
+pub use run_json::merge_json;
 pub use solved::SolvedMotion;
 pub use starts::{AUTO_STARTS_WITH_CLOSER, MAX_STARTS, WARPS};
 pub use status::PointStatus;

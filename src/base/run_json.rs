@@ -25,6 +25,13 @@ impl Options {
     }
 }
 
+/// Adds the fields of `extra` (an object) to `v` (an object).
+pub fn merge_json(v: &mut Value, extra: Value) {
+    if let (Some(a), Value::Object(b)) = (v.as_object_mut(), extra) {
+        a.extend(b);
+    }
+}
+
 /// The arm's limits as JSON (null where unlimited).
 fn arm_json(o: &Options) -> Value {
     let a = &o.arm;

@@ -12,20 +12,17 @@ use std::time::Instant;
 use anyhow::anyhow;
 use indicatif::{ProgressBar, ProgressStyle};
 
-use door::base::{BaseSolver, PointStatus};
+use door::base::{merge_json as merge, BaseSolver, PointStatus};
 use door::dynamics::Dynamics;
 use door::search::{
-    grid_json, refine, solve_rows, GridOptions, GridSpec, GridSummary, RefineOptions,
+    grid_json, refine, solve_rows, GridOptions, GridSpec, GridSummary, RefineOptions, LARGE_GRID,
 };
 
 use super::args::{parse_number, parse_range, Common, GridArgs};
 use super::common::{num, runtime, usage, CmdResult, Setup};
-use super::optimize::merge;
 
 /// Grids estimated to run longer than this need `--yes`.
 const LONG_RUN_S: f64 = 600.0;
-/// Grids with more points than this need `--yes`.
-pub const LARGE_GRID: usize = 1_000_000;
 
 pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
     let x = parse_range(&a.x, "x").map_err(|e| usage(anyhow!(e)))?;

@@ -4,7 +4,7 @@ use anyhow::{anyhow, Context};
 use serde_json::json;
 
 use door::base::history::to_csv;
-use door::base::{BaseSolver, PointStatus, SolvedMotion};
+use door::base::{merge_json as merge, BaseSolver, PointStatus, SolvedMotion};
 
 use super::args::{parse_point, Common, OptimizeArgs};
 use super::common::{check_output_file, num, runtime, usage, CmdResult, Setup};
@@ -151,13 +151,6 @@ pub fn phi_text(phi: &[f64], segments: usize, spline: &str) -> String {
         )
     } else {
         format!("[{}]", show(phi))
-    }
-}
-
-/// Adds the fields of `extra` (an object) to `v` (an object).
-pub fn merge(v: &mut serde_json::Value, extra: serde_json::Value) {
-    if let (Some(a), serde_json::Value::Object(b)) = (v.as_object_mut(), extra) {
-        a.extend(b);
     }
 }
 

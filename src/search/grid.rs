@@ -23,6 +23,9 @@ pub struct GridSpec {
 pub const MIN_STEP: f64 = 1e-9;
 /// The most points along one axis: a row is solved, and held, at once.
 pub const MAX_AXIS_POINTS: usize = 100_000;
+/// Grids with more points than this are refused unless asked for
+/// (`--yes`, `yes=True`): every front end holds or prints every point.
+pub const LARGE_GRID: usize = 1_000_000;
 
 /// Why a grid cannot be built.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]

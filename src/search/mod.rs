@@ -8,6 +8,8 @@ pub mod json;
 pub mod refine;
 
 pub use coarse_to_fine::{coarse_to_fine, fine_spec};
-pub use grid::{solve_grid, solve_rows, GridError, GridOptions, GridResult, GridSpec, GridSummary};
+pub use grid::{
+    solve_grid, solve_rows, GridError, GridOptions, GridResult, GridSpec, GridSummary, LARGE_GRID,
+};
 pub use json::grid_json;
 pub use refine::{refine, RefineOptions, RefineStop, Refined};
