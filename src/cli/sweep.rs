@@ -7,11 +7,11 @@ use std::time::Instant;
 use anyhow::{anyhow, Context};
 use serde_json::{json, Value};
 
-use door::base::{BaseResult, BaseSolver};
+use door::base::{BaseResult, BaseSolver, PointStatus};
 use door::dynamics::evaluator::Evaluator;
 use door::dynamics::{Base, Dynamics};
 use door::figures::{Door, FigureSet};
-use door::search::{refine, GridSpec, RefineOptions, Refined};
+use door::search::{refine, GridSpec, RefineOptions, Refined, LARGE_GRID};
 use door::sweep::figures::{robust_map, sweep_figure};
 use door::sweep::{
     load_scenarios, nominal_index, refine_robust, sweep_grid, Robust, RobustKind, Scenario,
@@ -20,7 +20,7 @@ use door::sweep::{
 
 use super::args::{Common, GridArgs, OptimizeArgs, SolveArgs, VaryArgs};
 use super::common::{check_output_dir, num, runtime, usage, CmdResult, Failure, Setup};
-use super::grid::{estimate_seconds, progress_bar, LARGE_GRID, LONG_RUN_S, STATUS_LABELS};
+use super::grid::{estimate_seconds, progress_bar, LONG_RUN_S};
 
 /// The nominal run, and every scenario with its own run.
 struct Sweep {
@@ -115,7 +115,7 @@ fn values_json(s: &Scenario) -> Value {
 
 fn counts_json(g: &door::search::GridResult) -> Value {
     Value::Object(
-        STATUS_LABELS
+        PointStatus::LABELS
             .iter()
             .map(|l| ((*l).to_owned(), json!(g.count(l))))
             .collect(),
@@ -270,7 +270,7 @@ impl Outcome<'_> {
                 ),
                 None => "best: none (no base works)".to_owned(),
             };
-            let counts: Vec<String> = STATUS_LABELS
+            let counts: Vec<String> = PointStatus::LABELS
                 .iter()
                 .filter(|l| g.grid.count(l) > 0)
                 .map(|l| format!("{} {l}", g.grid.count(l)))
