@@ -165,7 +165,7 @@ pub fn grid(c: &Common, a: &GridArgs, spec: GridSpec, n: usize) -> CmdResult {
         let refined: Vec<Option<Refined>> = grids
             .iter()
             .zip(&solvers)
-            .map(|(g, opt)| match (a.refine && robust.is_none(), g.grid.best()) {
+            .map(|(g, opt)| match (a.refine, g.grid.best()) {
                 (true, Some(b)) => refine(opt, b, &RefineOptions::default()).ok(),
                 _ => None,
             })
@@ -174,10 +174,17 @@ pub fn grid(c: &Common, a: &GridArgs, spec: GridSpec, n: usize) -> CmdResult {
         let rob = robust.map(|k| Robust::new(k, &plain));
         let rob_refined = match (&rob, a.refine) {
             (Some(r), true) => r.best.and_then(|k| {
-                let optima: Option<Vec<f64>> = r.optima.iter().copied().collect();
+                // Regret against each scenario's refined optimum (else its
+                // grid best), so that the refined ratios stay at least 1.
+                let optima: Option<Vec<f64>> = r
+                    .optima
+                    .iter()
+                    .zip(&refined)
+                    .map(|(o, rf)| rf.as_ref().map(|rf| rf.cost).or(*o))
+                    .collect();
                 let warms: Vec<Option<Vec<f64>>> = plain
                     .iter()
-                    .map(|g| g.points[k].report.as_ref().map(|rep| rep.x.clone()))
+                    .map(|g| g.points[k].report.as_ref().map(|rep| rep.phi.clone()))
                     .collect();
                 let p = &r.points[k];
                 refine_robust(&solvers, r.kind, &optima?, [p.x, p.y], &warms, spec.step)
@@ -337,8 +344,16 @@ impl Outcome<'_> {
         }
         if let Some(rr) = self.robust_refined {
             t += &format!(
-                "refined robust base: ({:.6}, {:.6}) m, score {:.6} ({} iterations, {} bases solved)\n",
-                rr.x, rr.y, rr.score, rr.iterations, rr.evaluations
+                "refined robust base: ({:.6}, {:.6}) m, score {:.6}{} ({} iterations, {} bases solved)\n",
+                rr.x,
+                rr.y,
+                rr.score,
+                match r.kind {
+                    RobustKind::Regret => " against each scenario's refined J*",
+                    _ => "",
+                },
+                rr.iterations,
+                rr.evaluations
             );
         }
         t

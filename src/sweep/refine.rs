@@ -14,6 +14,11 @@ use crate::dynamics::{Base, Dynamics};
 
 use super::robust::RobustKind;
 
+/// Stop when the simplex's scores spread less than this (scores are J or
+/// J/J*, of order 1 to 100), or after this many iterations.
+const SD_TOL: f64 = 1e-7;
+const MAX_ITERS: u64 = 40;
+
 /// The refined robust base.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RobustRefined {
@@ -44,7 +49,8 @@ impl<D: Dynamics> Score<'_, '_, D> {
             .par_iter()
             .zip(self.warms)
             .map(|(opt, w)| {
-                let r = opt.solve_at(b, w.as_deref());
+                // Continued from the grid point's motion, as a sweep's solve.
+                let r = opt.solve_at_continued(b, w.as_deref(), None);
                 r.cost.filter(|_| r.status.is_ok())
             })
             .collect()
@@ -63,7 +69,7 @@ impl<D: Dynamics> CostFunction for Score<'_, '_, D> {
 }
 
 /// Refines from the robust grid point `start`, with a first simplex of
-/// side `step / 2`; `warms[s]` is scenario s's motion there.
+/// side `step / 2`; `warms[s]` is scenario s's motion Φ there.
 pub fn refine_robust<D: Dynamics>(
     solvers: &[BaseSolver<'_, D>],
     kind: RobustKind,
@@ -85,9 +91,9 @@ pub fn refine_robust<D: Dynamics>(
         warms,
         evaluations: 0.into(),
     };
-    let solver = NelderMead::new(simplex).with_sd_tolerance(1e-10).ok()?;
+    let solver = NelderMead::new(simplex).with_sd_tolerance(SD_TOL).ok()?;
     let res = Executor::new(problem, solver)
-        .configure(|s| s.max_iters(80))
+        .configure(|s| s.max_iters(MAX_ITERS))
         .run()
         .ok()?;
     let state = res.state();
