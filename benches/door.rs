@@ -55,12 +55,17 @@ fn handwritten_fd(h: &Handwritten, s: &DoorState, b: &Base) -> [[f64; 5]; 4] {
 fn kernels(c: &mut Criterion) {
     let p = paper();
     let gen = GeneratedModel::for_mechanism(&p.mechanism);
+    let generic = GeneratedModel::generic(&p.mechanism);
     let hand = Handwritten::new(p.mechanism);
     let x = [STATE[0], STATE[1], STATE[2], OPTIMUM[0], OPTIMUM[1]];
 
     let mut g = c.benchmark_group("kernel");
     g.bench_function("generated", |b| {
         b.iter(|| gen.model().kernel(black_box(&x)))
+    });
+    // Every parameter at run time (issue 14: within 15 % of `generated`).
+    g.bench_function("generic", |b| {
+        b.iter(|| generic.model().kernel(black_box(&x)))
     });
     g.bench_function("handwritten", |b| {
         b.iter(|| hand.sample(black_box(&STATE), black_box(&OPTIMUM)))
@@ -87,6 +92,9 @@ fn kernels(c: &mut Criterion) {
     // What the optimiser's hot loop calls: τ and ∂τ/∂(φ, φ̇, φ̈) only.
     g.bench_function("generated_torque_state", |b| {
         b.iter(|| gen.model().torque_grad_state(black_box(&x)))
+    });
+    g.bench_function("generic_torque_state", |b| {
+        b.iter(|| generic.model().torque_grad_state(black_box(&x)))
     });
     g.finish();
 }
@@ -154,6 +162,7 @@ fn cost_grad(c: &mut Criterion) {
     let nodes = at_optimum(&gen, &p).maps.len();
     eprintln!("cost_grad: {nodes} quadrature nodes at {OPTIMUM:?}");
     cost_grad_one(c, "generated", &gen, &p);
+    cost_grad_one(c, "generic", &GeneratedModel::generic(&p.mechanism), &p);
     cost_grad_one(c, "handwritten", &hand, &p);
 }
 
@@ -177,6 +186,7 @@ fn solves(c: &mut Criterion) {
         );
     }
     solve_one(c, "generated", &gen, &p);
+    solve_one(c, "generic", &GeneratedModel::generic(&p.mechanism), &p);
     solve_one(c, "handwritten", &hand, &p);
 }
 
