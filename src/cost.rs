@@ -8,7 +8,7 @@
 //! kernel's line of consistent torques. Both run [`LANES`] nodes per
 //! batched kernel call.
 
-use crate::dynamics::{Base, DoorState, Kernel, TorqueGrad, LANES};
+use crate::dynamics::{Base, DoorState, Kernel, Lanes, TorqueGrad, TorqueGradLanes, LANES};
 use crate::limits::ForceLimit;
 use crate::motion::NodeMaps;
 
@@ -32,86 +32,88 @@ impl<K: Kernel> Cost<'_, K> {
         s[0] > self.window.0 && s[0] < self.window.1
     }
 
-    /// Calls `f(q, τ and ∂τ/∂state at node q)` for every node in order,
-    /// [`LANES`] nodes per model call (a short last batch is padded with
-    /// its own last state); None as soon as a node leaves the reachable
-    /// window. Under a force limit, a node where no force within it drives
-    /// the door gets the continuous extension of the limit (the force
-    /// along the door clamped to 0): the solver keeps the motion feasible
-    /// by its barrier and restores strict feasibility at the end, so this
-    /// only keeps the cost continuous for the line search between.
+    /// Calls `f(b, τ and ∂τ/∂state at block b's nodes)` for every block
+    /// of [`NodeMaps`] in order, one model call per block; None as soon as
+    /// a node leaves the reachable window. Under a force limit, a node
+    /// where no force within it drives the door gets the continuous
+    /// extension of the limit (the force along the door clamped to 0): the
+    /// solver keeps the motion feasible by its barrier and restores strict
+    /// feasibility at the end, so this only keeps the cost continuous for
+    /// the line search between.
     #[inline]
-    fn for_each_torque_grad(&self, y: &[f64], mut f: impl FnMut(usize, &TorqueGrad)) -> Option<()> {
-        let n = self.maps.len();
-        let mut start = 0;
-        while start < n {
-            let count = LANES.min(n - start);
-            let mut states = [[0.0; 3]; LANES];
-            for (l, slot) in states.iter_mut().enumerate() {
-                let s = self.maps.state(start + l.min(count - 1), y);
-                if !self.admissible(&s) {
-                    return None;
-                }
-                *slot = s;
+    fn for_each_block(&self, y: &[f64], mut f: impl FnMut(usize, &TorqueGradLanes)) -> Option<()> {
+        let (lo, hi) = (Lanes::splat(self.window.0), Lanes::splat(self.window.1));
+        for b in 0..self.maps.blocks() {
+            let s = self.maps.block_states(b, y);
+            // Repeated nodes equal the block's last, so all lanes count.
+            let inside = s[0].0.iter().zip(&lo.0).zip(&hi.0);
+            if !inside.fold(true, |ok, ((p, lo), hi)| ok & (p > lo) & (p < hi)) {
+                return None;
             }
             match self.limit {
-                None => {
-                    let grads = self.kernel.torque_grad_states(&states, &self.base);
-                    for (l, g) in grads.iter().take(count).enumerate() {
-                        f(start + l, g);
-                    }
-                }
+                None => f(b, &self.kernel.torque_grad_lanes(&s, &self.base)),
                 Some(limit) => {
+                    let states = std::array::from_fn(|l| s.map(|c| c.0[l]));
                     let terms = self.kernel.limit_terms_states(&states, &self.base);
-                    for (l, t) in terms.iter().take(count).enumerate() {
-                        let lim = limit.apply(t);
-                        f(
-                            start + l,
-                            &TorqueGrad {
-                                tau: lim.tau,
-                                d_tau: lim.d_tau,
-                            },
-                        );
-                    }
+                    let lim = terms.map(|t| limit.apply(&t));
+                    let lanes = |v: &dyn Fn(usize) -> f64| Lanes(std::array::from_fn(v));
+                    let g = TorqueGradLanes {
+                        tau: [0, 1].map(|i| lanes(&|l| lim[l].tau[i])),
+                        d_tau: [0, 1].map(|i| [0, 1, 2].map(|r| lanes(&|l| lim[l].d_tau[i][r]))),
+                    };
+                    f(b, &g);
                 }
             }
-            start += count;
         }
         Some(())
     }
 
     /// τ and ∂τ/∂(φ, φ̇, φ̈) at every node in order (force-limited under a
     /// limit), None as soon as a node leaves the reachable window.
-    pub fn torque_grads(&self, y: &[f64], f: impl FnMut(usize, &TorqueGrad)) -> Option<()> {
-        self.for_each_torque_grad(y, f)
+    pub fn torque_grads(&self, y: &[f64], mut f: impl FnMut(usize, &TorqueGrad)) -> Option<()> {
+        self.for_each_block(y, |b, g| {
+            for l in 0..self.maps.block_len(b) {
+                let node = TorqueGrad {
+                    tau: g.tau.map(|v| v.0[l]),
+                    d_tau: g.d_tau.map(|row| row.map(|v| v.0[l])),
+                };
+                f(b * LANES + l, &node);
+            }
+        })
     }
 
     /// J(y), or None where the motion leaves the reachable window or the
     /// model gives a non-finite torque.
     pub fn value(&self, y: &[f64]) -> Option<f64> {
-        let w = self.maps.weights();
         let mut j = 0.0;
-        self.for_each_torque_grad(y, |q, sg| {
-            j += w[q] * (sg.tau[0] * sg.tau[0] + sg.tau[1] * sg.tau[1]);
-        })?;
+        self.for_each_block(y, |b, g| self.add_block_cost(b, g, &mut j))?;
         j.is_finite().then_some(j)
     }
 
+    /// Adds w (τ1² + τ2²) of block b's nodes to `j`, node by node.
+    #[inline]
+    fn add_block_cost(&self, b: usize, g: &TorqueGradLanes, j: &mut f64) {
+        let (w, t) = (self.maps.block_weights(b), &g.tau);
+        for l in 0..self.maps.block_len(b) {
+            *j += w.0[l] * (t[0].0[l] * t[0].0[l] + t[1].0[l] * t[1].0[l]);
+        }
+    }
+
     /// J(y) and ∂J/∂y into `grad` (overwritten), or None as for [`Cost::value`].
+    ///
+    /// Per block, c = 2w τᵀ∂τ/∂(φ, φ̇, φ̈) lane-wise, then the pull-back
+    /// ∂J/∂y += Lᵀc node by node.
     pub fn value_grad(&self, y: &[f64], grad: &mut [f64]) -> Option<f64> {
-        let w = self.maps.weights();
-        grad.iter_mut().for_each(|g| *g = 0.0);
+        let mut acc = vec![0.0; self.maps.stride()];
         let mut j = 0.0;
-        self.for_each_torque_grad(y, |q, sg| {
-            let tau = sg.tau;
-            j += w[q] * (tau[0] * tau[0] + tau[1] * tau[1]);
-            for r in 0..3 {
-                let c = 2.0 * w[q] * (tau[0] * sg.d_tau[0][r] + tau[1] * sg.d_tau[1][r]);
-                for (g, l) in grad.iter_mut().zip(self.maps.row(q, r)) {
-                    *g += c * l;
-                }
-            }
+        self.for_each_block(y, |b, g| {
+            self.add_block_cost(b, g, &mut j);
+            let (w, t) = (self.maps.block_weights(b), &g.tau);
+            let w2 = Lanes::splat(2.0) * w;
+            let c = [0, 1, 2].map(|r| w2 * (t[0] * g.d_tau[0][r] + t[1] * g.d_tau[1][r]));
+            self.maps.pull_back(b, &c, &mut acc);
         })?;
+        grad.copy_from_slice(&acc[..grad.len()]);
         (j.is_finite() && grad.iter().all(|g| g.is_finite())).then_some(j)
     }
 
@@ -156,13 +158,12 @@ impl<K: Kernel> Cost<'_, K> {
         let w = self.maps.weights();
         let mut h = vec![0.0; d * d];
         let mut jt = vec![0.0; 2 * d];
-        self.for_each_torque_grad(y, |q, sg| {
+        self.torque_grads(y, |q, sg| {
             jt.iter_mut().for_each(|v| *v = 0.0);
             for r in 0..3 {
-                let row = self.maps.row(q, r);
-                for c in 0..d {
-                    jt[c] += sg.d_tau[0][r] * row[c];
-                    jt[d + c] += sg.d_tau[1][r] * row[c];
+                for (c, l) in self.maps.row(q, r).enumerate() {
+                    jt[c] += sg.d_tau[0][r] * l;
+                    jt[d + c] += sg.d_tau[1][r] * l;
                 }
             }
             let w2 = 2.0 * w[q];

@@ -8,9 +8,10 @@ use door_params::Mechanism;
 use generated::math::Lanes;
 use generated::Model;
 
+use super::wide::{wide, Wide};
 use super::{
     Base, DoorState, FourthDerivativeTerms, Joints, Kernel, LimitTerms, Mechanics, Sample,
-    SampleGrad, TorqueGrad, LANES,
+    SampleGrad, TorqueGrad, TorqueGradLanes, LANES,
 };
 
 /// The generated evaluators for one mechanism.
@@ -39,28 +40,6 @@ impl GeneratedModel {
     pub fn model(&self) -> &Model {
         &self.model
     }
-}
-
-/// Which wide instructions the batched kernels may use on this CPU.
-#[derive(Clone, Copy)]
-#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
-enum Wide {
-    Avx512,
-    Avx2,
-    Baseline,
-}
-
-fn wide() -> Wide {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::is_x86_feature_detected!("avx512f") {
-            return Wide::Avx512;
-        }
-        if std::is_x86_feature_detected!("avx2") {
-            return Wide::Avx2;
-        }
-    }
-    Wide::Baseline
 }
 
 /// Lane l of input j is state l's component j; the base is shared.
@@ -136,6 +115,23 @@ impl Kernel for GeneratedModel {
             tau: k.tau.map(|v| v.0[l]),
             d_tau: k.d_tau.map(|row| row.map(|v| v.0[l])),
         })
+    }
+
+    fn torque_grad_lanes(&self, s: &[Lanes; 3], base: &Base) -> TorqueGradLanes {
+        let x = [
+            s[0],
+            s[1],
+            s[2],
+            Lanes::splat(base[0]),
+            Lanes::splat(base[1]),
+        ];
+        batched!(
+            self.model,
+            &x,
+            torque_grad_state_lanes,
+            torque_grad_state_lanes_avx2,
+            torque_grad_state_lanes_avx512
+        )
     }
 
     fn limit_terms(&self, s: &DoorState, base: &Base) -> LimitTerms<5> {

@@ -21,6 +21,7 @@ pub mod evaluator;
 pub mod generated;
 pub mod handwritten;
 pub mod reach;
+pub(crate) mod wide;
 
 /// Door state at one instant: [φ, φ̇, φ̈] in rad, rad/s, rad/s².
 pub type DoorState = [f64; 3];
@@ -45,6 +46,10 @@ pub type FourthDerivativeTerms = ::generated::FourthDerivativeTerms<f64>;
 
 /// States per call of the batched kernels.
 pub const LANES: usize = ::generated::math::LANES;
+/// One value per state of a batch of [`LANES`].
+pub use ::generated::math::Lanes;
+/// [`TorqueGrad`] for a batch: lane l is state l.
+pub type TorqueGradLanes = ::generated::TorqueGrad<Lanes, 3>;
 
 /// What the optimiser evaluates at every node, at fixed parameters.
 ///
@@ -74,6 +79,18 @@ pub trait Kernel: Sync + Send {
                 d_tau: [row(0), row(1)],
             }
         })
+    }
+    /// [`Kernel::torque_grad_states`] lane-major in and out (component j of
+    /// `s` holds φ, φ̇, φ̈ of every state): what the cost gradient's blocked
+    /// products read and write. The default goes through the arrays.
+    fn torque_grad_lanes(&self, s: &[Lanes; 3], base: &Base) -> TorqueGradLanes {
+        let states = std::array::from_fn(|l| s.map(|c| c.0[l]));
+        let g = self.torque_grad_states(&states, base);
+        let lanes = |f: &dyn Fn(&TorqueGrad) -> f64| Lanes(g.each_ref().map(f));
+        TorqueGradLanes {
+            tau: [0, 1].map(|i| lanes(&|t| t.tau[i])),
+            d_tau: [0, 1].map(|i| [0, 1, 2].map(|r| lanes(&|t| t.d_tau[i][r]))),
+        }
     }
     /// The line of consistent torques at one state, with partials w.r.t.
     /// [φ, φ̇, φ̈, x_b, y_b]: what the per-node limits transform.

@@ -3,6 +3,7 @@
 //! ([`subspace`]), the quadrature rules on [0, T] ([`quadrature`]) and the
 //! motion at each quadrature node ([`nodes`]).
 
+mod blocked;
 pub mod nodes;
 pub mod quadrature;
 pub mod spline;

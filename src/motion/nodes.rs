@@ -1,23 +1,38 @@
 //! The quadrature nodes of one rule with the motion at each: per node, the
-//! affine map y → (φ, φ̇, φ̈), built once per (rule, subspace) so that an
-//! evaluation costs three short dot products per node besides the model.
+//! affine map y → (φ, φ̇, φ̈), built once per (rule, subspace), so that a
+//! block of [`LANES`] nodes' states and the gradient's pull-back are small
+//! dense products (`blocked`) besides the model.
 
-use crate::dynamics::DoorState;
+use crate::dynamics::wide::{wide, Wide};
+use crate::dynamics::{DoorState, Lanes, LANES};
+
+use super::blocked;
 
 use super::quadrature::Rule;
-use super::spline::{basis, dot, SplineMap, DEGREE};
+use super::spline::{basis, SplineMap, DEGREE};
 use super::subspace::Subspace;
 
-/// Per quadrature node, the affine map y → (φ, φ̇, φ̈): precomputed once so
-/// an evaluation costs three short dot products per node besides the model.
+/// Per quadrature node, the affine map y → (φ, φ̇, φ̈) = L y + c,
+/// precomputed once, in two layouts of L, each in the order its product
+/// sums in so that both give the bits of plain per-node loops: lane-major
+/// for the states (a block's nodes side by side) and chunk-major for the
+/// pull-back ([`LANES`] coordinates of y side by side, node after node).
+/// Block b holds nodes b·LANES.. with lane l = node b·LANES + l; a short
+/// last block repeats its last node with weight 0.
 #[derive(Clone, Debug)]
 pub struct NodeMaps {
     dim: usize,
     t: Vec<f64>,
     w: Vec<f64>,
-    /// Node-major, 3 rows of length `dim` per node.
-    lin: Vec<f64>,
-    off: Vec<[f64; 3]>,
+    /// Per block, `w` padded with zeros.
+    w_lanes: Vec<Lanes>,
+    /// Entry (b·3 + r)·dim + k: L[node, r, k] of block b's nodes.
+    lin_lanes: Vec<Lanes>,
+    /// Entry (((b·J + j)·LANES + l)·3 + r)·LANES + i, with J chunks of y:
+    /// L[node b·LANES + l, r, j·LANES + i], 0 beyond `dim`.
+    lin_chunks: Vec<f64>,
+    /// Per block and row, c.
+    off: Vec<[Lanes; 3]>,
 }
 
 impl NodeMaps {
@@ -57,11 +72,48 @@ impl NodeMaps {
                 off[node][r] = c;
             }
         }
+        let blocks = nodes.div_ceil(LANES);
+        let node = |b: usize, l: usize| (b * LANES + l).min(nodes - 1);
+        let real = |b: usize, l: usize| b * LANES + l < nodes;
+        let mut lin_lanes = vec![Lanes::default(); blocks * 3 * dim];
+        for (i, v) in lin_lanes.iter_mut().enumerate() {
+            let (b, rk) = (i / (3 * dim), i % (3 * dim));
+            *v = Lanes(std::array::from_fn(|l| lin[node(b, l) * 3 * dim + rk]));
+        }
+        let chunks = dim.div_ceil(LANES);
+        let mut lin_chunks = vec![0.0; blocks * chunks * LANES * 3 * LANES];
+        for (i, v) in lin_chunks.iter_mut().enumerate() {
+            let (k, r) = (i % LANES, i / LANES % 3);
+            let (l, j, b) = (
+                i / (3 * LANES) % LANES,
+                i / (3 * LANES * LANES) % chunks,
+                i / (3 * LANES * LANES * chunks),
+            );
+            if j * LANES + k < dim {
+                *v = lin[(node(b, l) * 3 + r) * dim + j * LANES + k];
+            }
+        }
+        let w_lanes = (0..blocks)
+            .map(|b| {
+                Lanes(std::array::from_fn(|l| {
+                    if real(b, l) {
+                        rule.w[node(b, l)]
+                    } else {
+                        0.0
+                    }
+                }))
+            })
+            .collect();
+        let off = (0..blocks)
+            .map(|b| [0, 1, 2].map(|r| Lanes(std::array::from_fn(|l| off[node(b, l)][r]))))
+            .collect();
         NodeMaps {
             dim,
             t: rule.t.clone(),
             w: rule.w.clone(),
-            lin,
+            w_lanes,
+            lin_lanes,
+            lin_chunks,
             off,
         }
     }
@@ -82,17 +134,14 @@ impl NodeMaps {
         &self.t
     }
 
-    /// (φ, φ̇, φ̈) at node q.
+    /// (φ, φ̇, φ̈) at node q: lane q of its block's states, to the bit.
     #[inline]
     pub fn state(&self, q: usize, y: &[f64]) -> DoorState {
-        let d = self.dim;
-        let base = q * 3 * d;
-        let o = &self.off[q];
-        [
-            o[0] + dot(&self.lin[base..base + d], y),
-            o[1] + dot(&self.lin[base + d..base + 2 * d], y),
-            o[2] + dot(&self.lin[base + 2 * d..base + 3 * d], y),
-        ]
+        let o = &self.off[q / LANES];
+        [0, 1, 2].map(|r| {
+            let lin: f64 = self.row(q, r).zip(y).map(|(l, y)| l * y).sum();
+            o[r].0[q % LANES] + lin
+        })
     }
 
     /// Node weights.
@@ -100,11 +149,87 @@ impl NodeMaps {
         &self.w
     }
 
-    /// Row r (0: φ, 1: φ̇, 2: φ̈) of node q's map, of length `dim`.
+    /// Row r (0: φ, 1: φ̇, 2: φ̈) of node q's map: `dim` values.
     #[inline]
-    pub fn row(&self, q: usize, r: usize) -> &[f64] {
-        let d = self.dim;
-        let base = (q * 3 + r) * d;
-        &self.lin[base..base + d]
+    pub fn row(&self, q: usize, r: usize) -> impl Iterator<Item = f64> + '_ {
+        let (b, l, chunks) = (q / LANES, q % LANES, self.chunks());
+        let chunk = move |j: usize| {
+            let at = (((b * chunks + j) * LANES + l) * 3 + r) * LANES;
+            &self.lin_chunks[at..at + LANES]
+        };
+        (0..chunks).flat_map(chunk).copied().take(self.dim)
+    }
+
+    /// Chunks of [`LANES`] coordinates in y.
+    fn chunks(&self) -> usize {
+        self.dim.div_ceil(LANES)
+    }
+
+    /// The length of the pull-back's accumulator: `dim` rounded up to a
+    /// multiple of [`LANES`].
+    pub fn stride(&self) -> usize {
+        self.chunks() * LANES
+    }
+
+    /// Number of blocks of [`LANES`] nodes.
+    pub fn blocks(&self) -> usize {
+        self.off.len()
+    }
+
+    /// Real nodes in block b (the rest repeat its last node).
+    pub fn block_len(&self, b: usize) -> usize {
+        LANES.min(self.t.len() - b * LANES)
+    }
+
+    /// Block b's weights (0 on repeated nodes).
+    pub fn block_weights(&self, b: usize) -> Lanes {
+        self.w_lanes[b]
+    }
+
+    /// Block b's rows of L, row r at [r·dim, (r + 1)·dim).
+    #[inline]
+    fn block(&self, b: usize) -> &[Lanes] {
+        &self.lin_lanes[b * 3 * self.dim..(b + 1) * 3 * self.dim]
+    }
+
+    /// (φ, φ̇, φ̈) of block b's nodes: L_b y + c_b, summed over y in order
+    /// as [`NodeMaps::state`] does.
+    #[inline]
+    pub fn block_states(&self, b: usize, y: &[f64]) -> [Lanes; 3] {
+        let (rows, off) = (self.block(b), &self.off[b]);
+        let y = &y[..self.dim];
+        match wide() {
+            // SAFETY: `wide` checked that the CPU has the extension.
+            #[cfg(target_arch = "x86_64")]
+            Wide::Avx512 => unsafe { blocked::states_avx512(rows, off, y) },
+            // SAFETY: as above.
+            #[cfg(target_arch = "x86_64")]
+            Wide::Avx2 => unsafe { blocked::states_avx2(rows, off, y) },
+            _ => blocked::states(rows, off, y),
+        }
+    }
+
+    /// The pull-back acc += Σ_q Σ_r c[r]_q L[q, r] over block b's real
+    /// nodes q in order (`acc` of length [`NodeMaps::stride`]), the order
+    /// of a plain loop over the nodes.
+    #[inline]
+    pub fn pull_back(&self, b: usize, c: &[Lanes; 3], acc: &mut [f64]) {
+        let per_block = self.chunks() * LANES * 3 * LANES;
+        let rows = &self.lin_chunks[b * per_block..(b + 1) * per_block];
+        // Coefficients in the rows' order: node, then row.
+        let mut cs = [0.0; 3 * LANES];
+        for (i, v) in cs.iter_mut().enumerate() {
+            *v = c[i % 3].0[i / 3];
+        }
+        let (cs, acc) = (&cs[..3 * self.block_len(b)], &mut acc[..self.stride()]);
+        match wide() {
+            // SAFETY: `wide` checked that the CPU has the extension.
+            #[cfg(target_arch = "x86_64")]
+            Wide::Avx512 => unsafe { blocked::pull_back_avx512(rows, cs, acc) },
+            // SAFETY: as above.
+            #[cfg(target_arch = "x86_64")]
+            Wide::Avx2 => unsafe { blocked::pull_back_avx2(rows, cs, acc) },
+            _ => blocked::pull_back(rows, cs, acc),
+        }
     }
 }
