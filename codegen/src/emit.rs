@@ -16,6 +16,7 @@ use crate::cse::Program;
 use crate::expr::{Arena, Id, Node};
 use crate::layout::{Dim, Kind, Layout};
 use crate::module::{Function, Module, Ret};
+use crate::stages;
 
 /// The command that regenerates everything, quoted in every header (a
 /// cargo alias for `cargo run -p door-codegen --release --`).
@@ -52,7 +53,7 @@ pub fn literal(v: f64) -> TokenStream {
 /// batched input: every lane is bit-identical to the scalar function, and
 /// LLVM vectorises the loop as a whole (one wide instruction per
 /// operation), which also compiles far faster than one small loop per
-/// operation.
+/// operation. Calls without a vector form cut the loop ([`stages`]).
 pub fn function(a: &Arena, f: &Function) -> TokenStream {
     let program = Program::new(a, &f.outputs);
     let live = a.cone(&f.outputs);
@@ -95,6 +96,16 @@ pub fn function(a: &Arena, f: &Function) -> TokenStream {
         }
     };
     let scalar_result = matches!(&f.ret, Ret::Array(d) if d.is_empty()) && !f.batched;
+    let (stage, stages) = if f.batched {
+        stages::assign(a, &program.steps, &f.outputs)
+    } else {
+        (vec![0; program.steps.len()], 1)
+    };
+    let crossing = crossing(a, &program, &stage, stages);
+    // Per stage: the opaque calls' loop, then the stage's own.
+    let mut calls = vec![Vec::new(); stages];
+    let mut loops = vec![Vec::new(); stages];
+    let mut arrays = Vec::new();
     let mut lets = Vec::new();
     for (n, &id) in program.steps.iter().enumerate() {
         let o = |c: Id| operand(&names, c);
@@ -158,8 +169,24 @@ pub fn function(a: &Arena, f: &Function) -> TokenStream {
             continue;
         }
         let name = format_ident!("v{}", n);
-        lets.push(quote!(let #name = #rhs;));
-        names.insert(id, quote!(#name));
+        if crossing[n] {
+            arrays.push(quote!(let mut #name = [0.0; math::LANES];));
+            let put = quote!(#name[l] = #rhs;);
+            if stages::is_opaque(a.node(id)) {
+                calls[stage[n]].push(put);
+            } else {
+                loops[stage[n]].push(put);
+            }
+            names.insert(id, quote!(#name[l]));
+        } else {
+            let put = quote!(let #name = #rhs;);
+            if f.batched {
+                loops[stage[n]].push(put);
+            } else {
+                lets.push(put);
+            }
+            names.insert(id, quote!(#name));
+        }
     }
     let outputs: Vec<TokenStream> = f.outputs.iter().map(|&id| operand(&names, id)).collect();
     let ret = return_type(&f.ret, f.batched);
@@ -195,13 +222,24 @@ pub fn function(a: &Arena, f: &Function) -> TokenStream {
             literal_struct(layout, *partials, &mut lanes.iter().cloned())
         }
     };
+    let last = loops.pop().unwrap_or_default();
+    let last_calls = calls.pop().unwrap_or_default();
+    let stage_loops = calls.iter().zip(&loops).map(|(calls, stmts)| {
+        let calls = lane_loop(calls);
+        let stmts = lane_loop(stmts);
+        quote!(#calls #stmts)
+    });
+    let last_calls = lane_loop(&last_calls);
     quote! {
         #[doc = #doc]
         #inline
         pub fn #name(#(#params),*) -> #ret {
             let mut out = [[0.0; math::LANES]; #count];
+            #(#arrays)*
+            #(#stage_loops)*
+            #last_calls
             for l in 0..math::LANES {
-                #(#lets)*
+                #(#last)*
                 let lane = [#(#outputs),*];
                 for (o, v) in out.iter_mut().zip(lane) {
                     o[l] = v;
@@ -210,6 +248,46 @@ pub fn function(a: &Arena, f: &Function) -> TokenStream {
             #body
         }
     }
+}
+
+/// A loop over the lanes around `stmts`, or nothing.
+fn lane_loop(stmts: &[TokenStream]) -> TokenStream {
+    if stmts.is_empty() {
+        return quote!();
+    }
+    quote! {
+        for l in 0..math::LANES {
+            #(#stmts)*
+        }
+    }
+}
+
+/// Which steps of a batched function live in a per-lane array: opaque
+/// calls, and values used in another stage, by an opaque call, or as an
+/// output of an earlier stage than the last.
+fn crossing(a: &Arena, program: &Program, stage: &[usize], stages: usize) -> Vec<bool> {
+    let n = program.steps.len();
+    let mut cross = vec![false; n];
+    if stages == 1 {
+        return cross;
+    }
+    let mut at = vec![None; a.len()];
+    for (i, &id) in program.steps.iter().enumerate() {
+        at[id.index()] = Some(i);
+    }
+    for (i, &id) in program.steps.iter().enumerate() {
+        let opaque = stages::is_opaque(a.node(id));
+        cross[i] |= opaque;
+        for c in a.node(id).children().filter_map(|c| at[c.index()]) {
+            cross[c] |= opaque || stage[c] != stage[i];
+        }
+    }
+    for &id in &program.outputs {
+        if let Some(i) = at[id.index()] {
+            cross[i] |= stage[i] + 1 < stages;
+        }
+    }
+    cross
 }
 
 /// A call of `math::name`.

@@ -27,6 +27,7 @@ pub mod layout;
 pub mod module;
 pub mod poly;
 pub mod simplify;
+pub mod stages;
 pub mod standalone;
 
 use std::path::{Path, PathBuf};

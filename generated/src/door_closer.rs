@@ -1754,6 +1754,14 @@ pub fn torque_grad_state_lanes(
     x: &[math::Lanes; 5],
 ) -> TorqueGrad<math::Lanes, 3> {
     let mut out = [[0.0; math::LANES]; 8];
+    let mut v12 = [0.0; math::LANES];
+    let mut v13 = [0.0; math::LANES];
+    for l in 0..math::LANES {
+        v12[l] = x[1].0[l] / 0.05;
+    }
+    for l in 0..math::LANES {
+        v13[l] = math::tanh(v12[l]);
+    }
     for l in 0..math::LANES {
         let v0 = math::sin(x[0].0[l]);
         let v1 = math::cos(x[0].0[l]);
@@ -1767,9 +1775,7 @@ pub fn torque_grad_state_lanes(
         let v9 = v7 + v8;
         let v10 = 0.5 * v1;
         let v11 = 0.5 * v0;
-        let v12 = x[1].0[l] / 0.05;
-        let v13 = math::tanh(v12);
-        let v14 = 0.3 * v13;
+        let v14 = 0.3 * v13[l];
         let v15 = 4.516249999999999 * x[2].0[l];
         let v16 = 1.05 * x[1].0[l];
         let v17 = p.door_closer_preload + v16;
@@ -1933,7 +1939,7 @@ pub fn torque_grad_state_lanes(
         let v175 = v157 * v174;
         let v176 = -v175;
         let v177 = v165 * v174;
-        let v178 = v13 * v13;
+        let v178 = v13[l] * v13[l];
         let v179 = 1.0 - v178;
         let v180 = 2.0 * v24;
         let v181 = v11 * v180;
@@ -3693,6 +3699,14 @@ pub fn limit_terms_lanes(
     x: &[math::Lanes; 5],
 ) -> LimitTerms<math::Lanes, 3> {
     let mut out = [[0.0; math::LANES]; 24];
+    let mut v12 = [0.0; math::LANES];
+    let mut v13 = [0.0; math::LANES];
+    for l in 0..math::LANES {
+        v12[l] = x[1].0[l] / 0.05;
+    }
+    for l in 0..math::LANES {
+        v13[l] = math::tanh(v12[l]);
+    }
     for l in 0..math::LANES {
         let v0 = math::sin(x[0].0[l]);
         let v1 = math::cos(x[0].0[l]);
@@ -3706,9 +3720,7 @@ pub fn limit_terms_lanes(
         let v9 = v7 + v8;
         let v10 = 0.5 * v1;
         let v11 = 0.5 * v0;
-        let v12 = x[1].0[l] / 0.05;
-        let v13 = math::tanh(v12);
-        let v14 = 0.3 * v13;
+        let v14 = 0.3 * v13[l];
         let v15 = 4.516249999999999 * x[2].0[l];
         let v16 = 1.05 * x[1].0[l];
         let v17 = p.door_closer_preload + v16;
@@ -3919,7 +3931,7 @@ pub fn limit_terms_lanes(
         let v222 = v1 * v63;
         let v223 = v0 * v64;
         let v224 = v222 - v223;
-        let v225 = v13 * v13;
+        let v225 = v13[l] * v13[l];
         let v226 = 1.0 - v225;
         let v227 = 2.0 * v24;
         let v228 = v11 * v227;

@@ -1955,6 +1955,14 @@ pub fn torque_grad_state_lanes(
     x: &[math::Lanes; 5],
 ) -> TorqueGrad<math::Lanes, 3> {
     let mut out = [[0.0; math::LANES]; 8];
+    let mut v22 = [0.0; math::LANES];
+    let mut v23 = [0.0; math::LANES];
+    for l in 0..math::LANES {
+        v22[l] = x[1].0[l] / p.door_friction_smoothing;
+    }
+    for l in 0..math::LANES {
+        v23[l] = math::tanh(v22[l]);
+    }
     for l in 0..math::LANES {
         let v0 = 2.0 * p.arm_l2;
         let v1 = p.arm_l2 * p.door_l3;
@@ -1978,9 +1986,7 @@ pub fn torque_grad_state_lanes(
         let v19 = p.door_mass * v18;
         let v20 = p.door_inertia + v19;
         let v21 = p.door_closer_damping + p.door_friction_viscous;
-        let v22 = x[1].0[l] / p.door_friction_smoothing;
-        let v23 = math::tanh(v22);
-        let v24 = p.door_friction_coulomb * v23;
+        let v24 = p.door_friction_coulomb * v23[l];
         let v25 = x[2].0[l] * v20;
         let v26 = p.door_closer_stiffness * x[0].0[l];
         let v27 = p.door_closer_preload + v26;
@@ -2165,7 +2171,7 @@ pub fn torque_grad_state_lanes(
         let v206 = v188 * v205;
         let v207 = -v206;
         let v208 = v196 * v205;
-        let v209 = v23 * v23;
+        let v209 = v23[l] * v23[l];
         let v210 = 1.0 - v209;
         let v211 = 2.0 * v48;
         let v212 = v35 * v211;
@@ -4003,6 +4009,14 @@ pub fn limit_terms_lanes(
     x: &[math::Lanes; 5],
 ) -> LimitTerms<math::Lanes, 3> {
     let mut out = [[0.0; math::LANES]; 24];
+    let mut v22 = [0.0; math::LANES];
+    let mut v23 = [0.0; math::LANES];
+    for l in 0..math::LANES {
+        v22[l] = x[1].0[l] / p.door_friction_smoothing;
+    }
+    for l in 0..math::LANES {
+        v23[l] = math::tanh(v22[l]);
+    }
     for l in 0..math::LANES {
         let v0 = 2.0 * p.arm_l2;
         let v1 = p.arm_l2 * p.door_l3;
@@ -4026,9 +4040,7 @@ pub fn limit_terms_lanes(
         let v19 = p.door_mass * v18;
         let v20 = p.door_inertia + v19;
         let v21 = p.door_closer_damping + p.door_friction_viscous;
-        let v22 = x[1].0[l] / p.door_friction_smoothing;
-        let v23 = math::tanh(v22);
-        let v24 = p.door_friction_coulomb * v23;
+        let v24 = p.door_friction_coulomb * v23[l];
         let v25 = x[2].0[l] * v20;
         let v26 = p.door_closer_stiffness * x[0].0[l];
         let v27 = p.door_closer_preload + v26;
@@ -4260,7 +4272,7 @@ pub fn limit_terms_lanes(
         let v253 = v33 * v90;
         let v254 = v32 * v91;
         let v255 = v253 - v254;
-        let v256 = v23 * v23;
+        let v256 = v23[l] * v23[l];
         let v257 = 1.0 - v256;
         let v258 = 2.0 * v48;
         let v259 = v35 * v258;

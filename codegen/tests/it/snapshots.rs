@@ -115,3 +115,34 @@ pub fn f(v: &[f64; 2]) -> f64 {
 ";
     assert_eq!(got, want);
 }
+
+#[test]
+fn batched_functions_call_tanh_outside_the_vectorised_loop() {
+    // libm's tanh has no vector form: its argument is computed in a first
+    // loop, the calls run in their own, and the rest in the last loop.
+    let got = emit_with(&["(* y (tanh (* 2 x)))"], vec![1], "&[math::Lanes; 2]");
+    let want = "\
+/// Doc.
+#[inline(always)]
+pub fn f(v: &[math::Lanes; 2]) -> [math::Lanes; 1] {
+    let mut out = [[0.0; math::LANES]; 1];
+    let mut v0 = [0.0; math::LANES];
+    let mut v1 = [0.0; math::LANES];
+    for l in 0..math::LANES {
+        v0[l] = 2.0 * v[0].0[l];
+    }
+    for l in 0..math::LANES {
+        v1[l] = math::tanh(v0[l]);
+    }
+    for l in 0..math::LANES {
+        let v2 = v[1].0[l] * v1[l];
+        let lane = [v2];
+        for (o, v) in out.iter_mut().zip(lane) {
+            o[l] = v;
+        }
+    }
+    [math::Lanes(out[0])]
+}
+";
+    assert_eq!(got, want);
+}
