@@ -230,9 +230,12 @@ pub fn function(a: &Arena, f: &Function) -> TokenStream {
         quote!(#calls #stmts)
     });
     let last_calls = lane_loop(&last_calls);
+    // Stages read several per-lane arrays at the same l.
+    let allow = (stages > 1).then(|| quote!(#[allow(clippy::needless_range_loop)]));
     quote! {
         #[doc = #doc]
         #inline
+        #allow
         pub fn #name(#(#params),*) -> #ret {
             let mut out = [[0.0; math::LANES]; #count];
             #(#arrays)*

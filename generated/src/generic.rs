@@ -1950,6 +1950,7 @@ pub fn torque_grad_state(p: &Params, x: &[f64; 5]) -> TorqueGrad<f64, 3> {
 
 /// `torque_grad_state` for `math::LANES` samples at once (lane l of each input and output is sample l), bit-identical to it lane by lane.
 #[inline(always)]
+#[allow(clippy::needless_range_loop)]
 pub fn torque_grad_state_lanes(
     p: &Params,
     x: &[math::Lanes; 5],
@@ -4004,6 +4005,7 @@ pub fn limit_terms(p: &Params, x: &[f64; 5]) -> LimitTerms<f64, 5> {
 
 /// `limit_terms` with partials w.r.t. [φ, φ̇, φ̈] only, for `math::LANES` samples at once, bit-identical lane by lane to the same terms computed one by one.
 #[inline(always)]
+#[allow(clippy::needless_range_loop)]
 pub fn limit_terms_lanes(
     p: &Params,
     x: &[math::Lanes; 5],

@@ -218,8 +218,10 @@ impl NodeMaps {
         let rows = &self.lin_chunks[b * per_block..(b + 1) * per_block];
         // Coefficients in the rows' order: node, then row.
         let mut cs = [0.0; 3 * LANES];
-        for (i, v) in cs.iter_mut().enumerate() {
-            *v = c[i % 3].0[i / 3];
+        for (l, node) in cs.chunks_exact_mut(3).enumerate() {
+            for (v, c) in node.iter_mut().zip(c) {
+                *v = c.0[l];
+            }
         }
         let (cs, acc) = (&cs[..3 * self.block_len(b)], &mut acc[..self.stride()]);
         match wide() {

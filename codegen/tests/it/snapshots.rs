@@ -124,6 +124,7 @@ fn batched_functions_call_tanh_outside_the_vectorised_loop() {
     let want = "\
 /// Doc.
 #[inline(always)]
+#[allow(clippy::needless_range_loop)]
 pub fn f(v: &[math::Lanes; 2]) -> [math::Lanes; 1] {
     let mut out = [[0.0; math::LANES]; 1];
     let mut v0 = [0.0; math::LANES];
