@@ -75,22 +75,26 @@ impl NodeMaps {
         let blocks = nodes.div_ceil(LANES);
         let node = |b: usize, l: usize| (b * LANES + l).min(nodes - 1);
         let real = |b: usize, l: usize| b * LANES + l < nodes;
-        let mut lin_lanes = vec![Lanes::default(); blocks * 3 * dim];
-        for (i, v) in lin_lanes.iter_mut().enumerate() {
-            let (b, rk) = (i / (3 * dim), i % (3 * dim));
-            *v = Lanes(std::array::from_fn(|l| lin[node(b, l) * 3 * dim + rk]));
+        let mut lin_lanes = Vec::with_capacity(blocks * 3 * dim);
+        for b in 0..blocks {
+            for rk in 0..3 * dim {
+                lin_lanes.push(Lanes(std::array::from_fn(|l| {
+                    lin[node(b, l) * 3 * dim + rk]
+                })));
+            }
         }
         let chunks = dim.div_ceil(LANES);
-        let mut lin_chunks = vec![0.0; blocks * chunks * LANES * 3 * LANES];
-        for (i, v) in lin_chunks.iter_mut().enumerate() {
-            let (k, r) = (i % LANES, i / LANES % 3);
-            let (l, j, b) = (
-                i / (3 * LANES) % LANES,
-                i / (3 * LANES * LANES) % chunks,
-                i / (3 * LANES * LANES * chunks),
-            );
-            if j * LANES + k < dim {
-                *v = lin[(node(b, l) * 3 + r) * dim + j * LANES + k];
+        let mut lin_chunks = Vec::with_capacity(blocks * chunks * 3 * LANES * LANES);
+        for b in 0..blocks {
+            for j in 0..chunks {
+                for l in 0..LANES {
+                    let rows = &lin[node(b, l) * 3 * dim..][..3 * dim];
+                    for row in rows.chunks_exact(dim) {
+                        let part = &row[j * LANES..row.len().min((j + 1) * LANES)];
+                        lin_chunks.extend_from_slice(part);
+                        lin_chunks.extend(std::iter::repeat_n(0.0, LANES - part.len()));
+                    }
+                }
             }
         }
         let w_lanes = (0..blocks)
