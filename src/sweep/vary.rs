@@ -139,7 +139,12 @@ pub fn scenarios(varies: &[Vary], scale: Option<InertiaScale>) -> Result<Vec<Sce
         .iter()
         .try_fold(1usize, |n, v| n.checked_mul(v.values.len()))
         .filter(|n| *n <= MAX_SCENARIOS)
-        .ok_or_else(|| format!("the --vary options give more than {MAX_SCENARIOS} scenarios"))?;
+        .ok_or_else(|| {
+            let n: f64 = varies.iter().map(|v| v.values.len() as f64).product();
+            format!(
+                "the --vary options give {n:.0} scenarios, more than the {MAX_SCENARIOS} allowed"
+            )
+        })?;
     // Strides of the mixed-radix index, last key fastest.
     let mut strides = vec![1usize; varies.len()];
     for k in (0..varies.len().saturating_sub(1)).rev() {
