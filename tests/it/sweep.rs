@@ -322,3 +322,31 @@ fn the_paper_door_is_unchanged_by_a_one_value_sweep() {
         assert_eq!(p.cost, q.cost, "({}, {})", p.x, p.y);
     }
 }
+
+/// Time scaling: with no gravity, friction or closer, τ of the motion
+/// φ(t/T) scales as 1/T², so the optimum J* scales exactly as 1/T³ (the
+/// spline knots scale with T). A duration sweep must show it.
+#[test]
+fn a_duration_sweep_of_the_free_door_scales_as_one_over_t_cubed() {
+    let v = door_opt_json(&[
+        "optimize",
+        "--base=-0.8,-0.8",
+        "--vary",
+        "task.duration=1,2,4",
+        "--json",
+    ]);
+    let c: Vec<f64> = v["scenarios"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["cost"].as_f64().unwrap())
+        .collect();
+    for (k, t) in [1.0f64, 2.0, 4.0].iter().enumerate() {
+        let want = c[1] * (2.0 / t).powi(3);
+        assert!(
+            (c[k] - want).abs() <= 1e-6 * want,
+            "T = {t}: {} vs {want}",
+            c[k]
+        );
+    }
+}
