@@ -10,10 +10,10 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion, SamplingMode};
 
-use door::base::{BaseSolver, Options};
+use door::base::Options;
 use door::dynamics::generated::GeneratedModel;
 use door::reproduce::COARSE;
-use door::sweep::{load_scenarios, sweep_grid, Scenario, Vary};
+use door::sweep::{load_scenarios, scenario_solvers, sweep_grid, Scenario, Vary};
 
 fn sweep_one(c: &mut Criterion, name: &str, varies: &[&str]) {
     let varies: Vec<Vary> = varies.iter().map(|v| Vary::parse(v).unwrap()).collect();
@@ -22,11 +22,7 @@ fn sweep_one(c: &mut Criterion, name: &str, varies: &[&str]) {
         .iter()
         .map(|(_, s)| GeneratedModel::for_mechanism(&s.file.mechanism))
         .collect();
-    let solvers: Vec<BaseSolver<'_, GeneratedModel>> = models
-        .iter()
-        .zip(&loaded)
-        .map(|(d, (_, s))| BaseSolver::new(d, &s.file.mechanism, &s.file.task, Options::default()))
-        .collect();
+    let solvers = scenario_solvers(&models, &loaded, Options::default());
     let scenarios: Vec<Scenario> = loaded.iter().map(|(s, _)| s.clone()).collect();
     let mut g = c.benchmark_group("sweep");
     g.sampling_mode(SamplingMode::Flat);

@@ -37,6 +37,15 @@ pub fn runtime(e: impl Into<anyhow::Error>) -> Failure {
     }
 }
 
+/// The `--set` options, checked.
+pub fn parse_sets(c: &Common) -> Result<Vec<door::params::Set>, Failure> {
+    c.sets
+        .iter()
+        .map(|t| door::params::Set::parse(t))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| usage(anyhow!(e)))
+}
+
 /// The model, evaluator and optimiser options a command runs with.
 pub struct Setup {
     pub source: Source,
@@ -46,12 +55,7 @@ pub struct Setup {
 
 impl Setup {
     pub fn new(c: &Common) -> Result<Setup, Failure> {
-        let sets = c
-            .sets
-            .iter()
-            .map(|t| door::params::Set::parse(t))
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(|e| usage(anyhow!(e)))?;
+        let sets = parse_sets(c)?;
         let source = Source::load_with(c.params.as_deref(), &sets).map_err(|e| {
             // The file alone loads: the problem is what --set put over it.
             if !sets.is_empty() && Source::load(c.params.as_deref()).is_ok() {

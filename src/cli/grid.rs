@@ -215,23 +215,27 @@ pub fn progress_bar(n: u64) -> ProgressBar {
     bar
 }
 
-/// Seconds the whole grid would take, from a few timed solves spread over
-/// it (no point list is built).
-pub fn estimate_seconds<D: Dynamics>(opt: &BaseSolver<'_, D>, spec: &GridSpec, n: usize) -> f64 {
-    if n <= 2000 {
+/// Seconds `solves` solves would take, from a few timed solves spread over
+/// the grid (no point list is built); 0 for up to 2000 solves.
+pub fn estimate_seconds<D: Dynamics>(
+    opt: &BaseSolver<'_, D>,
+    spec: &GridSpec,
+    solves: usize,
+) -> f64 {
+    if solves <= 2000 {
         return 0.0;
     }
     let Ok((nx, ny)) = spec.shape() else {
         return 0.0;
     };
-    let probes = 8;
+    let (n, probes) = (nx * ny, 8);
     let start = Instant::now();
     for k in 0..probes {
         let flat = k * (n - 1) / (probes - 1);
-        opt.solve_at(spec.point(flat % nx, (flat / nx).min(ny - 1)), None);
+        opt.solve_at(spec.point(flat % nx, flat / nx), None);
     }
     let per = start.elapsed().as_secs_f64() / probes as f64;
-    per * n as f64 / rayon::current_num_threads() as f64
+    per * solves as f64 / rayon::current_num_threads() as f64
 }
 
 fn human(s: f64) -> String {

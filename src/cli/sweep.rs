@@ -19,7 +19,7 @@ use door::sweep::{
 };
 
 use super::args::{Common, GridArgs, OptimizeArgs, SolveArgs, VaryArgs};
-use super::common::{check_output_dir, num, runtime, usage, CmdResult, Failure, Setup};
+use super::common::{check_output_dir, num, parse_sets, runtime, usage, CmdResult, Failure, Setup};
 use super::grid::{estimate_seconds, progress_bar, LONG_RUN_S};
 
 /// The nominal run, and every scenario with its own run.
@@ -30,6 +30,8 @@ struct Sweep {
     setups: Vec<Setup>,
     /// The scenario that is the nominal file, if the sweep holds it.
     nominal_at: Option<usize>,
+    /// door.inertia follows door.mass (--vary-scale-inertia).
+    scale_inertia: bool,
 }
 
 fn load(c: &Common, v: &VaryArgs, solve: &SolveArgs) -> Result<Sweep, Failure> {
@@ -41,12 +43,7 @@ fn load(c: &Common, v: &VaryArgs, solve: &SolveArgs) -> Result<Sweep, Failure> {
         .map_err(|e| usage(anyhow!(e)))?;
     let mut nominal = Setup::new(c)?;
     nominal.apply(solve)?;
-    let sets = c
-        .sets
-        .iter()
-        .map(|t| door::params::Set::parse(t))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| usage(anyhow!(e)))?;
+    let sets = parse_sets(c)?;
     let (file, loaded) = load_scenarios(c.params.as_deref(), &sets, &varies, v.vary_scale_inertia)
         .map_err(|e| usage(anyhow!(e)))?;
     let nominal_at = nominal_index(&file, &loaded);
@@ -62,6 +59,7 @@ fn load(c: &Common, v: &VaryArgs, solve: &SolveArgs) -> Result<Sweep, Failure> {
         scenarios,
         setups,
         nominal_at,
+        scale_inertia: v.vary_scale_inertia,
     })
 }
 
@@ -146,8 +144,7 @@ pub fn grid(c: &Common, a: &GridArgs, spec: GridSpec, n: usize) -> CmdResult {
     with_models!(&sw.setups, models => {
         let solvers = solvers(&models, &sw.setups);
         if !a.yes {
-            let est = estimate_seconds(&solvers[0], &spec, total.min(n * 64)) * count as f64
-                / (total.min(n * 64) as f64 / n as f64);
+            let est = estimate_seconds(&solvers[0], &spec, total);
             if total > LARGE_GRID || est > LONG_RUN_S {
                 return Err(usage(anyhow!(
                     "this sweep solves {n} points in each of {count} scenarios ({total} solves) and \
@@ -170,8 +167,7 @@ pub fn grid(c: &Common, a: &GridArgs, spec: GridSpec, n: usize) -> CmdResult {
                 _ => None,
             })
             .collect();
-        let plain: Vec<door::search::GridResult> = grids.iter().map(|g| g.grid.clone()).collect();
-        let rob = robust.map(|k| Robust::new(k, &plain));
+        let rob = robust.map(|k| Robust::new(k, &grids));
         let rob_refined = match (&rob, a.refine) {
             (Some(r), true) => r.best.and_then(|k| {
                 // Regret against each scenario's refined optimum (else its
@@ -182,9 +178,9 @@ pub fn grid(c: &Common, a: &GridArgs, spec: GridSpec, n: usize) -> CmdResult {
                     .zip(&refined)
                     .map(|(o, rf)| rf.as_ref().map(|rf| rf.cost).or(*o))
                     .collect();
-                let warms: Vec<Option<Vec<f64>>> = plain
+                let warms: Vec<Option<Vec<f64>>> = grids
                     .iter()
-                    .map(|g| g.points[k].report.as_ref().map(|rep| rep.phi.clone()))
+                    .map(|g| g.grid.points[k].report.as_ref().map(|rep| rep.phi.clone()))
                     .collect();
                 let p = &r.points[k];
                 refine_robust(&solvers, r.kind, &optima?, [p.x, p.y], &warms, spec.step)
@@ -195,7 +191,7 @@ pub fn grid(c: &Common, a: &GridArgs, spec: GridSpec, n: usize) -> CmdResult {
         let out = Outcome { sw: &sw, grids: &grids, refined: &refined, robust: rob.as_ref(),
                             robust_refined: rob_refined.as_ref(), spec, n, elapsed };
         if let Some(dir) = &a.plot {
-            out.plot(dir, a)?;
+            out.plot(dir)?;
         }
         if a.json {
             println!("{}", out.json(a.points));
@@ -233,12 +229,7 @@ impl Outcome<'_> {
             "sweep: {} = {} scenarios{}",
             keys.join(" x "),
             self.sw.scenarios.len(),
-            if self
-                .sw
-                .setups
-                .iter()
-                .any(|s| s.source.origin.contains("door.inertia"))
-            {
+            if self.sw.scale_inertia {
                 " (door.inertia scaled with door.mass)"
             } else {
                 ""
@@ -429,7 +420,7 @@ impl Outcome<'_> {
         v
     }
 
-    fn plot(&self, dir: &Path, a: &GridArgs) -> Result<(), Failure> {
+    fn plot(&self, dir: &Path) -> Result<(), Failure> {
         let mut set = FigureSet::default();
         let keys: Vec<&str> = self.sw.varies.iter().map(|v| v.key.as_str()).collect();
         if let Some(h) = sweep_figure(
@@ -441,18 +432,16 @@ impl Outcome<'_> {
             set.histories.push(("sweep".to_owned(), h));
         }
         if let Some(r) = self.robust {
-            let plain: Vec<_> = self.grids.iter().map(|g| g.grid.clone()).collect();
             let s = self.grids.first().and_then(|g| g.singular_location);
             let title = format!(
                 "Robust placement ({}) over {} scenarios",
                 r.kind.name(),
                 self.grids.len()
             );
-            if let Some(m) = robust_map(&title, r, &plain, s, Some(door_of(&self.sw.nominal))) {
+            if let Some(m) = robust_map(&title, r, self.grids, s, Some(door_of(&self.sw.nominal))) {
                 set.maps.push(("robust_map".to_owned(), m));
             }
         }
-        let _ = a;
         if set.maps.is_empty() && set.histories.is_empty() {
             eprintln!("note: nothing to draw (the sweep figure needs one or two varied keys and a best base)");
             return Ok(());

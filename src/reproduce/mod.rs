@@ -539,11 +539,10 @@ fn robust_figures(
     ) {
         figures.histories.push(("robust_sweep".into(), h));
     }
-    let plain: Vec<_> = r.grids.iter().map(|g| g.grid.clone()).collect();
     let title = format!(
         "Regret max J/J* over {n} doors (mass 5–45 kg, closer 0–10 N·m); coloured: works for all"
     );
-    if let Some(m) = robust_map(&title, &r.regret, &plain, s_loc, door) {
+    if let Some(m) = robust_map(&title, &r.regret, &r.grids, s_loc, door) {
         figures.maps.push(("robust_regret_map".into(), m));
     }
 }

@@ -9,11 +9,11 @@ use serde::Serialize;
 
 use door_params::{Mechanism, Source};
 
-use crate::base::{BaseSolver, Options};
+use crate::base::Options;
 use crate::dynamics::Dynamics;
 use crate::search::GridSpec;
 use crate::sweep::{load_scenarios, nominal_index, sweep_grid, Robust, RobustKind, Scenario};
-use crate::sweep::{ScenarioGrid, Vary};
+use crate::sweep::{scenario_solvers, ScenarioGrid, Vary};
 
 /// The varied keys, as `--vary` options.
 pub const VARY: [&str; 2] = ["door.mass=5,15,32.1,45", "door.closer.preload=0,5,10"];
@@ -60,15 +60,10 @@ pub fn robust_placement<D: Dynamics>(
         .iter()
         .map(|(_, s)| make(&s.file.mechanism))
         .collect();
-    let solvers: Vec<BaseSolver<'_, D>> = models
-        .iter()
-        .zip(&loaded)
-        .map(|(d, (_, s))| BaseSolver::new(d, &s.file.mechanism, &s.file.task, opts))
-        .collect();
+    let solvers = scenario_solvers(&models, &loaded, opts);
     let scenarios: Vec<Scenario> = loaded.iter().map(|(s, _)| s.clone()).collect();
     let grids = sweep_grid(&solvers, &scenarios, &GRID, None).expect("valid grid");
-    let plain: Vec<_> = grids.iter().map(|g| g.grid.clone()).collect();
-    let regret = Robust::new(RobustKind::Regret, &plain);
+    let regret = Robust::new(RobustKind::Regret, &grids);
     RobustPlacement {
         varies,
         scenarios,

@@ -149,6 +149,12 @@ pub struct GridResult {
     pub best: Option<usize>,
 }
 
+impl AsRef<GridResult> for GridResult {
+    fn as_ref(&self) -> &GridResult {
+        self
+    }
+}
+
 impl GridResult {
     pub fn best(&self) -> Option<&BaseResult> {
         self.best.map(|i| &self.points[i])

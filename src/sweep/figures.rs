@@ -120,13 +120,14 @@ pub fn sweep_figure(
 /// The robust score over the base plane, coloured where the base works in
 /// every scenario (the feasible-for-all region); elsewhere the status all
 /// scenarios share, or `infeasible` where it works in some only.
-pub fn robust_map(
+pub fn robust_map<G: AsRef<GridResult>>(
     title: &str,
     robust: &Robust,
-    grids: &[GridResult],
+    grids: &[G],
     s: Option<Base>,
     door: Option<Door>,
 ) -> Option<CostMap> {
+    let grids: Vec<&GridResult> = grids.iter().map(AsRef::as_ref).collect();
     let spec = grids.first()?.spec;
     let (nx, ny) = spec.shape().ok()?;
     let best = robust.best()?;

@@ -10,5 +10,5 @@ pub mod vary;
 
 pub use refine::{refine_robust, RobustRefined};
 pub use robust::{Robust, RobustKind, RobustPoint};
-pub use run::{load_scenarios, nominal_index, sweep_grid, ScenarioGrid};
+pub use run::{load_scenarios, nominal_index, scenario_solvers, sweep_grid, ScenarioGrid};
 pub use vary::{Scenario, Vary};

@@ -89,11 +89,14 @@ pub struct Robust {
 
 impl Robust {
     /// Scores every base of `grids` (one per scenario, the same grid).
-    pub fn new(kind: RobustKind, grids: &[GridResult]) -> Robust {
+    pub fn new<G: AsRef<GridResult>>(kind: RobustKind, grids: &[G]) -> Robust {
+        let grids: Vec<&GridResult> = grids.iter().map(AsRef::as_ref).collect();
         let optima: Vec<Option<f64>> = grids
             .iter()
             .map(|g| g.best().and_then(|b| b.cost))
             .collect();
+        // No score anywhere when some scenario has no optimum.
+        let all_optima: Option<Vec<f64>> = optima.iter().copied().collect();
         let n = grids.first().map_or(0, |g| g.points.len());
         let points: Vec<RobustPoint> = (0..n)
             .map(|k| {
@@ -106,9 +109,8 @@ impl Robust {
                     .collect();
                 let works = costs.iter().flatten().count();
                 let all: Option<Vec<f64>> = costs.iter().copied().collect();
-                let opt: Option<Vec<f64>> = optima.iter().copied().collect();
-                let score = match (all, opt) {
-                    (Some(c), Some(o)) => Some(kind.score(&c, &o)),
+                let score = match (all, &all_optima) {
+                    (Some(c), Some(o)) => Some(kind.score(&c, o)),
                     _ => None,
                 };
                 let p = &grids[0].points[k];

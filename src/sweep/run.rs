@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use door_params::{Set, Source};
 
-use crate::base::BaseSolver;
+use crate::base::{BaseSolver, Options};
 use crate::dynamics::{Base, Dynamics};
 use crate::search::grid::Progress;
 use crate::search::{
@@ -62,6 +62,26 @@ pub struct ScenarioGrid {
     pub elapsed_s: f64,
 }
 
+impl AsRef<GridResult> for ScenarioGrid {
+    fn as_ref(&self) -> &GridResult {
+        &self.grid
+    }
+}
+
+/// Every scenario's solver with `opts`, `models[k]` being the model of
+/// `loaded[k]`.
+pub fn scenario_solvers<'a, D: Dynamics>(
+    models: &'a [D],
+    loaded: &[(Scenario, Source)],
+    opts: Options,
+) -> Vec<BaseSolver<'a, D>> {
+    models
+        .iter()
+        .zip(loaded)
+        .map(|(d, (_, s))| BaseSolver::new(d, &s.file.mechanism, &s.file.task, opts))
+        .collect()
+}
+
 /// Solves `spec` for every scenario, `solvers[k]` being scenario k's, in
 /// order (a parent always comes first); a scenario continues from its
 /// parent where both have the same task (the motion coordinates match).
@@ -72,7 +92,7 @@ pub fn sweep_grid<D: Dynamics>(
     progress: Option<Progress<'_>>,
 ) -> Result<Vec<ScenarioGrid>, GridError> {
     let mut out: Vec<ScenarioGrid> = Vec::with_capacity(scenarios.len());
-    for (k, (opt, s)) in solvers.iter().zip(scenarios).enumerate() {
+    for (opt, s) in solvers.iter().zip(scenarios) {
         let start = Instant::now();
         let parent = s
             .parent
@@ -82,7 +102,6 @@ pub fn sweep_grid<D: Dynamics>(
             None => solve_grid(opt, spec, &GridOptions::default(), progress)?,
             Some(par) => solve_grid_continued(opt, spec, par, progress)?,
         };
-        debug_assert_eq!(out.len(), k);
         out.push(ScenarioGrid {
             grid,
             singular_location: opt.reachability().singular_location(),

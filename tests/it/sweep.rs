@@ -7,7 +7,7 @@ use door::dynamics::generated::GeneratedModel;
 use door::params::Source;
 use door::search::{solve_grid, GridOptions, GridSpec};
 use door::sweep::vary::scenarios;
-use door::sweep::{load_scenarios, sweep_grid, Robust, RobustKind, Vary};
+use door::sweep::{load_scenarios, scenario_solvers, sweep_grid, Robust, RobustKind, Vary};
 
 use crate::support::{door_opt, door_opt_json, stderr};
 
@@ -118,11 +118,7 @@ fn both(
         .iter()
         .map(|(_, s)| GeneratedModel::for_mechanism(&s.file.mechanism))
         .collect();
-    let solvers: Vec<BaseSolver<'_, GeneratedModel>> = models
-        .iter()
-        .zip(&loaded)
-        .map(|(d, (_, s))| BaseSolver::new(d, &s.file.mechanism, &s.file.task, opts))
-        .collect();
+    let solvers = scenario_solvers(&models, &loaded, opts);
     let scen: Vec<_> = loaded.iter().map(|(s, _)| s.clone()).collect();
     let swept = sweep_grid(&solvers, &scen, &PATCH, None).unwrap();
     let alone = solvers
