@@ -129,6 +129,7 @@ impl TorqueSamples {
         let rule = Rule {
             w: vec![0.0; times.len()],
             t: times.clone(),
+            parts: Vec::new(),
         };
         TorqueSamples {
             maps: NodeMaps::new(map, sub, &rule),

@@ -33,6 +33,8 @@ pub struct NodeMaps {
     lin_chunks: Vec<f64>,
     /// Per block and row, c.
     off: Vec<[Lanes; 3]>,
+    /// The rule's subintervals (a, b, GL nodes).
+    parts: Vec<(f64, f64, usize)>,
 }
 
 impl NodeMaps {
@@ -119,7 +121,13 @@ impl NodeMaps {
             lin_lanes,
             lin_chunks,
             off,
+            parts: rule.parts.clone(),
         }
+    }
+
+    /// The rule's subintervals (a, b, GL nodes), in increasing t.
+    pub fn parts(&self) -> &[(f64, f64, usize)] {
+        &self.parts
     }
 
     /// Length of y.

@@ -166,11 +166,14 @@ impl QuadOptions {
     }
 }
 
-/// Nodes t_q ∈ (0, T) and weights w_q.
+/// Nodes t_q ∈ (0, T) and weights w_q: a GL rule on each of `parts`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Rule {
     pub t: Vec<f64>,
     pub w: Vec<f64>,
+    /// The subintervals (a, b, GL nodes), in increasing t; none crosses a
+    /// spline piece's boundary.
+    pub parts: Vec<(f64, f64, usize)>,
 }
 
 impl Rule {
@@ -216,10 +219,15 @@ impl Rule {
                 }
             }
         }
+        Rule::from_parts(parts)
+    }
+
+    /// A GL rule of `k` nodes on each subinterval (a, b, k).
+    pub fn from_parts(parts: Vec<(f64, f64, usize)>) -> Rule {
         let mut t = Vec::new();
         let mut w = Vec::new();
         let mut cache: Vec<(usize, Vec<f64>, Vec<f64>)> = Vec::new();
-        for (a, b, k) in parts {
+        for &(a, b, k) in &parts {
             if !cache.iter().any(|c| c.0 == k) {
                 let (x, wx) = gauss_legendre(k);
                 cache.push((k, x, wx));
@@ -231,7 +239,7 @@ impl Rule {
                 w.push(r * wi);
             }
         }
-        Rule { t, w }
+        Rule { t, w, parts }
     }
 
     pub fn len(&self) -> usize {

@@ -29,6 +29,7 @@ mod generated_vs_handwritten;
 mod golden;
 mod golden_docs;
 mod handwritten_baseline;
+mod kronrod;
 mod multi_start;
 mod optim_constraint;
 mod optim_gradient;
