@@ -23,6 +23,8 @@ use door::solve::Coordinates;
 
 /// The paper's fine-grid optimum (Sec. V).
 const OPTIMUM: Base = [-0.911, -0.911];
+/// A base away from S, where the paper's door has no graded end.
+const AWAY: Base = [-0.7, -0.7];
 /// A mid-motion door state on the optimal motion's scale.
 const STATE: DoorState = [0.8, 1.1, -0.4];
 
@@ -190,6 +192,38 @@ fn solves(c: &mut Criterion) {
     solve_one(c, "handwritten", &hand, &p);
 }
 
+/// The guard on every solve (its J against the dense integral of its
+/// motion) against the solve it guards, which includes it: at a base away
+/// from S and at the Sec. V optimum, for the paper's door and a closer.
+fn guard(c: &mut Criterion) {
+    let paper = paper();
+    let closer =
+        door::params::load(Path::new("params/door-closer.toml")).expect("door-closer.toml");
+    let mut g = c.benchmark_group("guard");
+    for (name, p, base) in [
+        ("free_away", &paper, AWAY),
+        ("free_near_s", &paper, OPTIMUM),
+        ("closer_away", &closer, AWAY),
+    ] {
+        let d = GeneratedModel::for_mechanism(&p.mechanism);
+        let opt = BaseSolver::new(&d, &p.mechanism, &p.task, Options::default());
+        let r = opt.solve_at(base, None);
+        let rep = r.report.clone().expect("a solve");
+        let check = rep.check.clone().expect("a checked solve");
+        eprintln!(
+            "guard {name}: {} nodes, regraded {}, gap {:.1e}",
+            check.nodes, check.regraded, check.gap
+        );
+        g.bench_function(format!("solve_{name}"), |b| {
+            b.iter(|| opt.solve_at(black_box(base), None))
+        });
+        g.bench_function(format!("dense_{name}"), |b| {
+            b.iter(|| opt.dense_of(black_box(base), &rep))
+        });
+    }
+    g.finish();
+}
+
 fn grid(c: &mut Criterion) {
     let p = paper();
     let gen = GeneratedModel::for_mechanism(&p.mechanism);
@@ -213,6 +247,6 @@ fn config() -> Criterion {
 criterion_group! {
     name = benches;
     config = config();
-    targets = kernels, cost_grad, solves, grid
+    targets = kernels, cost_grad, solves, guard, grid
 }
 criterion_main!(benches);

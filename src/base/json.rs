@@ -30,6 +30,16 @@ impl BaseResult {
             v["heading"] = json!([h.lo, h.hi]);
             v["heading_used"] = json!(self.heading_used);
         }
+        if let PointStatus::Unresolved { gap: Some(g), .. } = &self.status {
+            v["quadrature_cost"] = json!(g.quadrature_cost);
+            v["dense_cost"] = json!(g.dense_cost);
+        }
+        // Where the quadrature had to be graded beyond the base's own rule.
+        if let Some(c) = self.report.as_ref().and_then(|r| r.check.as_ref()) {
+            if c.regraded > 0 {
+                v["regraded"] = json!(c.regraded);
+            }
+        }
         // Multi-start solves (a door with a closer) say how their starts ended.
         if let Some(s) = self.report.as_ref().and_then(|r| r.starts.as_ref()) {
             v["starts"] = json!(s);
@@ -42,10 +52,16 @@ impl BaseResult {
     /// the torque scale, the heading and the peaks of the solved motion.
     pub fn optimize_json(&self, min_fmax: Option<f64>, peaks: Option<&Peaks>) -> Value {
         let report = self.report.as_ref();
+        let gap = match &self.status {
+            PointStatus::Unresolved { gap, .. } => gap.as_ref(),
+            _ => None,
+        };
         json!({
             "base": {"x": self.x, "y": self.y},
             "status": self.status.label(),
             "reason": self.status.reason(),
+            "quadrature_cost": gap.map(|g| g.quadrature_cost),
+            "dense_cost": gap.map(|g| g.dense_cost),
             "min_fmax": min_fmax,
             "cost": self.cost,
             "rest_cost": self.rest_cost(),
@@ -55,6 +71,7 @@ impl BaseResult {
             "grad_evals": report.map(|rep| rep.grad_evals),
             "stop": report.map(|rep| &rep.stop),
             "starts_summary": report.and_then(|rep| rep.starts.as_ref()),
+            "cost_check": report.and_then(|rep| rep.check.as_ref()),
             "torque": self.torque,
             "heading": self.heading,
             "heading_used": self.heading_used,

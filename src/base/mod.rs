@@ -9,6 +9,7 @@
 //! is checked on a dense uniform time grid. The door stop 0 ≤ φ ≤ φ_T is
 //! an active set of one: a solve that passes it is redone within it.
 
+mod check;
 pub mod history;
 mod json;
 mod run_json;
@@ -32,11 +33,12 @@ use crate::motion::{
 };
 use crate::solve::{solve, Bounds, Coordinates, Setup, SolveReport, SolverOptions, StopReason};
 
+pub use check::{Verdict, CHECK_REL, DENSE_REL, MAX_ROUNDS};
 use history::sample_at;
 pub use run_json::merge_json;
 pub use solved::SolvedMotion;
 pub use starts::{AUTO_STARTS_WITH_CLOSER, MAX_STARTS, WARPS};
-pub use status::PointStatus;
+pub use status::{CostGap, PointStatus};
 pub use torque::TorqueInfo;
 use torque::Unusable;
 
@@ -488,6 +490,19 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
         }
     }
 
+    /// The rule of a usable base, as [`BaseSolver::node_maps`]: Some(None)
+    /// for the shared regular one; None where the base is not usable or
+    /// no rule within the cap resolves it.
+    fn own_rule(&self, base: Base) -> Option<Option<NodeMaps>> {
+        let Reach::Usable {
+            margins, interior, ..
+        } = self.reach.check(&base)
+        else {
+            return None;
+        };
+        self.node_maps(margins, interior).ok()
+    }
+
     /// Solves the motion at `base`, optionally warm-started from a
     /// neighbour's `report.x`. Never panics.
     pub fn solve_at(&self, base: Base, warm: Option<&[f64]>) -> BaseResult {
@@ -614,7 +629,8 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
                             interior * self.reach.reach_max(),
                             self.opts.quad.max_nodes_per_segment
                         );
-                        return result(PointStatus::Unresolved { reason }, None, None, 0);
+                        let status = PointStatus::Unresolved { reason, gap: None };
+                        return result(status, None, None, 0);
                     }
                 };
                 let maps = own.as_ref().unwrap_or(&self.regular);
@@ -628,20 +644,18 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
                 let (rep, verdict) = match start {
                     Some(y) => {
                         let solver = self.opts.solver;
-                        let rep = self.solve_from(base, &setup, &self.bounds, y, warm, &solver);
-                        let verdict = self.verdict(base, &rep);
-                        (rep, verdict)
+                        self.solve_checked(base, &setup, &self.bounds, y, warm, &solver)
                     }
                     None if !warms.is_empty() => {
                         self.run_continued(base, &setup, &self.bounds, warms)
                     }
                     None => self.run_solve(base, &setup, &self.bounds, warm),
                 };
-                let nodes = maps.len();
                 let (rep, why, torque) = match self.opts.arm.torque_max {
                     Some(max) => self.torque_limited(base, &setup, &self.bounds, rep, verdict, max),
-                    None => (rep, verdict.map(Unusable::Failed), None),
+                    None => (rep, verdict.into(), None),
                 };
+                let nodes = rep.check.as_ref().map_or(maps.len(), |c| c.nodes);
                 let mut r = match why {
                     None => {
                         let cost = rep.cost;
@@ -649,6 +663,13 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
                     }
                     Some(Unusable::Failed(reason)) => {
                         result(PointStatus::Failed { reason }, None, Some(rep), nodes)
+                    }
+                    Some(Unusable::CostGap { reason, gap }) => {
+                        let status = PointStatus::Unresolved {
+                            reason,
+                            gap: Some(gap),
+                        };
+                        result(status, None, Some(rep), nodes)
                     }
                     Some(Unusable::Torque { reason, scale }) => {
                         let status = PointStatus::Infeasible {
@@ -755,11 +776,9 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
             cold: None,
         };
         let (rep, verdict) = self.run_solve(base, &setup, feas, None);
-        let rest_cost = match &verdict {
-            None => rep.cost,
-            Some(_) => None,
-        };
-        match (&verdict, rest_cost) {
+        let nodes = rep.check.as_ref().map_or(maps.len(), |c| c.nodes);
+        let rest_cost = rep.cost.filter(|_| verdict.is_usable());
+        match (verdict.reason(), rest_cost) {
             (_, Some(_)) => {
                 reason.push_str("; rest_cost is the optimum with φ̈ = φ⃛ = 0 at the singular end(s)")
             }
@@ -771,23 +790,25 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
             }
         }
         let status = PointStatus::Singular { reason, rest_cost };
-        result(status, None, Some(rep), maps.len())
+        result(status, None, Some(rep), nodes)
     }
 
     /// J and ∂J/∂(x_b, y_b) at `base` for the motion of `report` (fixed Φ),
     /// with the rule the base itself would use. None where the base is not
     /// usable or the motion leaves the reachable window there.
     pub fn base_partials(&self, base: Base, report: &SolveReport) -> Option<(f64, [f64; 2])> {
-        let Reach::Usable {
-            margins, interior, ..
-        } = self.reach.check(&base)
-        else {
-            return None;
-        };
         if report.x.len() != self.free.dim() {
             return None;
         }
-        let own = self.node_maps(margins, interior).ok()?;
+        // The rule J was solved over: the report's graded one, if any.
+        let own = match (self.own_rule(base)?, &report.rule) {
+            (_, Some(p)) => Some(NodeMaps::new(
+                &self.map,
+                &self.free,
+                &Rule::from_parts(p.clone()),
+            )),
+            (own, None) => own,
+        };
         let maps = own.as_ref().unwrap_or(&self.regular);
         let window = self.reach.phi_window(&base);
         let coords = Coordinates {

@@ -14,6 +14,7 @@ use crate::dynamics::{Base, Dynamics};
 use crate::motion::{SplineMap, Subspace};
 use crate::solve::{Setup, SolveReport, StartSpread};
 
+use super::check::Verdict;
 use super::{BaseSolver, Feasibility};
 
 /// The structured starts, by name and the time warp p of
@@ -84,21 +85,20 @@ impl<D: Dynamics> BaseSolver<'_, D> {
 
     /// The motion solve on one subspace, within its bounds: from the single
     /// cubic (and `warm`, a neighbour's solution) for one start, else
-    /// screened over the candidates. Returns the kept report with its
-    /// verdict (None: usable).
+    /// screened over the candidates, each end checked against the dense
+    /// integral of its motion before the pick. Returns the kept report
+    /// with its verdict.
     pub(super) fn run_solve(
         &self,
         base: Base,
         setup: &Setup<'_>,
         feas: &Feasibility,
         warm: Option<&[f64]>,
-    ) -> (SolveReport, Option<String>) {
+    ) -> (SolveReport, Verdict) {
         let solver = self.opts.solver;
         let n = self.start_count();
         if n == 1 {
-            let rep = self.solve_from(base, setup, feas, &feas.cubic, warm, &solver);
-            let verdict = self.verdict(base, &rep);
-            return (rep, verdict);
+            return self.solve_checked(base, setup, feas, &feas.cubic, warm, &solver);
         }
         let mut ends: Vec<End> = (0..n)
             .map(|k| {
@@ -107,14 +107,13 @@ impl<D: Dynamics> BaseSolver<'_, D> {
                 } else {
                     candidate(&self.map, setup.sub, k)
                 };
-                let rep = self.solve_from(base, setup, feas, &y, None, &solver);
-                let verdict = self.verdict(base, &rep);
+                let (rep, verdict) = self.solve_checked(base, setup, feas, &y, None, &solver);
                 (name, rep, verdict)
             })
             .collect();
         if let Some(w) = warm {
-            let rep = self.solve_from(base, setup, feas, &feas.cubic, Some(w), &solver);
-            let verdict = self.verdict(base, &rep);
+            let (rep, verdict) =
+                self.solve_checked(base, setup, feas, &feas.cubic, Some(w), &solver);
             ends.push(("neighbour".to_owned(), rep, verdict));
         }
         best_end(ends)
@@ -129,11 +128,11 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         setup: &Setup<'_>,
         feas: &Feasibility,
         warms: &[&[f64]],
-    ) -> (SolveReport, Option<String>) {
+    ) -> (SolveReport, Verdict) {
         let solver = self.opts.solver;
         let mut ends: Vec<End> = Vec::with_capacity(warms.len() + 1 + CONTINUED.len());
-        let rep = self.solve_from(base, setup, feas, &feas.cubic, None, &solver);
-        ends.push(("cubic".to_owned(), rep.clone(), self.verdict(base, &rep)));
+        let (rep, verdict) = self.solve_checked(base, setup, feas, &feas.cubic, None, &solver);
+        ends.push(("cubic".to_owned(), rep, verdict));
         // With --starts N given, every structured start runs as well.
         let structured: Vec<usize> = match self.opts.starts {
             Some(n) => (1..n).collect(),
@@ -141,35 +140,42 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         };
         for k in structured.into_iter().filter(|&k| k < self.start_count()) {
             let (name, y) = candidate(&self.map, setup.sub, k);
-            let rep = self.solve_from(base, setup, feas, &y, None, &solver);
-            let verdict = self.verdict(base, &rep);
+            let (rep, verdict) = self.solve_checked(base, setup, feas, &y, None, &solver);
             ends.push((name, rep, verdict));
         }
         for (k, w) in warms.iter().enumerate() {
-            let rep = self.solve_from(base, setup, feas, w, None, &solver);
-            let verdict = self.verdict(base, &rep);
+            let (rep, verdict) = self.solve_checked(base, setup, feas, w, None, &solver);
             ends.push((format!("warm {}", k + 1), rep, verdict));
         }
         best_end(ends)
     }
 }
 
-/// A start's name, its report and its verdict (None: usable).
-type End = (String, SolveReport, Option<String>);
+/// A start's name, its report and its verdict.
+type End = (String, SolveReport, Verdict);
 
-/// The best usable end, with how the ends spread.
-fn best_end(mut ends: Vec<End>) -> (SolveReport, Option<String>) {
+/// The best usable end, with how the ends spread; with none usable, the
+/// end whose cost could not be checked with the lowest dense cost, else
+/// the first.
+fn best_end(mut ends: Vec<End>) -> (SolveReport, Verdict) {
     let usable: Vec<f64> = ends
         .iter()
-        .filter(|e| e.2.is_none())
+        .filter(|e| e.2.is_usable())
         .filter_map(|e| e.1.cost)
         .collect();
-    let best_at = ends
-        .iter()
-        .enumerate()
-        .filter(|(_, e)| e.2.is_none() && e.1.cost.is_some())
-        .min_by(|a, b| a.1 .1.cost.unwrap().total_cmp(&b.1 .1.cost.unwrap()))
-        .map(|(i, _)| i)
+    let lowest = |key: &dyn Fn(&End) -> Option<f64>| {
+        ends.iter()
+            .enumerate()
+            .filter_map(|(i, e)| key(e).map(|k| (i, k)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(i, _)| i)
+    };
+    let gap_dense = |e: &End| match e.2 {
+        Verdict::CostGap { dense, .. } => Some(dense),
+        _ => None,
+    };
+    let best_at = lowest(&|e| e.1.cost.filter(|_| e.2.is_usable()))
+        .or_else(|| lowest(&gap_dense))
         .unwrap_or(0);
     let spread = StartSpread {
         count: ends.len(),

@@ -1,6 +1,6 @@
 //! Per-base-location outcome: `ok | unreachable | out_of_range | singular |
-//! infeasible | unresolved | failed`, each with a reason. Costs travel as `Option<f64>` beside the status, never as
-//! NaN or infinity.
+//! infeasible | unresolved | failed`, each with a reason. Costs travel as
+//! `Option<f64>` beside the status, never as NaN or infinity.
 
 use std::fmt;
 
@@ -35,13 +35,28 @@ pub enum PointStatus {
         #[serde(skip_serializing_if = "Option::is_none")]
         torque_scale: Option<f64>,
     },
-    /// Not attempted: resolving the motion here would need more quadrature
-    /// nodes than the cap (the knob passes very near the arm's reach limit
-    /// mid-motion). Not a solver failure.
-    Unresolved { reason: String },
+    /// No J can be given, though the base is usable: either not attempted
+    /// (`gap` None: resolving the motion would need more quadrature nodes
+    /// than the cap, the knob passing very near the arm's reach limit
+    /// mid-motion), or solved but the quadrature's J and the dense integral
+    /// of the same motion still differ after grading (`gap` has both).
+    /// Never a candidate for the best point.
+    Unresolved {
+        reason: String,
+        #[serde(flatten, skip_serializing_if = "Option::is_none")]
+        gap: Option<CostGap>,
+    },
     /// The solver did not converge (iteration limit, line-search failure...),
     /// or the result failed its checks.
     Failed { reason: String },
+}
+
+/// A J that its motion does not have: the quadrature's value and the
+/// dense integral of the same motion's τ² [N²m²s].
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct CostGap {
+    pub quadrature_cost: f64,
+    pub dense_cost: f64,
 }
 
 impl PointStatus {
@@ -78,7 +93,7 @@ impl PointStatus {
             | PointStatus::OutOfRange { reason, .. }
             | PointStatus::Singular { reason, .. }
             | PointStatus::Infeasible { reason, .. }
-            | PointStatus::Unresolved { reason }
+            | PointStatus::Unresolved { reason, .. }
             | PointStatus::Failed { reason } => Some(reason),
         }
     }

@@ -12,10 +12,33 @@ use crate::limits::torque::{
 };
 use crate::limits::torque_scale::{min_scale, Scale};
 use crate::limits::PathBound;
+use crate::motion::{NodeMaps, Rule};
 use crate::solve::{solve, Bounds, Setup, SolveReport, TorqueBound};
 
+use super::check::Verdict;
 use super::history::Instants;
+use super::status::CostGap;
 use super::{BaseSolver, Feasibility};
+
+impl From<Verdict> for Option<Unusable> {
+    fn from(v: Verdict) -> Self {
+        match v {
+            Verdict::Usable => None,
+            Verdict::Failed(why) => Some(Unusable::Failed(why)),
+            Verdict::CostGap {
+                quadrature,
+                dense,
+                reason,
+            } => Some(Unusable::CostGap {
+                reason,
+                gap: CostGap {
+                    quadrature_cost: quadrature,
+                    dense_cost: dense,
+                },
+            }),
+        }
+    }
+}
 
 /// Samples per piece of the scan for local maxima (then refined).
 const SCAN_PER_PIECE: usize = 64;
@@ -38,6 +61,11 @@ pub struct TorqueInfo {
 /// Why a motion is not usable.
 pub enum Unusable {
     Failed(String),
+    /// Its J and the dense integral of its motion differ.
+    CostGap {
+        reason: String,
+        gap: CostGap,
+    },
     /// No motion meets the torque limits; s > 1.
     Torque {
         reason: String,
@@ -46,20 +74,30 @@ pub enum Unusable {
 }
 
 impl<D: Dynamics> BaseSolver<'_, D> {
-    /// The torque-limited outcome from the unlimited one (`rep`, usable
-    /// when `verdict` is None).
+    /// The torque-limited outcome from the unlimited one (`rep`, with its
+    /// `verdict`).
     pub(super) fn torque_limited(
         &self,
         base: Base,
         setup: &Setup<'_>,
         feas: &Feasibility,
         rep: SolveReport,
-        verdict: Option<String>,
+        verdict: Verdict,
         max: [f64; 2],
     ) -> (SolveReport, Option<Unusable>, Option<TorqueInfo>) {
         let duration = self.map.duration();
         let fmax = self.force.as_ref().map(|f| f.fmax);
         let sub = setup.sub;
+        // Where the unlimited solve had to grade its rule, the limited one
+        // keeps that rule.
+        let graded = rep
+            .rule
+            .as_ref()
+            .map(|p| NodeMaps::new(&self.map, sub, &Rule::from_parts(p.clone())));
+        let setup = &Setup {
+            maps: graded.as_ref().unwrap_or(setup.maps),
+            ..*setup
+        };
         let traj_of = |y: &[f64]| self.map.trajectory(&self.map.unscale(&sub.phi_hat(y)));
         let scan = (SCAN_PER_PIECE * self.map.segments()) + 1;
         let maxima = |y: &[f64]| -> Option<Vec<LocalMax>> {
@@ -97,7 +135,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
             .unwrap_or_else(|| feas.cubic.clone());
         // One start: a second (the cold one beside a usable optimum) cost
         // twice the time and found the same scale at every base tried.
-        let y0 = if verdict.is_none() && hard.iter().all(|b| b.holds(&y_rep, 1e-9)) {
+        let y0 = if verdict.is_usable() && hard.iter().all(|b| b.holds(&y_rep, 1e-9)) {
             y_rep.clone()
         } else {
             cold
@@ -120,7 +158,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
             peak(self.dynamics, &traj, base, duration, fmax, max)
         };
         // The unlimited optimum within the limits: nothing to do.
-        if verdict.is_none() {
+        if verdict.is_usable() {
             if let Some(p) = verified(&rep) {
                 if p.ratio <= 1.0 + VERIFY_SLACK {
                     info.peak = Some(p.ratio);
@@ -191,7 +229,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
                 sub,
             }),
         };
-        let limited = solve(
+        let mut limited = solve(
             self.dynamics,
             base,
             window,
@@ -200,7 +238,8 @@ impl<D: Dynamics> BaseSolver<'_, D> {
             None,
             Some(bounds),
         );
-        let mut why = self.verdict(base, &limited).map(Unusable::Failed);
+        limited.rule = rep.rule.clone();
+        let mut why: Option<Unusable> = self.check_solved(base, &mut limited, setup.maps).into();
         match verified(&limited) {
             Some(p) => {
                 info.peak = Some(p.ratio);

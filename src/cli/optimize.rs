@@ -113,6 +113,17 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
                 if let Some(s) = &rep.starts {
                     println!("starts: {}", starts_text(s));
                 }
+                if let Some(c) = &rep.check {
+                    let graded = match c.regraded {
+                        0 => String::new(),
+                        k => format!(", after grading the quadrature {k}x where it peaks"),
+                    };
+                    println!(
+                        "checked: the dense integral of this motion's tau^2 is {:.6} N^2 m^2 s, \
+                         {:.1e} from J ({} nodes{graded})",
+                        c.dense, c.gap, c.nodes
+                    );
+                }
             }
             if let Some(p) = pk {
                 if let Some((f, t)) = p.force {

@@ -120,6 +120,29 @@ pub struct SolveReport {
     /// When this is the best of several starts: how they ended.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub starts: Option<StartSpread>,
+    /// J against the dense integral of this motion (filled by the caller
+    /// that checked it, `base`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub check: Option<CostCheck>,
+    /// The rule's subintervals (a, b, GL nodes) where the caller graded
+    /// the quadrature beyond the base's own rule, which J is over.
+    #[serde(skip)]
+    pub rule: Option<Vec<(f64, f64, usize)>>,
+}
+
+/// How a reported J compares with the dense integral of its own motion.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct CostCheck {
+    /// ∫ τ1² + τ2² dt of the motion by adaptive Gauss–Kronrod [N²m²s].
+    pub dense: f64,
+    /// The dense integral's error estimate [N²m²s].
+    pub dense_error: f64,
+    /// |J − dense| / dense.
+    pub gap: f64,
+    /// Rounds of grading the rule and solving again (0: the first passed).
+    pub regraded: usize,
+    /// Quadrature nodes of the rule behind J.
+    pub nodes: usize,
 }
 
 /// How the starts of a multi-start solve ended.
@@ -300,6 +323,8 @@ pub fn solve<K: Kernel>(
         grad_norm: gn,
         stop,
         starts: None,
+        check: None,
+        rule: None,
     };
 
     let (x0, j0) = start_point(&cost, &coords, setup, start, bound.as_ref(), &y_of);

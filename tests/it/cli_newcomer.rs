@@ -192,24 +192,36 @@ fn rest_cost_is_shown_and_the_exit_code_follows_one_rule() {
     let o = door_opt(&["grid", &x, &y, "--step", "0.1", "--json"]);
     assert_eq!(o.status.code(), Some(1));
     let g: Value = serde_json::from_slice(&o.stdout).unwrap();
-    assert_eq!(g["points"][0]["status"], "singular");
+    let p = &g["points"][0];
+    assert_eq!(p["status"], "singular");
     // Grid coordinates are rounded to 1e−12 m, and next to S the cost moves
-    // like the square root of the distance: the same to about 1e−6.
-    let (a, b) = (
-        g["points"][0]["rest_cost"].as_f64().unwrap(),
-        v["rest_cost"].as_f64().unwrap(),
-    );
-    assert!((a - b).abs() <= 1e-5 * b, "{a} vs {b}");
-    assert_eq!(
-        g["lowest_rest_cost"]["rest_cost"],
-        g["points"][0]["rest_cost"]
-    );
-    let o = door_opt(&["grid", &x, &y, "--step", "0.1"]);
-    assert!(
-        stdout(&o).contains("lowest rest-enforced cost"),
-        "{}",
-        stdout(&o)
-    );
+    // like the square root of the distance: the same to about 1e−6, or, where
+    // the quadrature and the dense integral of that motion differ by more
+    // than 1e−6 (the arm rests within 1e−12 m of stretched), no rest_cost
+    // and both numbers in the reason.
+    let text = o.stdout.clone();
+    match p["rest_cost"].as_f64() {
+        Some(a) => {
+            let b = v["rest_cost"].as_f64().unwrap();
+            assert!((a - b).abs() <= 1e-5 * b, "{a} vs {b}");
+            assert_eq!(g["lowest_rest_cost"]["rest_cost"], p["rest_cost"]);
+            let o = door_opt(&["grid", &x, &y, "--step", "0.1"]);
+            assert!(
+                stdout(&o).contains("lowest rest-enforced cost"),
+                "{}",
+                stdout(&o)
+            );
+        }
+        None => {
+            let why = p["reason"].as_str().unwrap();
+            assert!(
+                why.contains("could not be checked") && why.contains("dense integral"),
+                "{}",
+                String::from_utf8_lossy(&text)
+            );
+            assert!(g["lowest_rest_cost"].is_null());
+        }
+    }
     // An ok base exits 0.
     assert_eq!(
         door_opt(&["optimize", "--base=-0.9,-0.9"]).status.code(),

@@ -9,6 +9,7 @@ mod cli_errors;
 mod cli_grid;
 mod cli_newcomer;
 mod cli_reproduce;
+mod cost_check;
 mod degenerate_vi_a;
 mod door_closer;
 mod door_stop;
