@@ -1,0 +1,46 @@
+//! The envelope partials ∂J/∂(x_b, y_b) of a solved motion, for the
+//! continuous refinement of the base.
+
+use crate::cost::Cost;
+use crate::dynamics::{Base, Dynamics};
+use crate::motion::{NodeMaps, Rule};
+use crate::solve::{Coordinates, SolveReport};
+
+use super::BaseSolver;
+
+impl<D: Dynamics> BaseSolver<'_, D> {
+    /// J and ∂J/∂(x_b, y_b) at `base` for the motion of `report` (fixed Φ),
+    /// with the rule the base itself would use. None where the base is not
+    /// usable or the motion leaves the reachable window there.
+    pub fn base_partials(&self, base: Base, report: &SolveReport) -> Option<(f64, [f64; 2])> {
+        if report.x.len() != self.free.dim() {
+            return None;
+        }
+        // The rule J was solved over: the report's graded one, if any.
+        let own = match (self.own_rule(base)?, &report.rule) {
+            (_, Some(p)) => Some(NodeMaps::new(
+                &self.map,
+                &self.free,
+                &Rule::from_parts(p.clone()),
+            )),
+            (own, None) => own,
+        };
+        let maps = own.as_ref().unwrap_or(&self.regular);
+        let window = self.reach.phi_window(&base);
+        let coords = Coordinates {
+            n_knots: self.free.n_knots(),
+            final_angle: self.map.final_angle(),
+        };
+        let mut y = vec![0.0; self.free.dim()];
+        let mut s = vec![0.0; coords.n_knots + 1];
+        coords.to_y(&report.x, &mut y, &mut s);
+        Cost {
+            kernel: self.dynamics,
+            base,
+            maps,
+            window,
+            limit: self.force.as_ref(),
+        }
+        .base_partials(&y)
+    }
+}
