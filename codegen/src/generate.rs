@@ -20,8 +20,6 @@ use crate::module::{self, Folding, Module};
 pub enum GenerateError {
     #[error(transparent)]
     Params(#[from] ParamsError),
-    #[error("{path}: missing key `name`: the generator needs a module name")]
-    NoName { path: PathBuf },
     #[error("{path}: `name` = {name:?}: {problem}")]
     Name {
         path: PathBuf,
@@ -106,8 +104,11 @@ pub fn load_all(paths: &[PathBuf]) -> Result<Vec<Input>, GenerateError> {
     let mut names = BTreeSet::new();
     for path in paths {
         let file = door_params::load(path)?;
+        // A file without a name is a run-time variant of another (the
+        // same dynamics with other limits or geometry): no module of its
+        // own; at run time the folded module whose values match serves it.
         let Some(name) = file.name.clone() else {
-            return Err(GenerateError::NoName { path: path.clone() });
+            continue;
         };
         let label = path
             .canonicalize()

@@ -79,6 +79,74 @@ pub struct ParamsFile {
     /// The arm's actuator and joint limits and the base's heading (none of
     /// them enters the dynamics).
     pub limits: ArmLimits,
+    /// The solid shapes of the robot, the door leaf and the wall; None
+    /// when the file gives none of their keys (the paper's model).
+    pub geometry: Option<Geometry>,
+    /// `arm.elbow`: the inverse-kinematics branch.
+    pub elbow: Elbow,
+}
+
+/// Which elbow the arm takes: the branch of the inverse kinematics.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Elbow {
+    /// θ2 ≥ 0, the paper's.
+    #[default]
+    Positive,
+    /// θ2 ≤ 0, the mirrored elbow.
+    Negative,
+    /// Both checked and solved; the better clear one kept.
+    Best,
+}
+
+impl Elbow {
+    /// "positive", "negative" or "best", as the params file spells it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Elbow::Positive => "positive",
+            Elbow::Negative => "negative",
+            Elbow::Best => "best",
+        }
+    }
+
+    /// The branches it tries, as the sign of θ2.
+    pub fn signs(&self) -> &'static [f64] {
+        match self {
+            Elbow::Positive => &[1.0],
+            Elbow::Negative => &[-1.0],
+            Elbow::Best => &[1.0, -1.0],
+        }
+    }
+
+    /// The branch of a sign of θ2.
+    pub fn of_sign(sign: f64) -> Elbow {
+        if sign < 0.0 {
+            Elbow::Negative
+        } else {
+            Elbow::Positive
+        }
+    }
+}
+
+/// The top view's solid shapes (MODEL.md "Geometry"): the base a disc
+/// about joint 1, each link a capsule, the door leaf a capsule from the
+/// hinge to its free edge, the wall the line y = 0 outside the doorway.
+/// A length that the file does not give is 0 (a point or a line).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Geometry {
+    /// `robot.base_radius` [m].
+    pub base_radius: f64,
+    /// `arm.link_radius` [m].
+    pub link_radius: f64,
+    /// `arm.hand_length` [m]: the last part of link 2, at the knob, that
+    /// grips the handle; exempt from every check.
+    pub hand_length: f64,
+    /// `door.width` [m]: hinge to the leaf's free edge (default l3).
+    pub door_width: f64,
+    /// `door.thickness` [m]: the leaf is a capsule of half this radius.
+    pub door_thickness: f64,
+    /// `room.wall`.
+    pub wall: bool,
 }
 
 /// `arm.torque_max`, `arm.joint_min`, `arm.joint_max` and

@@ -13,6 +13,24 @@ pub(crate) struct Raw {
     pub door: Door,
     pub task: Task,
     pub codegen: Option<Codegen>,
+    #[serde(default)]
+    pub robot: Option<Robot>,
+    #[serde(default)]
+    pub room: Option<Room>,
+}
+
+/// `[robot]`: the mobile base's footprint.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct Robot {
+    pub base_radius: Option<f64>,
+}
+
+/// `[room]`: the wall in the plane of the closed door.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct Room {
+    pub wall: Option<bool>,
 }
 
 #[derive(Deserialize)]
@@ -32,6 +50,12 @@ pub(crate) struct Arm {
     pub joint_min: Option<[f64; 2]>,
     #[serde(default)]
     pub joint_max: Option<[f64; 2]>,
+    #[serde(default)]
+    pub link_radius: Option<f64>,
+    #[serde(default)]
+    pub hand_length: Option<f64>,
+    #[serde(default)]
+    pub elbow: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -49,6 +73,10 @@ pub(crate) struct Door {
     pub friction_smoothing: f64,
     #[serde(default)]
     pub closer: Closer,
+    #[serde(default)]
+    pub width: Option<f64>,
+    #[serde(default)]
+    pub thickness: Option<f64>,
 }
 
 fn smoothing() -> f64 {
@@ -157,6 +185,7 @@ fn plain(expected: &str) -> &str {
         "f64" => "a number",
         "i64" => "an integer",
         "a string" => "a string",
+        "a boolean" => "true or false",
         "a sequence" => "an array of strings",
         e if e.starts_with("struct ") => "a table",
         e => e,

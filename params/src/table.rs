@@ -52,7 +52,10 @@ impl ParamsFile {
         if l.joint_max.iter().all(|v| v.is_finite()) {
             arm.push(("joint_max", pair(l.joint_max)));
         }
-        let door = vec![
+        if self.elbow != crate::Elbow::Positive {
+            arm.push(("elbow", Value::String(self.elbow.name().to_owned())));
+        }
+        let mut door = vec![
             ("l3", num(m.l3)),
             ("mass", num(m.door_mass)),
             ("com", num(m.door_com)),
@@ -69,6 +72,12 @@ impl ParamsFile {
                 ]),
             ),
         ];
+        if let Some(g) = &self.geometry {
+            arm.push(("link_radius", num(g.link_radius)));
+            arm.push(("hand_length", num(g.hand_length)));
+            door.push(("width", num(g.door_width)));
+            door.push(("thickness", num(g.door_thickness)));
+        }
         let task = vec![
             ("duration", num(self.task.duration)),
             ("final_angle", num(self.task.final_angle)),
@@ -82,6 +91,16 @@ impl ParamsFile {
         out.insert("arm".to_owned(), table(arm));
         out.insert("door".to_owned(), table(door));
         out.insert("task".to_owned(), table(task));
+        if let Some(g) = &self.geometry {
+            out.insert(
+                "robot".to_owned(),
+                table(vec![("base_radius", num(g.base_radius))]),
+            );
+            out.insert(
+                "room".to_owned(),
+                table(vec![("wall", Value::Boolean(g.wall))]),
+            );
+        }
         if !self.runtime.is_empty() {
             let runtime = self.runtime.iter().cloned().map(Value::String).collect();
             out.insert(

@@ -3,7 +3,9 @@
 
 use crate::error::Fault;
 use crate::schema::Raw;
-use crate::{ArmLimits, Mechanism, ParamsFile, Task, MAX_SEGMENTS, MECHANISM_KEYS};
+use crate::{
+    ArmLimits, Elbow, Geometry, Mechanism, ParamsFile, Task, MAX_SEGMENTS, MECHANISM_KEYS,
+};
 
 /// Checks every field of `raw`; the first problem found is the error.
 pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
@@ -96,6 +98,19 @@ pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
     }
 
     let limits = arm_limits(&raw.arm, t.base_heading)?;
+    let geometry = geometry(&raw, &mechanism)?;
+    let elbow = match raw.arm.elbow.as_deref() {
+        None | Some("positive") => Elbow::Positive,
+        Some("negative") => Elbow::Negative,
+        Some("best") => Elbow::Best,
+        Some(other) => {
+            return Err(Fault::value(
+                "arm.elbow",
+                format!("{other:?}"),
+                "must be \"positive\" (θ2 ≥ 0, the paper's), \"negative\" or \"best\"",
+            ))
+        }
+    };
 
     let mut runtime: Vec<String> = Vec::new();
     for s in raw.codegen.map(|c| c.runtime).unwrap_or_default() {
@@ -124,7 +139,79 @@ pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
         },
         runtime,
         limits,
+        geometry,
+        elbow,
     })
+}
+
+/// The solid shapes, where the file gives any of their keys; checked so
+/// that every base is not a collision by construction.
+fn geometry(raw: &Raw, m: &Mechanism) -> Result<Option<Geometry>, Fault> {
+    let (a, d) = (&raw.arm, &raw.door);
+    let base_radius = raw.robot.as_ref().and_then(|r| r.base_radius);
+    let wall = raw.room.as_ref().and_then(|r| r.wall);
+    let given = [
+        base_radius,
+        a.link_radius,
+        a.hand_length,
+        d.width,
+        d.thickness,
+    ];
+    if given.iter().all(Option::is_none) && wall.is_none() {
+        return Ok(None);
+    }
+    let length = |field: &str, v: Option<f64>| -> Result<f64, Fault> {
+        match v {
+            None => Ok(0.0),
+            Some(v) if !v.is_finite() => Err(Fault::value(field, v, "must be a finite number")),
+            Some(v) if v < 0.0 => Err(Fault::value(field, v, "must be zero or positive [m]")),
+            Some(v) => Ok(v),
+        }
+    };
+    let g = Geometry {
+        base_radius: length("robot.base_radius", base_radius)?,
+        link_radius: length("arm.link_radius", a.link_radius)?,
+        hand_length: length("arm.hand_length", a.hand_length)?,
+        door_width: match d.width {
+            None => m.l3,
+            w => length("door.width", w)?,
+        },
+        door_thickness: length("door.thickness", d.thickness)?,
+        wall: wall.unwrap_or(false),
+    };
+    if g.door_width < m.l3 {
+        return Err(Fault::value(
+            "door.width",
+            g.door_width,
+            format!(
+                "must be at least door.l3 = {}: the knob is on the leaf",
+                m.l3
+            ),
+        ));
+    }
+    if g.hand_length > m.l2 {
+        return Err(Fault::value(
+            "arm.hand_length",
+            g.hand_length,
+            format!(
+                "must be at most arm.l2 = {}: the hand is part of link 2",
+                m.l2
+            ),
+        ));
+    }
+    let touch = g.link_radius + 0.5 * g.door_thickness;
+    if touch > 0.0 && g.hand_length <= touch {
+        return Err(Fault::value(
+            "arm.hand_length",
+            g.hand_length,
+            format!(
+                "must exceed arm.link_radius + door.thickness/2 = {touch} m: the knob is on the \
+                 leaf's centre line, so a shorter hand would put link 2 on the leaf whatever \
+                 the motion"
+            ),
+        ));
+    }
+    Ok(Some(g))
 }
 
 /// The optional actuator and joint limits and the heading, checked.

@@ -26,10 +26,9 @@ impl Limits<'_> {
     /// with these over them.
     pub fn options(&self, model: &Model) -> PyResult<Options> {
         let mut o = Options {
-            arm: model.source.file.limits,
             kind: spline_kind(self.spline)?,
             door_stop: self.door_stop,
-            ..Options::default()
+            ..Options::for_file(&model.source.file)
         };
         if let Some(f) = self.fmax {
             if !(f.is_finite() && f > 0.0) {

@@ -30,6 +30,20 @@ impl BaseResult {
             v["heading"] = json!([h.lo, h.hi]);
             v["heading_used"] = json!(self.heading_used);
         }
+        if let Some(c) = &self.clearance {
+            v["clearance"] = json!(c.value);
+            v["elbow"] = json!(self.elbow);
+        }
+        if let PointStatus::Collides {
+            body,
+            obstacle,
+            phi,
+            depth,
+            ..
+        } = &self.status
+        {
+            v["collides"] = json!({"body": body, "obstacle": obstacle, "phi": phi, "depth": depth});
+        }
         if let PointStatus::Unresolved { gap: Some(g), .. } = &self.status {
             v["quadrature_cost"] = json!(g.quadrature_cost);
             v["dense_cost"] = json!(g.dense_cost);
@@ -72,6 +86,13 @@ impl BaseResult {
             "stop": report.map(|rep| &rep.stop),
             "starts_summary": report.and_then(|rep| rep.starts.as_ref()),
             "cost_check": report.and_then(|rep| rep.check.as_ref()),
+            "elbow": self.elbow,
+            "clearance": self.clearance,
+            "collides": match &self.status {
+                PointStatus::Collides { body, obstacle, phi, depth, .. } =>
+                    json!({"body": body, "obstacle": obstacle, "phi": phi, "depth": depth}),
+                _ => Value::Null,
+            },
             "torque": self.torque,
             "heading": self.heading,
             "heading_used": self.heading_used,

@@ -23,15 +23,19 @@ pub mod status;
 mod torque;
 mod verdict;
 
-use door_params::{ArmLimits, Mechanism, Task};
+use door_params::{ArmLimits, Elbow, Geometry, Mechanism, ParamsFile, Task};
 
 use crate::dynamics::reach::Reachability;
 use crate::dynamics::{Base, Dynamics};
+use crate::geometry::Scene;
+use crate::limits::base_check::{BaseCheck, ClearanceCheck, JointRanges, ReachCheck};
+use crate::limits::clearance::Clearance;
 use crate::limits::joints::HeadingInterval;
 use crate::limits::ForceLimit;
 use crate::motion::{
     NodeMaps, QuadOptions, RestEnds, Rule, SplineError, SplineKind, SplineMap, Subspace, Trajectory,
 };
+use crate::numerics::first_holding;
 use crate::solve::{SolveReport, SolverOptions};
 
 pub use check::{Verdict, CHECK_REL, DENSE_REL, MAX_ROUNDS};
@@ -65,6 +69,11 @@ pub struct Options {
     /// Any heading that fits the θ1 range (its interval's middle is
     /// reported) instead of `arm.base_heading`.
     pub heading_any: bool,
+    /// The robot's and the room's solid shapes, if any (then every base is
+    /// checked for collisions before any solve).
+    pub geometry: Option<Geometry>,
+    /// The elbow branch, or both ("best").
+    pub elbow: Elbow,
 }
 
 impl Default for Options {
@@ -80,6 +89,20 @@ impl Default for Options {
             starts: None,
             arm: ArmLimits::default(),
             heading_any: false,
+            geometry: None,
+            elbow: Elbow::Positive,
+        }
+    }
+}
+
+impl Options {
+    /// The defaults with the params file's arm limits, geometry and elbow.
+    pub fn for_file(file: &ParamsFile) -> Self {
+        Options {
+            arm: file.limits,
+            geometry: file.geometry,
+            elbow: file.elbow,
+            ..Options::default()
         }
     }
 }
@@ -107,11 +130,36 @@ pub struct BaseResult {
     /// With torque limits: how much of them the base needs.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub torque: Option<TorqueInfo>,
+    /// The elbow branch the result is for.
+    pub elbow: Elbow,
+    /// With geometry: the least clearance over the motion, where, and
+    /// (for a solved motion) when.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub clearance: Option<Clearance>,
 }
 
 impl BaseResult {
     pub fn base(&self) -> Base {
         [self.x, self.y]
+    }
+
+    /// Fills the instant of the least clearance from the solved motion: the
+    /// first time it reaches that door angle.
+    fn locate_clearance<D: Dynamics>(&mut self, opt: &BaseSolver<'_, D>) {
+        let (Some(c), Some(rep)) = (self.clearance.as_mut(), self.report.as_ref()) else {
+            return;
+        };
+        let traj = opt.trajectory(&rep.phi);
+        let t_end = opt.map.duration();
+        let phi = |t: f64| traj.eval(t)[0];
+        let n = 400;
+        c.t = (0..=n).map(|k| t_end * k as f64 / n as f64).find_map(|t| {
+            (phi(t) >= c.phi).then(|| {
+                let below = (t - t_end / n as f64).max(0.0);
+                let lam = first_holding(&|l| phi(below + l * (t - below)) >= c.phi, 60);
+                below + lam * (t - below)
+            })
+        });
     }
 }
 
@@ -132,11 +180,14 @@ pub struct BaseSolver<'a, D: Dynamics> {
     coulomb: f64,
     /// No closer, no friction (the paper's door).
     free_door: bool,
-    mech: Mechanism,
     task: Task,
     /// The path bounds of the free subspace and of each rest subspace.
     bounds: Feasibility,
     rest_bounds: [Option<Feasibility>; 3],
+    /// The limits of the base alone, checked in this order before any solve.
+    checks: Vec<Box<dyn BaseCheck>>,
+    /// The sign of θ2 on the branch solved.
+    elbow: f64,
 }
 
 use feasibility::Feasibility;
@@ -160,6 +211,23 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
             |sub: &Subspace| Feasibility::new(&map, sub, mech, force.as_ref(), opts.door_stop);
         let bounds = feas(&free);
         let rest_bounds = std::array::from_fn(|k| rest[k].as_ref().ok().map(feas));
+        // The limits of the base alone. A collision outranks a joint range:
+        // where the door hits the robot, the arm's range does not matter.
+        let mut checks: Vec<Box<dyn BaseCheck>> = vec![Box::new(ReachCheck(reach))];
+        if let Some(g) = &opts.geometry {
+            checks.push(Box::new(ClearanceCheck {
+                scene: Scene::new(mech, g),
+                final_angle: task.final_angle,
+            }));
+        }
+        if opts.arm.has_joint_ranges() {
+            checks.push(Box::new(JointRanges {
+                mech: *mech,
+                task: *task,
+                arm: opts.arm,
+                heading_any: opts.heading_any,
+            }));
+        }
         BaseSolver {
             dynamics,
             opts,
@@ -171,10 +239,11 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
             force,
             coulomb: mech.friction_coulomb,
             free_door: mech.door_is_free(),
-            mech: *mech,
             task: *task,
             bounds,
             rest_bounds,
+            checks,
+            elbow: 1.0,
         }
     }
 

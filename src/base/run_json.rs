@@ -2,14 +2,14 @@
 //! from (and the Python package's `to_dict()`): params, evaluator, spline,
 //! limits, door model.
 
-use door_params::{Mechanism, Source};
+use door_params::{Geometry, Mechanism, Source};
 use serde_json::{json, Value};
 
 use super::Options;
 
 impl Options {
     /// `params`, `evaluator`, `spline`, `segments`, `fmax`, `door`,
-    /// `door_stop`, `starts` and `arm`.
+    /// `door_stop`, `starts`, `arm`, `elbow` and `geometry`.
     pub fn run_json(&self, source: &Source, evaluator: &str) -> Value {
         json!({
             "params": source.origin,
@@ -21,8 +21,22 @@ impl Options {
             "door_stop": self.door_stop,
             "starts": self.starts,
             "arm": arm_json(self),
+            "elbow": self.elbow,
+            "geometry": self.geometry.map(|g| geometry_json(&g)),
         })
     }
+}
+
+/// The solid shapes as JSON [m].
+fn geometry_json(g: &Geometry) -> Value {
+    json!({
+        "base_radius": g.base_radius,
+        "link_radius": g.link_radius,
+        "hand_length": g.hand_length,
+        "door_width": g.door_width,
+        "door_thickness": g.door_thickness,
+        "wall": g.wall,
+    })
 }
 
 /// Adds the fields of `extra` (an object) to `v` (an object).

@@ -1,9 +1,11 @@
 //! The entry points: one base solved end to end, from the checks that
 //! need no solve to the status.
 
-use crate::dynamics::reach::{Limit, Reach};
+use door_params::Elbow;
+
+use crate::dynamics::reach::Reach;
 use crate::dynamics::{Base, Dynamics};
-use crate::limits::joints::{self, HeadingInterval, OutOfRange};
+use crate::limits::base_check::{BaseFacts, Rejection};
 use crate::motion::NodeMaps;
 use crate::solve::Setup;
 
@@ -11,27 +13,6 @@ use super::torque::Unusable;
 use super::{BaseResult, BaseSolver, PointStatus};
 
 impl<D: Dynamics> BaseSolver<'_, D> {
-    /// The joint ranges at a usable base: Ok(heading interval, heading
-    /// used), both None without a θ1 range.
-    pub(super) fn joint_check(
-        &self,
-        base: Base,
-    ) -> Result<(Option<HeadingInterval>, Option<f64>), OutOfRange> {
-        let arm = &self.opts.arm;
-        if !arm.has_joint_ranges() {
-            return Ok((None, None));
-        }
-        let fixed = (!self.opts.heading_any).then_some(arm.base_heading);
-        let c = joints::check(&self.mech, &self.task, &base, arm, fixed)?;
-        let used = c.heading.map(|iv| {
-            if self.opts.heading_any {
-                iv.middle()
-            } else {
-                arm.base_heading
-            }
-        });
-        Ok((c.heading, used))
-    }
     /// The quadrature nodes for a usable base: Ok(None) for the shared
     /// regular table, Err(nodes per piece needed) where no rule within the
     /// cap resolves the interior spike.
@@ -64,8 +45,12 @@ impl<D: Dynamics> BaseSolver<'_, D> {
     /// Solves the motion at `base`, optionally warm-started from a
     /// neighbour's `report.x`. Never panics.
     pub fn solve_at(&self, base: Base, warm: Option<&[f64]>) -> BaseResult {
-        self.solve_at_with(base, warm, None, &[])
+        match warm {
+            Some(x) => self.solve_at_with(base, Start::Warm(x)),
+            None => self.solve_at_with(base, Start::Cold),
+        }
     }
+
     /// Solves the motion at `base` by continuation: from `parent`, the
     /// motion (Φ) of the same base in a neighbouring scenario, and from
     /// `left`, the solved neighbouring base of this scenario. A multi-start
@@ -88,28 +73,40 @@ impl<D: Dynamics> BaseSolver<'_, D> {
             return self.solve_at(base, left.map(|r| r.x.as_slice()));
         };
         if !self.multi_start() {
-            return self.solve_at_with(base, left.map(|r| r.x.as_slice()), Some(&y), &[]);
+            let warm = left.map(|r| r.x.as_slice());
+            return self.solve_at_with(base, Start::From { cold: &y, warm });
         }
         let own = left.map(|r| self.coordinates_of(&r.phi));
         let ys: Vec<&[f64]> = std::iter::once(y.as_slice())
             .chain(own.as_deref())
             .collect();
-        self.solve_at_with(base, None, None, &ys)
-    }
-    /// Solves the motion at `base` from the one cold start `start` (y, in
-    /// the free subspace: e.g. [`BaseSolver::structured_start`]), instead
-    /// of the structured starts.
-    pub fn solve_at_from(&self, base: Base, start: &[f64]) -> BaseResult {
-        self.solve_at_with(base, None, Some(start), &[])
+        self.solve_at_with(base, Start::Continued(&ys))
     }
 
-    pub(super) fn solve_at_with(
-        &self,
-        base: Base,
-        warm: Option<&[f64]>,
-        start: Option<&[f64]>,
-        warms: &[&[f64]],
-    ) -> BaseResult {
+    /// Solves the motion at `base` from the one cold start `start` (y, in
+    /// the free subspace: e.g. [`BaseSolver::start_candidate`]), instead
+    /// of the structured starts.
+    pub fn solve_at_from(&self, base: Base, start: &[f64]) -> BaseResult {
+        self.solve_at_with(
+            base,
+            Start::From {
+                cold: start,
+                warm: None,
+            },
+        )
+    }
+
+    /// The checks of the base alone, in their order: what they learned, or
+    /// the status of the first that rules the base out.
+    pub(super) fn pre_checks(&self, base: Base) -> Result<BaseFacts, PointStatus> {
+        let mut facts = BaseFacts::default();
+        for c in &self.checks {
+            c.check(base, self.elbow, &mut facts).map_err(rejected)?;
+        }
+        Ok(facts)
+    }
+
+    pub(super) fn solve_at_with(&self, base: Base, start: Start<'_>) -> BaseResult {
         let result = |status, cost, report, nodes| BaseResult {
             x: base[0],
             y: base[1],
@@ -120,110 +117,131 @@ impl<D: Dynamics> BaseSolver<'_, D> {
             heading: None,
             heading_used: None,
             torque: None,
+            elbow: Elbow::of_sign(self.elbow),
+            clearance: None,
         };
-        if !(base[0].is_finite() && base[1].is_finite()) {
-            let reason = "the base coordinates are not finite".to_owned();
-            return result(PointStatus::Unreachable { reason }, None, None, 0);
-        }
-        match self.reach.check(&base) {
-            Reach::Unreachable { excess, limit } => {
-                let what = match limit {
-                    Limit::Stretched => "farther than l1 + l2",
-                    Limit::Folded => "nearer than |l1 − l2|",
-                };
-                let reason =
-                    format!("part of the knob's arc is {what} from the base (by {excess:.3e} m)");
-                result(PointStatus::Unreachable { reason }, None, None, 0)
+        let facts = match self.pre_checks(base) {
+            Ok(f) => f,
+            Err(status) => {
+                // A collision still says where and how deep.
+                return result(status, None, None, 0);
             }
-            Reach::Singular { at } => self.singular(base, &at, result),
-            Reach::Usable {
+        };
+        let result = |status, cost, report, nodes| BaseResult {
+            heading: facts.heading,
+            heading_used: facts.heading_used,
+            clearance: facts.clearance,
+            ..result(status, cost, report, nodes)
+        };
+        let (margins, interior) = match facts.reach {
+            Some(Reach::Usable {
                 margins, interior, ..
-            } => {
-                // The joint ranges depend on the base alone.
-                let (heading, heading_used) = match self.joint_check(base) {
-                    Ok(h) => h,
-                    Err(o) => {
-                        let status = PointStatus::OutOfRange {
-                            reason: o.reason,
-                            joint: o.joint,
-                            by: o.by,
-                        };
-                        return result(status, None, None, 0);
-                    }
-                };
-                let result = |status, cost, report, nodes| BaseResult {
-                    heading,
-                    heading_used,
-                    ..result(status, cost, report, nodes)
-                };
-                // No motion at all is feasible: that outranks anything else.
-                if let Some(status) = self.infeasible() {
-                    return result(status, None, None, 0);
-                }
-                let own = match self.node_maps(margins, interior) {
-                    Ok(own) => own,
-                    Err(need) => {
-                        let reason = format!(
-                            "the knob passes within {:.2e} m of the arm's reach limit mid-motion: \
-                             resolving that torque spike needs ~{need} nodes per piece, above \
-                             the cap of {}",
-                            interior * self.reach.reach_max(),
-                            self.opts.quad.max_nodes_per_segment
-                        );
-                        let status = PointStatus::Unresolved { reason, gap: None };
-                        return result(status, None, None, 0);
-                    }
-                };
-                let maps = own.as_ref().unwrap_or(&self.regular);
-                let setup = Setup {
-                    map: &self.map,
-                    sub: &self.free,
-                    maps,
-                    limit: self.force.as_ref(),
-                    cold: None,
-                };
-                let (rep, verdict) = match start {
-                    Some(y) => {
-                        let solver = self.opts.solver;
-                        self.solve_checked(base, &setup, &self.bounds, y, warm, &solver)
-                    }
-                    None if !warms.is_empty() => {
-                        self.run_continued(base, &setup, &self.bounds, warms)
-                    }
-                    None => self.run_solve(base, &setup, &self.bounds, warm),
-                };
-                let (rep, why, torque) = match self.opts.arm.torque_max {
-                    Some(max) => self.torque_limited(base, &setup, &self.bounds, rep, verdict, max),
-                    None => (rep, verdict.into(), None),
-                };
-                let nodes = rep.check.as_ref().map_or(maps.len(), |c| c.nodes);
-                let mut r = match why {
-                    None => {
-                        let cost = rep.cost;
-                        result(PointStatus::Ok, cost, Some(rep), nodes)
-                    }
-                    Some(Unusable::Failed(reason)) => {
-                        result(PointStatus::Failed { reason }, None, Some(rep), nodes)
-                    }
-                    Some(Unusable::CostGap { reason, gap }) => {
-                        let status = PointStatus::Unresolved {
-                            reason,
-                            gap: Some(gap),
-                        };
-                        result(status, None, Some(rep), nodes)
-                    }
-                    Some(Unusable::Torque { reason, scale }) => {
-                        let status = PointStatus::Infeasible {
-                            reason,
-                            min_fmax: None,
-                            torque_scale: Some(scale),
-                        };
-                        result(status, None, None, nodes)
-                    }
-                };
-                r.torque = torque;
-                r
-            }
+            }) => (margins, interior),
+            Some(Reach::Singular { at }) => return self.singular(base, &at, result),
+            _ => unreachable!("the reach check runs first and rejects unreachable bases"),
+        };
+        // No motion at all is feasible: that outranks anything else.
+        if let Some(status) = self.infeasible() {
+            return result(status, None, None, 0);
         }
+        let own = match self.node_maps(margins, interior) {
+            Ok(own) => own,
+            Err(need) => {
+                let reason = format!(
+                    "the knob passes within {:.2e} m of the arm's reach limit mid-motion: \
+                     resolving that torque spike needs ~{need} nodes per piece, above the cap \
+                     of {}",
+                    interior * self.reach.reach_max(),
+                    self.opts.quad.max_nodes_per_segment
+                );
+                let status = PointStatus::Unresolved { reason, gap: None };
+                return result(status, None, None, 0);
+            }
+        };
+        let maps = own.as_ref().unwrap_or(&self.regular);
+        let setup = Setup {
+            map: &self.map,
+            sub: &self.free,
+            maps,
+            limit: self.force.as_ref(),
+            cold: None,
+        };
+        let (rep, verdict) = match start {
+            Start::From { cold, warm } => {
+                let solver = self.opts.solver;
+                self.solve_checked(base, &setup, &self.bounds, cold, warm, &solver)
+            }
+            Start::Continued(warms) => self.run_continued(base, &setup, &self.bounds, warms),
+            Start::Warm(x) => self.run_solve(base, &setup, &self.bounds, Some(x)),
+            Start::Cold => self.run_solve(base, &setup, &self.bounds, None),
+        };
+        let (rep, why, torque) = match self.opts.arm.torque_max {
+            Some(max) => self.torque_limited(base, &setup, &self.bounds, rep, verdict, max),
+            None => (rep, verdict.into(), None),
+        };
+        let nodes = rep.check.as_ref().map_or(maps.len(), |c| c.nodes);
+        let mut r = match why {
+            None => {
+                let cost = rep.cost;
+                result(PointStatus::Ok, cost, Some(rep), nodes)
+            }
+            Some(Unusable::Failed(reason)) => {
+                result(PointStatus::Failed { reason }, None, Some(rep), nodes)
+            }
+            Some(Unusable::CostGap { reason, gap }) => {
+                let status = PointStatus::Unresolved {
+                    reason,
+                    gap: Some(gap),
+                };
+                result(status, None, Some(rep), nodes)
+            }
+            Some(Unusable::Torque { reason, scale }) => {
+                let status = PointStatus::Infeasible {
+                    reason,
+                    min_fmax: None,
+                    torque_scale: Some(scale),
+                };
+                result(status, None, None, nodes)
+            }
+        };
+        r.torque = torque;
+        r.locate_clearance(self);
+        r
+    }
+}
+
+/// Where a solve starts.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Start<'a> {
+    /// The single cubic, or the structured starts of a multi-start solve.
+    Cold,
+    /// As `Cold`, plus a neighbour's solution (solver coordinates x).
+    Warm(&'a [f64]),
+    /// One cold start y instead of the structured ones, and a warm one.
+    From {
+        cold: &'a [f64],
+        warm: Option<&'a [f64]>,
+    },
+    /// The cubic, a few structured starts and these (y) of a sweep's
+    /// continuation.
+    Continued(&'a [&'a [f64]]),
+}
+
+/// The status of a base that a check ruled out.
+fn rejected(r: Rejection) -> PointStatus {
+    match r {
+        Rejection::Unreachable { reason } => PointStatus::Unreachable { reason },
+        Rejection::OutOfRange(o) => PointStatus::OutOfRange {
+            reason: o.reason,
+            joint: o.joint,
+            by: o.by,
+        },
+        Rejection::Collides { reason, clearance } => PointStatus::Collides {
+            reason,
+            body: clearance.body,
+            obstacle: clearance.obstacle,
+            phi: clearance.phi,
+            depth: -clearance.value,
+        },
     }
 }

@@ -1,8 +1,10 @@
-//! Per-base-location outcome: `ok | unreachable | out_of_range | singular |
-//! infeasible | unresolved | failed`, each with a reason. Costs travel as
+//! Per-base-location outcome: `ok | unreachable | out_of_range | collides |
+//! singular | infeasible | unresolved | failed`, each with a reason. Costs travel as
 //! `Option<f64>` beside the status, never as NaN or infinity.
 
 use std::fmt;
+
+use crate::geometry::{Body, Obstacle};
 
 /// What happened at one base location.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -23,6 +25,16 @@ pub enum PointStatus {
     /// A joint leaves its range along the knob's arc (whatever the
     /// motion): `joint` 1 or 2, missed by `by` [rad].
     OutOfRange { reason: String, joint: u8, by: f64 },
+    /// The robot meets the door leaf or the wall whatever the motion (with
+    /// geometry): the pair, the door angle where they overlap most and by
+    /// how much [m].
+    Collides {
+        reason: String,
+        body: Body,
+        obstacle: Obstacle,
+        phi: f64,
+        depth: f64,
+    },
     /// No motion of the spline family meets the limits. Under ‖F‖ ≤ F_max
     /// (Sec. VII) the door alone needs more: `min_fmax` [N] is the smallest
     /// limit that would do (the same at every reachable base). Under the
@@ -61,23 +73,25 @@ pub struct CostGap {
 
 impl PointStatus {
     /// Every label, in the order reports list them.
-    pub const LABELS: [&'static str; 7] = [
+    pub const LABELS: [&'static str; 8] = [
         "ok",
         "unreachable",
         "out_of_range",
+        "collides",
         "singular",
         "infeasible",
         "unresolved",
         "failed",
     ];
 
-    /// "ok", "unreachable", "out_of_range", "singular", "infeasible",
-    /// "unresolved" or "failed".
+    /// "ok", "unreachable", "out_of_range", "collides", "singular",
+    /// "infeasible", "unresolved" or "failed".
     pub fn label(&self) -> &'static str {
         match self {
             PointStatus::Ok => "ok",
             PointStatus::Unreachable { .. } => "unreachable",
             PointStatus::OutOfRange { .. } => "out_of_range",
+            PointStatus::Collides { .. } => "collides",
             PointStatus::Singular { .. } => "singular",
             PointStatus::Infeasible { .. } => "infeasible",
             PointStatus::Unresolved { .. } => "unresolved",
@@ -91,6 +105,7 @@ impl PointStatus {
             PointStatus::Ok => None,
             PointStatus::Unreachable { reason }
             | PointStatus::OutOfRange { reason, .. }
+            | PointStatus::Collides { reason, .. }
             | PointStatus::Singular { reason, .. }
             | PointStatus::Infeasible { reason, .. }
             | PointStatus::Unresolved { reason, .. }

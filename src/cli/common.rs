@@ -74,12 +74,11 @@ impl Setup {
         let kind = evaluator_kind(c);
         let evaluator = Evaluator::new(kind, &source.file.mechanism);
         let options = Options {
-            arm: source.file.limits,
             kind: match c.spline {
                 None | Some(SplineArg::Quintic) => SplineKind::Quintic,
                 Some(SplineArg::Cubic) => SplineKind::Cubic,
             },
-            ..Options::default()
+            ..Options::for_file(&source.file)
         };
         Ok(Setup {
             source,
@@ -99,6 +98,8 @@ impl Setup {
             evaluator: Evaluator::new(kind, &source.file.mechanism),
             options: Options {
                 arm: source.file.limits,
+                geometry: source.file.geometry,
+                elbow: source.file.elbow,
                 ..self.options
             },
             source,
@@ -200,7 +201,26 @@ impl Setup {
         } else {
             format!("; base heading {} rad", a.base_heading)
         };
-        format!("arm: {torque}; {}, {}{heading}", range(0), range(1))
+        let mut line = format!("arm: {torque}; {}, {}{heading}", range(0), range(1));
+        let o = &self.options;
+        match &o.geometry {
+            Some(g) => line.push_str(&format!(
+                "\nbody: base disc r = {} m, links r = {} m (the last {} m of link 2, the hand, \
+                 exempt), door leaf {} m wide and {} m thick, {}; elbow {}",
+                g.base_radius,
+                g.link_radius,
+                g.hand_length,
+                g.door_width,
+                g.door_thickness,
+                if g.wall { "wall on" } else { "no wall" },
+                o.elbow.name()
+            )),
+            None if o.elbow != door::params::Elbow::Positive => {
+                line.push_str(&format!("\nelbow {}; no geometry", o.elbow.name()))
+            }
+            None => {}
+        }
+        line
     }
 
     /// The evaluator's name.

@@ -95,6 +95,10 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
                 println!("torque: {}", torque_text(t));
             }
             println!("status: {}", r.status);
+            if let Some(c) = &r.clearance {
+                let when = c.t.map_or(String::new(), |t| format!(" (t = {t:.4} s)"));
+                println!("clearance ({} elbow): {}{when}", r.elbow.name(), c.describe());
+            }
             if let Some(cost) = r.cost {
                 println!("cost J = {cost:.6} N^2 m^2 s");
             }

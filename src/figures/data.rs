@@ -24,6 +24,8 @@ pub enum CellStatus {
     /// A joint leaves its range along the knob's arc.
     #[serde(rename = "out_of_range")]
     OutOfRange,
+    /// The robot meets the door or the wall whatever the motion.
+    Collides,
 }
 
 /// Optimal cost over a rectangular grid of base locations (Fig. 2, Fig. 3).

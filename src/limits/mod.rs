@@ -9,7 +9,9 @@
 //! - [`minmax`]: the motion with the smallest max |K₃|, hence the smallest
 //!   F_max any motion allows, and a strictly feasible start.
 
+pub mod base_check;
 pub mod bound;
+pub mod clearance;
 pub mod force;
 pub mod joints;
 pub mod lp;

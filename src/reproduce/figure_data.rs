@@ -110,6 +110,7 @@ pub fn cell_status(label: &str) -> CellStatus {
         "infeasible" => CellStatus::Infeasible,
         "unresolved" => CellStatus::Unresolved,
         "out_of_range" => CellStatus::OutOfRange,
+        "collides" => CellStatus::Collides,
         _ => CellStatus::Failed,
     }
 }

@@ -24,9 +24,10 @@ pub(super) struct Look {
 }
 
 /// Statuses in legend order.
-pub(super) const STATUSES: [CellStatus; 6] = [
+pub(super) const STATUSES: [CellStatus; 7] = [
     CellStatus::Unreachable,
     CellStatus::OutOfRange,
+    CellStatus::Collides,
     CellStatus::Singular,
     CellStatus::Infeasible,
     CellStatus::Failed,
@@ -56,6 +57,10 @@ pub(super) fn look(s: CellStatus) -> Look {
         CellStatus::OutOfRange => Look {
             hatch: true,
             ..plain(RGBColor(190, 210, 235), "joint out of range")
+        },
+        CellStatus::Collides => Look {
+            symbol: Some(("×", WHITE)),
+            ..plain(RGBColor(140, 95, 60), "collides")
         },
         CellStatus::Unresolved => Look {
             symbol: Some(("?", BLACK)),
