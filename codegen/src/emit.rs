@@ -591,6 +591,7 @@ pub fn describe(key: &str) -> &'static str {
         "door.friction_viscous" => "hinge viscous friction [N m s/rad]",
         "door.friction_coulomb" => "hinge dry friction [N m]",
         "door.friction_smoothing" => "φ̇ over which the dry friction turns on [rad/s]",
+        "arm.elbow" => "the inverse kinematics' elbow branch: +1 for θ2 ≥ 0, −1 for θ2 ≤ 0",
         _ => "mechanism parameter",
     }
 }

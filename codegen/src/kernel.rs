@@ -5,9 +5,15 @@
 //! The inverse kinematics is branch-free and needs only sin φ, cos φ and
 //! one square root: cos θ2 from the law of cosines (clamped to [−1, 1]
 //! so that rounding just outside the workspace cannot give a NaN),
-//! sin θ2 = √((1 − c)(1 + c)) ≥ 0 (the branch θ2 ≥ 0; that product keeps
-//! its relative accuracy near c = ±1), then sin θ1 and cos θ1 by solving
-//! the 2×2 rotation. atan2 is called only to output θ itself.
+//! sin θ2 = e·√((1 − c)(1 + c)) with the elbow branch e = `arm.elbow`, a
+//! runtime parameter (+1: θ2 ≥ 0, the paper's; −1: θ2 ≤ 0, the mirrored
+//! elbow; the product (1 − c)(1 + c) keeps its relative accuracy near
+//! c = ±1), then sin θ1 and cos θ1 by solving the 2×2 rotation. atan2 is
+//! called only to output θ itself.
+//!
+//! The branch enters only through that one product: e = ±1 makes it
+//! exact, and so is every rule the simplifier applies around it, so with
+//! e = +1 every output has the bits it had when the branch was built in.
 
 use std::collections::BTreeMap;
 
@@ -49,6 +55,7 @@ pub fn build(a: &mut Arena, d: &Derived) -> Kernel {
     let [x_b, y_b] = s.base;
     let l1 = s.param("arm.l1");
     let l2 = s.param("arm.l2");
+    let elbow = s.param("arm.elbow");
 
     // The knob and its derivatives, with sin φ and cos φ evaluated once.
     let sin_phi = a.sin(phi);
@@ -64,7 +71,7 @@ pub fn build(a: &mut Arena, d: &Derived) -> Kernel {
     let pe_d = a.substitute(&knob_d, &atoms);
     let pe_dd = a.substitute(&knob_dd, &atoms);
 
-    // Inverse kinematics on the branch θ2 ≥ 0.
+    // Inverse kinematics on the elbow branch sign(sin θ2) = e.
     let dx = a.sub(pe[0], x_b);
     let dy = a.sub(pe[1], y_b);
     let dx2 = a.mul(dx, dx);
@@ -83,7 +90,8 @@ pub fn build(a: &mut Arena, d: &Derived) -> Kernel {
     let omc = a.sub(one, c2);
     let opc = a.add(one, c2);
     let prod = a.mul(omc, opc);
-    let s2 = a.sqrt(prod);
+    let root = a.sqrt(prod);
+    let s2 = a.mul(elbow, root);
     // (dx, dy) = R(θ1) (k1, k2) with k1 = l1 + l2 c2, k2 = l2 s2, and
     // k1² + k2² = r², so (c1, s1) = (k1 dx + k2 dy, k1 dy − k2 dx) / r².
     let l2c2 = a.mul(l2, c2);

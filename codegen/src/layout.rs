@@ -86,7 +86,11 @@ pub const KERNEL: Layout = Layout {
     name: "Kernel",
     doc: "θ, θ̇, θ̈, the minimum-norm τ and the hand force F at one door state.",
     fields: &[
-        array("theta", PAIR, "θ [rad], branch θ2 ≥ 0, θ1 from +x."),
+        array(
+            "theta",
+            PAIR,
+            "θ [rad], θ1 from +x, θ2 on the elbow branch of `arm.elbow` (+1: θ2 ≥ 0, −1: θ2 ≤ 0).",
+        ),
         array("theta_d", PAIR, "θ̇ = J⁻¹ṗ_e [rad/s]."),
         array("theta_dd", PAIR, "θ̈ = J⁻¹(p̈_e − J̇θ̇) [rad/s²]."),
         array("tau", PAIR, "Minimum-norm joint torque τ [N m]."),

@@ -78,6 +78,14 @@ pub enum Folding<'a> {
     Generic,
 }
 
+/// Parameters that are runtime fields of every module, whatever
+/// `[codegen] runtime` says. The elbow branch is a choice made per base
+/// (the solver may try both), not a property of the hardware, so one
+/// folded module must serve both branches; it costs one multiplication
+/// (sin θ2 = elbow·√…), where emitting a second copy of every evaluator
+/// per branch would double the generated code and its compile time.
+pub const ALWAYS_RUNTIME: [&str; 1] = ["arm.elbow"];
+
 /// Builds the module `name`.
 pub fn build(name: &str, source: Option<&str>, folding: Folding) -> Module {
     let mut a = Arena::new();
@@ -94,7 +102,9 @@ pub fn build(name: &str, source: Option<&str>, folding: Folding) -> Module {
         let var = d.sym.params[i];
         let keep = match &folding {
             Folding::Generic => true,
-            Folding::File { runtime, .. } => runtime.contains(&full),
+            Folding::File { runtime, .. } => {
+                runtime.contains(&full) || ALWAYS_RUNTIME.contains(&full.as_str())
+            }
         };
         if keep {
             p_vars.push((var, format!("p.{field}")));
@@ -212,6 +222,14 @@ fn functions(
         vec![p()],
         arr(&[3]),
         l.to_vec(),
+    );
+    add(
+        a,
+        "elbow",
+        "The inverse kinematics' elbow branch: +1 for θ2 ≥ 0 (the paper's), −1 for θ2 ≤ 0.",
+        vec![p()],
+        arr(&[]),
+        vec![s.param("arm.elbow")],
     );
     add(
         a,

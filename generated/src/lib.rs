@@ -30,7 +30,7 @@ pub mod generic;
 
 /// Every mechanism parameter as "section.key", in the order of the
 /// `values` arrays below.
-pub const KEYS: [&str; 18] = [
+pub const KEYS: [&str; 19] = [
     "arm.l1",
     "arm.l2",
     "arm.m1",
@@ -49,6 +49,7 @@ pub const KEYS: [&str; 18] = [
     "door.friction_viscous",
     "door.friction_coulomb",
     "door.friction_smoothing",
+    "arm.elbow",
 ];
 
 /// The kernels' input x, in order: x = [φ, φ̇, φ̈, x_b, y_b].
@@ -58,7 +59,7 @@ pub const INPUTS: [&str; 5] = ["phi", "phi_d", "phi_dd", "x_b", "y_b"];
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 #[repr(C)]
 pub struct Kernel<T> {
-    /// θ [rad], branch θ2 ≥ 0, θ1 from +x.
+    /// θ [rad], θ1 from +x, θ2 on the elbow branch of `arm.elbow` (+1: θ2 ≥ 0, −1: θ2 ≤ 0).
     pub theta: [T; 2],
     /// θ̇ = J⁻¹ṗ_e [rad/s].
     pub theta_d: [T; 2],
@@ -150,18 +151,18 @@ pub enum Model {
     Generic(generic::Params),
 }
 
-fn value(values: &[f64; 18], key: &str) -> f64 {
+fn value(values: &[f64; 19], key: &str) -> f64 {
     KEYS.iter().zip(values).find(|(k, _)| **k == key).map_or(f64::NAN, |(_, v)| *v)
 }
 
-fn matches(folded: &[(&str, f64)], values: &[f64; 18]) -> bool {
+fn matches(folded: &[(&str, f64)], values: &[f64; 19]) -> bool {
     folded.iter().all(|&(k, v)| value(values, k) == v)
 }
 
 impl Model {
     /// The first folded model whose folded parameters all equal
     /// `values` (in [`KEYS`] order) exactly, else `generic`.
-    pub fn select(values: &[f64; 18]) -> Model {
+    pub fn select(values: &[f64; 19]) -> Model {
         if matches(door_closer::FOLDED, values) {
             return Model::DoorCloser(door_closer::Params::from_fn(|k| value(values, k)));
         }
@@ -174,7 +175,7 @@ impl Model {
         Model::generic(values)
     }
     /// The `generic` model with `values` (in [`KEYS`] order).
-    pub fn generic(values: &[f64; 18]) -> Model {
+    pub fn generic(values: &[f64; 19]) -> Model {
         Model::Generic(generic::Params::from_fn(|k| value(values, k)))
     }
     /// The module's name.
@@ -198,6 +199,16 @@ impl Model {
             Model::LightDoor(p) => light_door::lengths(p),
             Model::Paper(p) => paper::lengths(p),
             Model::Generic(p) => generic::lengths(p),
+        }
+    }
+    /// The inverse kinematics' elbow branch: +1 for θ2 ≥ 0 (the paper's), −1 for θ2 ≤ 0.
+    #[inline]
+    pub fn elbow(&self) -> f64 {
+        match self {
+            Model::DoorCloser(p) => door_closer::elbow(p),
+            Model::LightDoor(p) => light_door::elbow(p),
+            Model::Paper(p) => paper::elbow(p),
+            Model::Generic(p) => generic::elbow(p),
         }
     }
     /// Door inertia about the hinge, I_door + m_door·c_door² [kg m²].

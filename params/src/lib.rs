@@ -52,6 +52,12 @@ pub struct Mechanism {
     pub friction_coulomb: f64,
     /// The φ̇ [rad/s] over which the dry friction turns on (tanh scale).
     pub friction_smoothing: f64,
+    /// The inverse kinematics' elbow branch: +1 for θ2 ≥ 0 (the paper's),
+    /// −1 for θ2 ≤ 0 (the mirrored elbow). A choice, not a property of the
+    /// hardware, so the generator never folds it (one folded module serves
+    /// both branches). Params files have no key for it yet: loading gives
+    /// +1.
+    pub elbow: f64,
 }
 
 /// The door-opening task: boundary conditions (1) and spline size.
@@ -211,9 +217,11 @@ impl Source {
 pub const MAX_SEGMENTS: usize = 64;
 
 /// The number of mechanism parameters.
-pub const N_PARAMS: usize = 18;
+pub const N_PARAMS: usize = 19;
 
 /// (section, key) of every mechanism parameter, in `Mechanism` field order.
+/// The last, "arm.elbow", has no key in a params file yet (it is +1 when
+/// loaded) and is a runtime field of every generated module.
 pub const MECHANISM_KEYS: [(&str, &str); N_PARAMS] = [
     ("arm", "l1"),
     ("arm", "l2"),
@@ -233,10 +241,17 @@ pub const MECHANISM_KEYS: [(&str, &str); N_PARAMS] = [
     ("door", "friction_viscous"),
     ("door", "friction_coulomb"),
     ("door", "friction_smoothing"),
+    ("arm", "elbow"),
 ];
 
 /// The default of `door.friction_smoothing` [rad/s].
 pub const DEFAULT_SMOOTHING: f64 = 0.05;
+
+/// The elbow branch θ2 ≥ 0 (the paper's), the value of
+/// [`Mechanism::elbow`] a loaded file gets.
+pub const ELBOW_POSITIVE: f64 = 1.0;
+/// The mirrored elbow branch, θ2 ≤ 0.
+pub const ELBOW_NEGATIVE: f64 = -1.0;
 
 impl Mechanism {
     /// Values in `MECHANISM_KEYS` order.
@@ -260,6 +275,7 @@ impl Mechanism {
             self.friction_viscous,
             self.friction_coulomb,
             self.friction_smoothing,
+            self.elbow,
         ]
     }
 
@@ -284,6 +300,7 @@ impl Mechanism {
             friction_viscous: v[15],
             friction_coulomb: v[16],
             friction_smoothing: v[17],
+            elbow: v[18],
         }
     }
 

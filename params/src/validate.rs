@@ -3,7 +3,9 @@
 
 use crate::error::Fault;
 use crate::schema::Raw;
-use crate::{ArmLimits, Mechanism, ParamsFile, Task, MAX_SEGMENTS, MECHANISM_KEYS};
+use crate::{
+    ArmLimits, Mechanism, ParamsFile, Task, ELBOW_POSITIVE, MAX_SEGMENTS, MECHANISM_KEYS, N_PARAMS,
+};
 
 /// Checks every field of `raw`; the first problem found is the error.
 pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
@@ -18,7 +20,7 @@ pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
     }
     let (a, d) = (&raw.arm, &raw.door);
     let c = &d.closer;
-    let values = [
+    let file_values: [f64; N_PARAMS - 1] = [
         a.l1,
         a.l2,
         a.m1,
@@ -41,7 +43,7 @@ pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
     // The bodies need positive numbers; a closer or friction may be absent.
     // The closer's spring rate may be negative (real closers' moment falls
     // as the door opens), as long as it never pulls the door open (below).
-    for (i, ((sec, key), v)) in MECHANISM_KEYS.iter().zip(values).enumerate() {
+    for (i, ((sec, key), v)) in MECHANISM_KEYS.iter().zip(file_values).enumerate() {
         let field = format!("{sec}.{key}");
         if i < 12 || *key == "friction_smoothing" {
             positive(&field, v)?;
@@ -51,6 +53,10 @@ pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
             non_negative(&field, v)?;
         }
     }
+    // The elbow branch, the last key, is not read from the file (yet):
+    // the paper's.
+    let mut values = [ELBOW_POSITIVE; N_PARAMS];
+    values[..N_PARAMS - 1].copy_from_slice(&file_values);
     let mechanism = Mechanism::from_values(values);
     for (field, com, len) in [
         ("arm.c1", mechanism.c1, mechanism.l1),

@@ -5,7 +5,7 @@
 use generated::paper;
 use proptest::prelude::*;
 
-const P: paper::Params = paper::Params {};
+const P: paper::Params = paper::Params { arm_elbow: 1.0 };
 
 /// The kernel's outputs in order [θ, θ̇, θ̈, τ, F], for differencing.
 fn flat(k: &generated::Kernel<f64>) -> [f64; 10] {

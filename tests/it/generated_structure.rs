@@ -6,7 +6,7 @@
 use generated::{generic, paper, Model};
 use proptest::prelude::*;
 
-const P: paper::Params = paper::Params {};
+const P: paper::Params = paper::Params { arm_elbow: 1.0 };
 
 fn g_dot_e(g: [f64; 3], e: [[f64; 2]; 3]) -> [f64; 2] {
     [0, 1].map(|c| (0..3).map(|r| g[r] * e[r][c]).sum())
@@ -184,9 +184,13 @@ proptest! {
     }
 }
 
+/// The paper's values: its folded ones, and the runtime elbow of `P`.
 fn paper_values() -> [f64; door::params::N_PARAMS] {
     std::array::from_fn(|i| {
         let key = generated::KEYS[i];
+        if key == "arm.elbow" {
+            return P.arm_elbow;
+        }
         paper::FOLDED.iter().find(|(k, _)| *k == key).unwrap().1
     })
 }

@@ -216,6 +216,7 @@ fn random_mechanism() -> impl Strategy<Value = Mechanism> {
                     friction.0,
                     friction.1,
                     friction.2,
+                    1.0,
                 ])
             },
         )

@@ -32,8 +32,10 @@ fn one_file_of_plain_items_for_include() {
         "pub struct Kernel<T> {",
         "pub struct KernelGrad<T, const N: usize> {",
         "pub const FOLDED: &[(&str, f64)]",
-        "pub fn kernel(_p: &Params, x: &[f64; 5]) -> Kernel<f64> {",
-        "pub fn torque_force(_p: &Params, x: &[f64; 5]) -> TorqueForce<f64> {",
+        // Every parameter folded but the elbow branch, which the kernels read.
+        "pub arm_elbow: f64,",
+        "pub fn kernel(p: &Params, x: &[f64; 5]) -> Kernel<f64> {",
+        "pub fn torque_force(p: &Params, x: &[f64; 5]) -> TorqueForce<f64> {",
     ] {
         assert!(text.contains(item), "missing {item:?}");
     }
