@@ -22,7 +22,8 @@ pub struct GeneratedModel {
 
 impl GeneratedModel {
     /// The folded model whose folded parameters equal `m`'s exactly (its
-    /// runtime fields filled from `m`), else `generic`.
+    /// runtime fields, the elbow branch among them, filled from `m`), else
+    /// `generic`.
     pub fn for_mechanism(m: &Mechanism) -> GeneratedModel {
         GeneratedModel {
             model: Model::select(&m.values()),
@@ -180,6 +181,10 @@ impl Kernel for GeneratedModel {
 impl Mechanics for GeneratedModel {
     fn arm_lengths(&self) -> [f64; 3] {
         self.model.lengths()
+    }
+
+    fn elbow(&self) -> f64 {
+        self.model.elbow()
     }
 
     fn mass_matrix(&self, theta: &Joints) -> [[f64; 2]; 2] {

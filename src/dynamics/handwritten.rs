@@ -143,7 +143,7 @@ fn solve<T: Angle>(m: &Mechanism, s: [T; 3], base: [T; 2]) -> Solved<T> {
     let pdd =
         Vector2::new(l3 * sp, -l3 * cp) * phidd + Vector2::new(l3 * cp, l3 * sp) * (phid * phid);
 
-    // Inverse kinematics, elbow branch θ2 ≥ 0.
+    // Inverse kinematics on the elbow branch: θ2 = ±acos, the sign `elbow`.
     let d = p - Vector2::new(base[0], base[1]);
     let mut cos2 = (d.norm_squared() - l1 * l1 - l2 * l2) / (c::<T>(2.0) * l1 * l2);
     if cos2 > T::one() {
@@ -152,7 +152,7 @@ fn solve<T: Angle>(m: &Mechanism, s: [T; 3], base: [T; 2]) -> Solved<T> {
     if cos2 < -T::one() {
         cos2 = -T::one();
     }
-    let th2 = cos2.acos();
+    let th2 = cos2.acos() * c::<T>(m.elbow);
     let th1 = T::angle(d[1], d[0]) - T::angle(l2 * th2.sin(), l1 + l2 * th2.cos());
     let theta = Vector2::new(th1, th2);
 
@@ -279,6 +279,10 @@ impl Kernel for Handwritten {
 impl Mechanics for Handwritten {
     fn arm_lengths(&self) -> [f64; 3] {
         [self.m.l1, self.m.l2, self.m.l3]
+    }
+
+    fn elbow(&self) -> f64 {
+        self.m.elbow
     }
 
     fn mass_matrix(&self, theta: &Joints) -> [[f64; 2]; 2] {

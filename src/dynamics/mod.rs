@@ -8,7 +8,9 @@
 //!
 //! Conventions (paper Sec. II–IV, shared/MODEL.md):
 //! - origin at the hinge, knob at p_e = (−l3 cos φ, −l3 sin φ);
-//! - base at (x_b, y_b); inverse kinematics on the branch θ2 ≥ 0, θ1 from +x;
+//! - base at (x_b, y_b); inverse kinematics on the elbow branch of
+//!   `Mechanism::elbow` (+1: θ2 ≥ 0, the paper's; −1: θ2 ≤ 0, the mirrored
+//!   elbow), θ1 from +x;
 //! - E (3×2) with Eᵀ = [J, ∂Ψ/∂φ], ∂Ψ/∂φ = (−l3 sin φ, l3 cos φ);
 //! - K = [M θ̈ + h; I_hinge φ̈], I_hinge = I_door + m_door·c_door²;
 //! - g = (row 1 of Eᵀ) × (row 2 of Eᵀ), so g3 = det J and gᵀE = 0 always;
@@ -137,6 +139,10 @@ pub fn state_columns(t: &LimitTerms<5>) -> LimitTerms<3> {
 pub trait Mechanics: Sync + Send {
     /// Link lengths [l1, l2, l3].
     fn arm_lengths(&self) -> [f64; 3];
+    /// The elbow branch the kernel's inverse kinematics takes: +1 for
+    /// θ2 ≥ 0, −1 for θ2 ≤ 0. What picks the side of a one-sided limit at
+    /// a stretched arm.
+    fn elbow(&self) -> f64;
     /// Arm mass matrix M(θ).
     fn mass_matrix(&self, theta: &Joints) -> [[f64; 2]; 2];
     /// Arm bias h(θ, θ̇) = Ṁθ̇ − ∂E_a/∂θ.

@@ -1,9 +1,10 @@
 //! Joint ranges. The knob's path is fixed and φ only sweeps [0, φ_T], so
-//! along the arc θ1(φ) and θ2(φ) (inverse kinematics, θ2 ≥ 0) are fixed
-//! functions of φ: the ranges are a property of the base alone, whatever
-//! the motion.
+//! along the arc θ1(φ) and θ2(φ) (inverse kinematics on the mechanism's
+//! elbow branch) are fixed functions of φ: the ranges are a property of
+//! the base and the branch alone, whatever the motion.
 //!
-//! - θ2 depends only on the knob's distance d(φ) from the base, and
+//! - θ2 depends only on the knob's distance d(φ) from the base (and the
+//!   branch, which gives its sign), and
 //!   d(φ)² = l3² + |b|² + 2 l3 (b_x cos φ + b_y sin φ) is extreme at the ends
 //!   or where tan φ = b_y/b_x: θ2's range is in closed form.
 //! - θ1 in the base frame is the world θ1 minus the base's heading h, so
@@ -81,18 +82,20 @@ pub struct JointCheck {
     pub heading: Option<HeadingInterval>,
 }
 
-/// θ = (θ1 world, θ2) at φ on the branch θ2 ≥ 0.
+/// θ = (θ1 world, θ2) at φ on the elbow branch `m.elbow` (+1: θ2 ≥ 0,
+/// −1: θ2 ≤ 0).
 pub fn theta_at(m: &Mechanism, base: &Base, phi: f64) -> [f64; 2] {
     let (l1, l2, l3) = (m.l1, m.l2, m.l3);
     let r = [-l3 * phi.cos() - base[0], -l3 * phi.sin() - base[1]];
     let d2 = r[0] * r[0] + r[1] * r[1];
     let c2 = ((d2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
-    let t2 = c2.acos();
+    let t2 = m.elbow * c2.acos();
     let t1 = r[1].atan2(r[0]) - (l2 * t2.sin()).atan2(l1 + l2 * c2);
     [t1, t2]
 }
 
-/// θ2's least and largest value along the arc, in closed form.
+/// θ2's least and largest value along the arc, in closed form (a
+/// monotone function of d(φ) on either branch, so extreme where d is).
 pub fn theta2_range(m: &Mechanism, task: &Task, base: &Base) -> [f64; 2] {
     let mut phis = vec![0.0, task.final_angle];
     // d(φ)² is extreme where b_y cos φ = b_x sin φ.

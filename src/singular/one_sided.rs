@@ -5,7 +5,8 @@
 //! puts θ̈ = κc in the null space of J, c = (l2, −(l1 + l2)), and the part of
 //! (21) along e_θ1, which J cannot reach, gives
 //! e_θ1ᵀ p_e⁽⁴⁾ = e_θ1ᵀ(∂J/∂θ1 c1 + ∂J/∂θ2 c2)c · 3κ² with p_e⁽⁴⁾ = ∂p_e/∂φ φ⁽⁴⁾.
-//! The sign of κ keeps θ2 ≥ 0. τ and F then follow from (11), (18)–(19);
+//! The sign of κ keeps θ2 on the evaluator's elbow branch (θ2 ≥ 0 for
+//! elbow +1, θ2 ≤ 0 for −1). τ and F then follow from (11), (18)–(19);
 //! a closer's moment at rest is held by F along the arm, at no torque.
 
 use crate::dynamics::{Base, Mechanics, Sample};
@@ -44,8 +45,9 @@ pub fn stretched_limit<D: Mechanics + ?Sized>(
     if !(kappa2 >= 0.0 && kappa2.is_finite()) {
         return None;
     }
-    // θ2 ≈ κ c2 t²/2 ≥ 0 with c2 < 0 needs κ ≤ 0.
-    let kappa = -kappa2.sqrt();
+    // θ2 ≈ κ c2 t²/2 with c2 < 0 has the sign of −κ: κ ≤ 0 keeps θ2 ≥ 0
+    // (elbow +1), κ ≥ 0 keeps θ2 ≤ 0 (elbow −1).
+    let kappa = -d.elbow() * kappa2.sqrt();
     let c = [l2, -big];
     let theta = [th1, 0.0];
     let theta_dd = [kappa * c[0], kappa * c[1]];
