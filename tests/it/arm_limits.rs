@@ -162,6 +162,59 @@ fn fits(ext: (f64, f64), h: f64, lo: f64, hi: f64) -> bool {
     })
 }
 
+/// The closed-form heading interval against [`brute`], at `m`'s branch.
+fn heading_interval_matches_brute_force(
+    m: &door::params::Mechanism,
+    b: [f64; 2],
+    lo: f64,
+    width: f64,
+) -> Result<(), TestCaseError> {
+    let t = &Source::paper().file.task;
+    let limits = ArmLimits {
+        joint_min: [lo, -10.0],
+        joint_max: [lo + width, 10.0],
+        ..ArmLimits::default()
+    };
+    let reach = door::dynamics::reach::Reachability::new(m, t);
+    prop_assume!(matches!(
+        reach.check(&b),
+        door::dynamics::reach::Reach::Usable { .. }
+    ));
+    let ext = brute(m, b, t.final_angle);
+    let grid: Vec<f64> = (0..20000)
+        .map(|k| -std::f64::consts::PI + std::f64::consts::TAU * k as f64 / 20000.0)
+        .collect();
+    let any_fits = grid.iter().any(|h| fits(ext, *h, lo, lo + width));
+    match check(m, t, &b, &limits, None) {
+        Ok(c) => {
+            let iv = c.heading.unwrap();
+            prop_assert!(any_fits);
+            // The closed form and the sweep agree on every heading of the
+            // grid, but within the sweep's resolution of θ1's extremes
+            // (4001 samples) of the interval's ends.
+            for h in &grid {
+                let edge = wrap(h - iv.lo).abs().min(wrap(h - iv.hi).abs());
+                if edge > 1e-4 {
+                    prop_assert_eq!(
+                        iv.miss(*h) == 0.0,
+                        fits(ext, *h, lo, lo + width),
+                        "h = {}",
+                        h
+                    );
+                }
+            }
+            // The middle is a valid heading.
+            prop_assert!(check(m, t, &b, &limits, Some(iv.middle())).is_ok());
+        }
+        Err(o) => {
+            prop_assert_eq!(o.joint, 1);
+            // No heading fits, but perhaps within the sweep's resolution.
+            prop_assert!(!any_fits || o.by < 1e-4, "headings fit, but: {}", o.reason);
+        }
+    }
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(40))]
 
@@ -170,43 +223,19 @@ proptest! {
         bx in -1.0f64..-0.3, by in -1.0f64..-0.3,
         lo in -2.0f64..0.0, width in 0.8f64..3.0,
     ) {
-        let src = Source::paper();
-        let (m, t) = (&src.file.mechanism, &src.file.task);
-        let b = [bx, by];
-        let limits = ArmLimits {
-            joint_min: [lo, -10.0],
-            joint_max: [lo + width, 10.0],
-            ..ArmLimits::default()
+        heading_interval_matches_brute_force(&Source::paper().file.mechanism, [bx, by], lo, width)?;
+    }
+
+    #[test]
+    fn the_heading_interval_matches_a_brute_force_sweep_on_the_negative_elbow(
+        bx in -1.0f64..-0.3, by in -1.0f64..-0.3,
+        lo in -2.0f64..0.0, width in 0.8f64..3.0,
+    ) {
+        let m = door::params::Mechanism {
+            elbow: door::params::ELBOW_NEGATIVE,
+            ..Source::paper().file.mechanism
         };
-        let reach = door::dynamics::reach::Reachability::new(m, t);
-        prop_assume!(matches!(reach.check(&b), door::dynamics::reach::Reach::Usable { .. }));
-        let ext = brute(m, b, t.final_angle);
-        let grid: Vec<f64> = (0..20000)
-            .map(|k| -std::f64::consts::PI + std::f64::consts::TAU * k as f64 / 20000.0)
-            .collect();
-        let any_fits = grid.iter().any(|h| fits(ext, *h, lo, lo + width));
-        match check(m, t, &b, &limits, None) {
-            Ok(c) => {
-                let iv = c.heading.unwrap();
-                prop_assert!(any_fits);
-                // The closed form and the sweep agree on every heading of the
-                // grid, but within the sweep's resolution of θ1's extremes
-                // (4001 samples) of the interval's ends.
-                for h in &grid {
-                    let edge = wrap(h - iv.lo).abs().min(wrap(h - iv.hi).abs());
-                    if edge > 1e-4 {
-                        prop_assert_eq!(iv.miss(*h) == 0.0, fits(ext, *h, lo, lo + width), "h = {}", h);
-                    }
-                }
-                // The middle is a valid heading.
-                prop_assert!(check(m, t, &b, &limits, Some(iv.middle())).is_ok());
-            }
-            Err(o) => {
-                prop_assert_eq!(o.joint, 1);
-                // No heading fits, but perhaps within the sweep's resolution.
-                prop_assert!(!any_fits || o.by < 1e-4, "headings fit, but: {}", o.reason);
-            }
-        }
+        heading_interval_matches_brute_force(&m, [bx, by], lo, width)?;
     }
 }
 

@@ -1,11 +1,14 @@
 //! Every generated derivative against central finite differences of the
 //! generated functions themselves: the kernel's partials, θ̇ and θ̈ as time
-//! derivatives of θ, J, ∂J/∂θ, J̇θ̇, E, and h from M by Lagrange's equations.
+//! derivatives of θ (both on either elbow branch), J, ∂J/∂θ, J̇θ̇, E, and h
+//! from M by Lagrange's equations.
 
 use generated::paper;
 use proptest::prelude::*;
 
 const P: paper::Params = paper::Params { arm_elbow: 1.0 };
+/// The same folded module on the mirrored elbow, θ2 ≤ 0.
+const NEGATIVE: paper::Params = paper::Params { arm_elbow: -1.0 };
 
 /// The kernel's outputs in order [θ, θ̇, θ̈, τ, F], for differencing.
 fn flat(k: &generated::Kernel<f64>) -> [f64; 10] {
@@ -41,7 +44,8 @@ fn assert_close(what: &str, exact: f64, fd: f64, scale: f64) {
     );
 }
 
-/// A reachable kernel input for the paper's arm, from θ and φ.
+/// A reachable kernel input for the paper's arm, from θ and φ (on either
+/// branch: the arm's geometry does not depend on it).
 fn input(theta: [f64; 2], s: [f64; 3]) -> [f64; 5] {
     let l = paper::lengths(&P);
     let knob = paper::knob(&P, s[0]);
@@ -55,7 +59,8 @@ fn input(theta: [f64; 2], s: [f64; 3]) -> [f64; 5] {
     ]
 }
 
-fn state() -> impl Strategy<Value = ([f64; 2], [f64; 3])> {
+/// θ with θ2 of the sign `elbow`, and a door state.
+fn state_on(elbow: f64) -> impl Strategy<Value = ([f64; 2], [f64; 3])> {
     (
         -3.0f64..3.0,
         0.3f64..2.8,
@@ -63,7 +68,70 @@ fn state() -> impl Strategy<Value = ([f64; 2], [f64; 3])> {
         -2.0f64..2.0,
         -4.0f64..4.0,
     )
-        .prop_map(|(t1, t2, p, pd, pdd)| ([t1, t2], [p, pd, pdd]))
+        .prop_map(move |(t1, t2, p, pd, pdd)| ([t1, elbow * t2], [p, pd, pdd]))
+}
+
+fn state() -> impl Strategy<Value = ([f64; 2], [f64; 3])> {
+    state_on(1.0)
+}
+
+/// The kernel's partials against differences of the kernel, at `p`'s branch.
+fn kernel_partials(p: &paper::Params, theta: [f64; 2], s: [f64; 3]) -> Result<(), TestCaseError> {
+    let x = input(theta, s);
+    let grad = paper::kernel_grad(p, &x);
+    let state = paper::kernel_grad_state(p, &x);
+    let value = paper::kernel(p, &x);
+    // The branch asked for, at the θ the base was built from.
+    prop_assert!(
+        (value.theta[1] - theta[1]).abs() < 1e-9,
+        "{:?} vs {theta:?}",
+        value.theta
+    );
+    // The three entry points agree exactly on what they share.
+    prop_assert_eq!(grad.value, value);
+    prop_assert_eq!(state.value, value);
+    let rows = [
+        grad.d_tau[0],
+        grad.d_tau[1],
+        grad.d_force[0],
+        grad.d_force[1],
+    ];
+    let state_rows = [
+        state.d_tau[0],
+        state.d_tau[1],
+        state.d_force[0],
+        state.d_force[1],
+    ];
+    for i in 0..4 {
+        let row = &rows[i];
+        let scale = row.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for j in 0..5 {
+            let fd = central(|x| flat(&paper::kernel(p, x)), &x, j, 1e-4)[6 + i];
+            assert_close(&format!("∂out{i}/∂x{j}"), row[j], fd, scale);
+            if j < 3 {
+                prop_assert_eq!(state_rows[i][j], row[j]);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// θ̇ and θ̈ against differences of θ along φ(t), at `p`'s branch.
+fn joint_rates(p: &paper::Params, theta: [f64; 2], s: [f64; 3]) {
+    // Along φ(t) = φ + φ̇ t + ½ φ̈ t², θ(t) from the kernel.
+    let x = input(theta, s);
+    let at = |t: f64| {
+        let mut y = x;
+        y[0] = s[0] + s[1] * t + 0.5 * s[2] * t * t;
+        y[1] = s[1] + s[2] * t;
+        flat(&paper::kernel(p, &y))
+    };
+    let mid = at(0.0);
+    let fd = central(|t: &[f64; 1]| at(t[0]), &[0.0], 0, 1e-4);
+    for j in 0..2 {
+        assert_close("θ̇", mid[2 + j], fd[j], mid[2].abs().max(mid[3].abs()));
+        assert_close("θ̈", mid[4 + j], fd[2 + j], mid[4].abs().max(mid[5].abs()));
+    }
 }
 
 proptest! {
@@ -71,44 +139,24 @@ proptest! {
 
     #[test]
     fn kernel_partials_match_finite_differences((theta, s) in state()) {
-        let x = input(theta, s);
-        let grad = paper::kernel_grad(&P, &x);
-        let state = paper::kernel_grad_state(&P, &x);
-        let value = paper::kernel(&P, &x);
-        // The three entry points agree exactly on what they share.
-        prop_assert_eq!(grad.value, value);
-        prop_assert_eq!(state.value, value);
-        let rows = [grad.d_tau[0], grad.d_tau[1], grad.d_force[0], grad.d_force[1]];
-        let state_rows = [state.d_tau[0], state.d_tau[1], state.d_force[0], state.d_force[1]];
-        for i in 0..4 {
-            let row = &rows[i];
-            let scale = row.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-            for j in 0..5 {
-                let fd = central(|x| flat(&paper::kernel(&P, x)), &x, j, 1e-4)[6 + i];
-                assert_close(&format!("∂out{i}/∂x{j}"), row[j], fd, scale);
-                if j < 3 {
-                    prop_assert_eq!(state_rows[i][j], row[j]);
-                }
-            }
-        }
+        kernel_partials(&P, theta, s)?;
+    }
+
+    #[test]
+    fn kernel_partials_match_finite_differences_on_the_negative_elbow(
+        (theta, s) in state_on(-1.0),
+    ) {
+        kernel_partials(&NEGATIVE, theta, s)?;
     }
 
     #[test]
     fn joint_rates_are_time_derivatives_of_the_joint_angles((theta, s) in state()) {
-        // Along φ(t) = φ + φ̇ t + ½ φ̈ t², θ(t) from the kernel.
-        let x = input(theta, s);
-        let at = |t: f64| {
-            let mut y = x;
-            y[0] = s[0] + s[1] * t + 0.5 * s[2] * t * t;
-            y[1] = s[1] + s[2] * t;
-            flat(&paper::kernel(&P, &y))
-        };
-        let mid = at(0.0);
-        let fd = central(|t: &[f64; 1]| at(t[0]), &[0.0], 0, 1e-4);
-        for j in 0..2 {
-            assert_close("θ̇", mid[2 + j], fd[j], mid[2].abs().max(mid[3].abs()));
-            assert_close("θ̈", mid[4 + j], fd[2 + j], mid[4].abs().max(mid[5].abs()));
-        }
+        joint_rates(&P, theta, s);
+    }
+
+    #[test]
+    fn joint_rates_are_time_derivatives_on_the_negative_elbow((theta, s) in state_on(-1.0)) {
+        joint_rates(&NEGATIVE, theta, s);
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! Generated evaluators against the hand-written nalgebra baseline on
-//! thousands of random reachable states (proptest), relative error
-//! ≤ 1e−12 where the quantities are well conditioned: sin θ2 ≥ 0.2, so
+//! thousands of random reachable states (proptest), on both elbow
+//! branches (θ2 ≥ 0 and the mirrored θ2 ≤ 0), relative error
+//! ≤ 1e−12 where the quantities are well conditioned: |sin θ2| ≥ 0.2, so
 //! that the baseline's acos-based inverse kinematics loses no accuracy,
 //! and a result that cancels (τ = k g with gᵀK ≪ |g||K|, or the baseline's
 //! Rθ̇ = p⁽⁴⁾ − …) is judged against the size of the terms it cancels.
@@ -173,7 +174,9 @@ fn compare(m: &Mechanism, gen: &GeneratedModel, s: [f64; 3], theta: [f64; 2]) {
     assert_eq!(gen.lengths(), hand.lengths());
 }
 
-fn state() -> impl Strategy<Value = ([f64; 3], [f64; 2])> {
+/// A door state and an arm configuration on the elbow branch `elbow`
+/// (θ2 of its sign).
+fn state_on(elbow: f64) -> impl Strategy<Value = ([f64; 3], [f64; 2])> {
     (
         -0.3f64..1.9,
         -3.0f64..3.0,
@@ -181,7 +184,19 @@ fn state() -> impl Strategy<Value = ([f64; 3], [f64; 2])> {
         -3.2f64..3.2,
         0.2f64..(std::f64::consts::PI - 0.2),
     )
-        .prop_map(|(p, pd, pdd, t1, t2)| ([p, pd, pdd], [t1, t2]))
+        .prop_map(move |(p, pd, pdd, t1, t2)| ([p, pd, pdd], [t1, elbow * t2]))
+}
+
+fn state() -> impl Strategy<Value = ([f64; 3], [f64; 2])> {
+    state_on(1.0)
+}
+
+/// `m` on the mirrored elbow branch, θ2 ≤ 0.
+fn negative(m: Mechanism) -> Mechanism {
+    Mechanism {
+        elbow: door::params::ELBOW_NEGATIVE,
+        ..m
+    }
 }
 
 /// A random but valid mechanism (centres of mass inside their links), with
@@ -243,6 +258,35 @@ proptest! {
 
     #[test]
     fn generic_model_matches_handwritten(m in random_mechanism(), (s, theta) in state()) {
+        let gen = GeneratedModel::for_mechanism(&m);
+        prop_assert_eq!(gen.name(), "generated::generic (runtime parameters)");
+        compare(&m, &gen, s, theta);
+    }
+
+    // The mirrored elbow: the same folded modules, with the branch at run
+    // time.
+    #[test]
+    fn paper_model_matches_handwritten_on_the_negative_elbow((s, theta) in state_on(-1.0)) {
+        let m = negative(mechanism("paper.toml"));
+        let gen = GeneratedModel::for_mechanism(&m);
+        prop_assert_eq!(gen.name(), "generated::paper (folded)");
+        compare(&m, &gen, s, theta);
+    }
+
+    #[test]
+    fn door_closer_model_matches_handwritten_on_the_negative_elbow((s, theta) in state_on(-1.0)) {
+        let m = negative(mechanism("door-closer.toml"));
+        let gen = GeneratedModel::for_mechanism(&m);
+        prop_assert_eq!(gen.name(), "generated::door_closer (folded)");
+        compare(&m, &gen, s, theta);
+    }
+
+    #[test]
+    fn generic_model_matches_handwritten_on_the_negative_elbow(
+        m in random_mechanism(),
+        (s, theta) in state_on(-1.0),
+    ) {
+        let m = negative(m);
         let gen = GeneratedModel::for_mechanism(&m);
         prop_assert_eq!(gen.name(), "generated::generic (runtime parameters)");
         compare(&m, &gen, s, theta);

@@ -13,6 +13,7 @@ mod cost_check;
 mod degenerate_vi_a;
 mod door_closer;
 mod door_stop;
+mod elbow_mirror;
 
 mod energy_vi_b;
 mod figures_draw;

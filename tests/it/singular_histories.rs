@@ -1,6 +1,7 @@
 //! At the singular location S itself (rest enforced at both ends) the time
 //! histories are finite, and their values at t = 0 and t = T, one-sided
-//! limits through (21), agree with the regular formulas just inside (0, T).
+//! limits through (21), agree with the regular formulas just inside (0, T),
+//! on either elbow branch (the limit's side follows the branch).
 
 use door::base::history::{history, sample_at};
 use door::base::{BaseSolver, Options};
@@ -8,14 +9,12 @@ use door::dynamics::generated::GeneratedModel;
 use door::dynamics::handwritten::Handwritten;
 use door::dynamics::reach::Reachability;
 use door::dynamics::Dynamics;
-use door::params::Source;
+use door::params::{Mechanism, Source, ELBOW_NEGATIVE};
 
-fn check<D: Dynamics>(d: &D) {
+fn check<D: Dynamics>(d: &D, m: &Mechanism) {
     let f = Source::paper().file;
-    let s = Reachability::new(&f.mechanism, &f.task)
-        .singular_location()
-        .unwrap();
-    let opt = BaseSolver::new(d, &f.mechanism, &f.task, Options::default());
+    let s = Reachability::new(m, &f.task).singular_location().unwrap();
+    let opt = BaseSolver::new(d, m, &f.task, Options::default());
     let r = opt.solve_at(s, None);
     assert_eq!(r.status.label(), "singular");
     let rep = r.report.expect("the rest-enforced solve at S");
@@ -39,6 +38,9 @@ fn check<D: Dynamics>(d: &D) {
             (v.tau[0] - lim.tau[0]).hypot(v.tau[1] - lim.tau[1]) / scale
         };
         let (far, near) = (err(inside[0]), err(inside[1]));
+        // Just inside, the arm bends to the side of its branch.
+        let bent = sample_at(d, &traj, s, t_end, inside[1]).theta[1];
+        assert!(bent * m.elbow > 0.0, "θ2 = {bent} on elbow {}", m.elbow);
         // The regular values approach the limit like O(t): ten times closer
         // for a ten times shorter time. (Much closer than 1e-3 s the float
         // rounding of S itself, θ2 ≈ 2e-8 at the end, takes over.)
@@ -53,14 +55,33 @@ fn check<D: Dynamics>(d: &D) {
     }
 }
 
+fn paper() -> Mechanism {
+    Source::paper().file.mechanism
+}
+
+fn negative() -> Mechanism {
+    Mechanism {
+        elbow: ELBOW_NEGATIVE,
+        ..paper()
+    }
+}
+
 #[test]
 fn generated_histories_at_s_are_finite_and_continuous() {
-    check(&GeneratedModel::for_mechanism(
-        &Source::paper().file.mechanism,
-    ));
+    check(&GeneratedModel::for_mechanism(&paper()), &paper());
 }
 
 #[test]
 fn handwritten_histories_at_s_are_finite_and_continuous() {
-    check(&Handwritten::new(Source::paper().file.mechanism));
+    check(&Handwritten::new(paper()), &paper());
+}
+
+#[test]
+fn generated_histories_at_s_on_the_negative_elbow_are_finite_and_continuous() {
+    check(&GeneratedModel::for_mechanism(&negative()), &negative());
+}
+
+#[test]
+fn handwritten_histories_at_s_on_the_negative_elbow_are_finite_and_continuous() {
+    check(&Handwritten::new(negative()), &negative());
 }
