@@ -4,7 +4,8 @@
 use crate::error::Fault;
 use crate::schema::Raw;
 use crate::{
-    ArmLimits, Elbow, Geometry, Mechanism, ParamsFile, Task, MAX_SEGMENTS, MECHANISM_KEYS,
+    ArmLimits, Elbow, Geometry, Mechanism, ParamsFile, Task, ELBOW_POSITIVE, MAX_SEGMENTS,
+    MECHANISM_KEYS, N_PARAMS,
 };
 
 /// Checks every field of `raw`; the first problem found is the error.
@@ -20,7 +21,7 @@ pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
     }
     let (a, d) = (&raw.arm, &raw.door);
     let c = &d.closer;
-    let values = [
+    let file_values: [f64; N_PARAMS - 1] = [
         a.l1,
         a.l2,
         a.m1,
@@ -43,7 +44,7 @@ pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
     // The bodies need positive numbers; a closer or friction may be absent.
     // The closer's spring rate may be negative (real closers' moment falls
     // as the door opens), as long as it never pulls the door open (below).
-    for (i, ((sec, key), v)) in MECHANISM_KEYS.iter().zip(values).enumerate() {
+    for (i, ((sec, key), v)) in MECHANISM_KEYS.iter().zip(file_values).enumerate() {
         let field = format!("{sec}.{key}");
         if i < 12 || *key == "friction_smoothing" {
             positive(&field, v)?;
@@ -53,7 +54,11 @@ pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
             non_negative(&field, v)?;
         }
     }
-    let mechanism = Mechanism::from_values(values);
+    // The elbow branch, the last key, is the file's string `arm.elbow`
+    // (below): the paper's until then.
+    let mut values = [ELBOW_POSITIVE; N_PARAMS];
+    values[..N_PARAMS - 1].copy_from_slice(&file_values);
+    let mut mechanism = Mechanism::from_values(values);
     for (field, com, len) in [
         ("arm.c1", mechanism.c1, mechanism.l1),
         ("arm.c2", mechanism.c2, mechanism.l2),
@@ -110,6 +115,12 @@ pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
                 "must be \"positive\" (θ2 ≥ 0, the paper's), \"negative\" or \"best\"",
             ))
         }
+    };
+    // "best" solves both, starting from the paper's.
+    mechanism.elbow = if elbow == Elbow::Negative {
+        crate::ELBOW_NEGATIVE
+    } else {
+        ELBOW_POSITIVE
     };
 
     let mut runtime: Vec<String> = Vec::new();
