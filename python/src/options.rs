@@ -30,6 +30,9 @@ impl Limits<'_> {
             door_stop: self.door_stop,
             ..Options::for_file(&model.source.file)
         };
+        if let Some(why) = o.conflict() {
+            return Err(value_error(format!("door_stop=False: {why}")));
+        }
         if let Some(f) = self.fmax {
             if !(f.is_finite() && f > 0.0) {
                 return Err(value_error(format!(

@@ -129,7 +129,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
     ) -> Option<Integral> {
         let traj = self.map.trajectory(phi);
         let window = self.reach.phi_window(&base);
-        let d = self.dynamics;
+        let d = self.dynamics();
         let mut f = |t: &[f64], out: &mut [f64]| -> bool {
             for (tc, oc) in t.chunks(LANES).zip(out.chunks_mut(LANES)) {
                 let s: [DoorState; LANES] = std::array::from_fn(|l| {
@@ -249,6 +249,10 @@ impl<D: Dynamics> BaseSolver<'_, D> {
     /// checked against. None where the base is not usable or the motion
     /// has no finite torque.
     pub fn dense_of(&self, base: Base, report: &SolveReport) -> Option<(f64, f64)> {
+        let me = self.branch(door_params::Elbow::of_sign(report.elbow));
+        if !std::ptr::eq(me, self) {
+            return me.dense_of(base, report);
+        }
         let Reach::Usable {
             margins, interior, ..
         } = self.reach.check(&base)
@@ -280,7 +284,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         };
         let g = |t: f64| {
             let e = traj.eval(t);
-            let lt = self.dynamics.limit_terms(&[e[0], e[1], e[2]], &base);
+            let lt = self.dynamics().limit_terms(&[e[0], e[1], e[2]], &base);
             let f0 = lt.door.abs() / limit.l3;
             lt.along.abs() - (limit.fmax * limit.fmax - f0 * f0).max(0.0).sqrt()
         };

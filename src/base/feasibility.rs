@@ -106,7 +106,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
             )
         };
         let go = |bounds: Option<Bounds<'_>>| {
-            solve(self.dynamics, base, window, &setup, solver, warm, bounds)
+            solve(self.dynamics(), base, window, &setup, solver, warm, bounds)
         };
         let stop_first = stop.is_some() && !self.free_door;
         if !stop_first {

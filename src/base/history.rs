@@ -8,6 +8,7 @@ use crate::dynamics::{Base, Dynamics, Sample};
 use crate::limits::force::lever;
 use crate::limits::ForceLimit;
 use crate::motion::Trajectory;
+use crate::numerics::golden_max;
 use crate::singular::one_sided::stretched_limit;
 
 /// Relative stretch below which an end counts as singular for its limit.
@@ -21,6 +22,9 @@ pub struct Instant {
     pub phi: [f64; 3],
     pub tau: Option<[f64; 2]>,
     pub force: Option<[f64; 2]>,
+    /// θ, θ̇ and θ̈ (θ1 in the world frame, wrapped to (−π, π]).
+    #[serde(skip)]
+    pub joints: Option<[[f64; 2]; 3]>,
 }
 
 /// φ⁽⁴⁾ at t = 0 (`end` false) or t = T (`end` true).
@@ -140,11 +144,16 @@ impl<'a, D: Dynamics> Instants<'a, D> {
             }
         }
         let finite = |v: [f64; 2]| v.iter().all(|x| x.is_finite()).then_some(v);
+        let joints = [s.theta, s.theta_d, s.theta_dd];
         Instant {
             t,
             phi,
             tau: finite(s.tau),
             force: finite(s.force),
+            joints: joints
+                .iter()
+                .all(|v| finite(*v).is_some())
+                .then_some(joints),
         }
     }
 
@@ -159,7 +168,7 @@ impl<'a, D: Dynamics> Instants<'a, D> {
             let (v0, t0) = peak?;
             let (lo, hi) = ((t0 - dt).max(0.0), (t0 + dt).min(self.duration));
             let g = |t: f64| f(&self.at(t)).unwrap_or(f64::NEG_INFINITY);
-            let (t, v) = golden_max(&g, lo, hi);
+            let (t, v) = golden_max(&g, lo, hi, 1e-12);
             Some(if v > v0 { (v, t) } else { (v0, t0) })
         };
         let norm = |i: &Instant| i.force.map(|f| f[0].hypot(f[1]));
@@ -178,44 +187,6 @@ impl<'a, D: Dynamics> Instants<'a, D> {
             joints,
         }
     }
-}
-
-/// The maximiser of `f` on [lo, hi] (unimodal there) and its value.
-pub(crate) fn golden_max(f: &dyn Fn(f64) -> f64, lo: f64, hi: f64) -> (f64, f64) {
-    golden_max_to(f, lo, hi, 1e-12)
-}
-
-/// [`golden_max`] to a bracket of `tol`·(1 + |hi|).
-pub(crate) fn golden_max_to(f: &dyn Fn(f64) -> f64, lo: f64, hi: f64, tol: f64) -> (f64, f64) {
-    let r = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut a, mut b) = (lo, hi);
-    let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
-    let (mut fc, mut fd) = (f(c), f(d));
-    for _ in 0..80 {
-        if fc > fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - r * (b - a);
-            fc = f(c);
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + r * (b - a);
-            fd = f(d);
-        }
-        if b - a < tol * (1.0 + hi.abs()) {
-            break;
-        }
-    }
-    // The ends too: a peak at t = 0 or T is not interior.
-    [(c, fc), (d, fd), (lo, f(lo)), (hi, f(hi))]
-        .into_iter()
-        .fold(
-            (c, f64::NEG_INFINITY),
-            |best, p| if p.1 > best.1 { p } else { best },
-        )
 }
 
 /// Peaks over a history: max ‖F‖, max |τ_i|, and where.
@@ -258,23 +229,40 @@ pub fn peaks(h: &[Instant]) -> Peaks {
     }
 }
 
-/// CSV text: t, φ, φ̇, φ̈, τ1, τ2, F1, F2; an empty field where no finite
-/// value exists.
+/// CSV text: t, φ, φ̇, φ̈, τ1, τ2, F1, F2, then the joints θ1, θ2, θ̇1, θ̇2,
+/// θ̈1, θ̈2 (θ1 unwrapped along the history, so it has no 2π jumps); an
+/// empty field where no finite value exists.
 pub fn to_csv(h: &[Instant]) -> String {
-    let mut out = String::from("t,phi,phi_d,phi_dd,tau1,tau2,F1,F2\n");
+    let mut out = String::from(
+        "t,phi,phi_d,phi_dd,tau1,tau2,F1,F2,theta1,theta2,theta1_d,theta2_d,theta1_dd,theta2_dd\n",
+    );
     let pair = |v: Option<[f64; 2]>| match v {
         Some([a, b]) => format!("{a:.12e},{b:.12e}"),
         None => ",".to_owned(),
     };
+    let mut turns = 0.0;
+    let mut last: Option<f64> = None;
     for i in h {
+        let joints = i.joints.map(|[th, th_d, th_dd]| {
+            let tau = std::f64::consts::TAU;
+            if let Some(prev) = last {
+                turns += ((prev - th[0]) / tau).round();
+            }
+            last = Some(th[0]);
+            [[th[0] + turns * tau, th[1]], th_d, th_dd]
+        });
+        let joint = |k: usize| pair(joints.map(|j| j[k]));
         out.push_str(&format!(
-            "{:.12e},{:.12e},{:.12e},{:.12e},{},{}\n",
+            "{:.12e},{:.12e},{:.12e},{:.12e},{},{},{},{},{}\n",
             i.t,
             i.phi[0],
             i.phi[1],
             i.phi[2],
             pair(i.tau),
-            pair(i.force)
+            pair(i.force),
+            joint(0),
+            joint(1),
+            joint(2)
         ));
     }
     out

@@ -23,7 +23,9 @@ pub mod status;
 mod torque;
 mod verdict;
 
-use door_params::{ArmLimits, Elbow, Geometry, Mechanism, ParamsFile, Task};
+use door_params::{
+    ArmLimits, Elbow, Geometry, Mechanism, ParamsFile, Task, ELBOW_NEGATIVE, ELBOW_POSITIVE,
+};
 
 use crate::dynamics::reach::Reachability;
 use crate::dynamics::{Base, Dynamics};
@@ -96,6 +98,18 @@ impl Default for Options {
 }
 
 impl Options {
+    /// Why these options cannot run together, if they cannot.
+    pub fn conflict(&self) -> Option<String> {
+        if self.geometry.is_some() && !self.door_stop {
+            return Some(
+                "the door stop cannot be turned off with geometry: the clearance is checked \
+                 over φ ∈ [0, φ_T], which only the stop keeps the door within"
+                    .to_owned(),
+            );
+        }
+        None
+    }
+
     /// The defaults with the params file's arm limits, geometry and elbow.
     pub fn for_file(file: &ParamsFile) -> Self {
         Options {
@@ -167,7 +181,7 @@ impl BaseResult {
 /// set. Cheap to share across threads: it holds the model by reference and
 /// immutable tables.
 pub struct BaseSolver<'a, D: Dynamics> {
-    dynamics: &'a D,
+    dynamics: Held<'a, D>,
     opts: Options,
     reach: Reachability,
     map: SplineMap,
@@ -188,13 +202,62 @@ pub struct BaseSolver<'a, D: Dynamics> {
     checks: Vec<Box<dyn BaseCheck>>,
     /// The sign of θ2 on the branch solved.
     elbow: f64,
+    /// With `elbow = "best"`: the solver of the mirrored branch, whose
+    /// results compete with this one's.
+    other: Option<Box<BaseSolver<'a, D>>>,
+}
+
+/// The evaluator a solver runs: the caller's, or its copy on another
+/// elbow branch.
+enum Held<'a, D> {
+    Borrowed(&'a D),
+    Owned(D),
+}
+
+impl<D> std::ops::Deref for Held<'_, D> {
+    type Target = D;
+    fn deref(&self) -> &D {
+        match self {
+            Held::Borrowed(d) => d,
+            Held::Owned(d) => d,
+        }
+    }
 }
 
 use feasibility::Feasibility;
 pub use verdict::{STOP_SAMPLES, VERIFY_SAMPLES, VERIFY_SLACK};
 
 impl<'a, D: Dynamics> BaseSolver<'a, D> {
+    /// The solver for `dynamics` on the elbow branch `opts.elbow` asks for
+    /// (with "best", this branch, the paper's, and a second solver for the
+    /// mirrored one).
     pub fn new(dynamics: &'a D, mech: &Mechanism, task: &Task, opts: Options) -> Self {
+        let sign = match opts.elbow {
+            Elbow::Negative => ELBOW_NEGATIVE,
+            Elbow::Positive | Elbow::Best => ELBOW_POSITIVE,
+        };
+        let held = if dynamics.elbow() == sign {
+            Held::Borrowed(dynamics)
+        } else {
+            Held::Owned(dynamics.on_branch(sign))
+        };
+        let mut solver = Self::on_branch(held, &Mechanism { elbow: sign, ..*mech }, task, opts);
+        if opts.elbow == Elbow::Best {
+            let mirrored = Options {
+                elbow: Elbow::Negative,
+                ..opts
+            };
+            let mech = Mechanism {
+                elbow: ELBOW_NEGATIVE,
+                ..*mech
+            };
+            let d = Held::Owned(dynamics.on_branch(ELBOW_NEGATIVE));
+            solver.other = Some(Box::new(Self::on_branch(d, &mech, task, mirrored)));
+        }
+        solver
+    }
+
+    fn on_branch(dynamics: Held<'a, D>, mech: &Mechanism, task: &Task, opts: Options) -> Self {
         let map = SplineMap::new(task);
         let free = Subspace::new(&map, opts.kind, RestEnds::NONE)
             .expect("no rest conditions: always feasible");
@@ -243,7 +306,18 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
             bounds,
             rest_bounds,
             checks,
-            elbow: 1.0,
+            elbow: mech.elbow,
+            other: None,
+        }
+    }
+
+    /// The solver of the branch `elbow` (this one, or the mirrored one of
+    /// an `elbow = "best"` solver): the one whose model a result of that
+    /// branch must be sampled with.
+    pub fn branch(&self, elbow: Elbow) -> &Self {
+        match &self.other {
+            Some(o) if Elbow::of_sign(self.elbow) != elbow => o,
+            _ => self,
         }
     }
 
@@ -276,7 +350,7 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
         &self.map
     }
     pub fn dynamics(&self) -> &D {
-        self.dynamics
+        &self.dynamics
     }
     /// The motion of a report (Φ in physical units).
     pub fn trajectory(&self, phi: &[f64]) -> Trajectory {

@@ -2,6 +2,8 @@
 //! continuous refinement of the base.
 
 use crate::cost::Cost;
+use door_params::Elbow;
+
 use crate::dynamics::{Base, Dynamics};
 use crate::motion::{NodeMaps, Rule};
 use crate::solve::{Coordinates, SolveReport};
@@ -13,6 +15,10 @@ impl<D: Dynamics> BaseSolver<'_, D> {
     /// with the rule the base itself would use. None where the base is not
     /// usable or the motion leaves the reachable window there.
     pub fn base_partials(&self, base: Base, report: &SolveReport) -> Option<(f64, [f64; 2])> {
+        let me = self.branch(Elbow::of_sign(report.elbow));
+        if !std::ptr::eq(me, self) {
+            return me.base_partials(base, report);
+        }
         if report.x.len() != self.free.dim() {
             return None;
         }
@@ -35,7 +41,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         let mut s = vec![0.0; coords.n_knots + 1];
         coords.to_y(&report.x, &mut y, &mut s);
         Cost {
-            kernel: self.dynamics,
+            kernel: self.dynamics(),
             base,
             maps,
             window,

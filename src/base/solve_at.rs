@@ -106,7 +106,20 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         Ok(facts)
     }
 
+    /// The base on this branch, and with `elbow = "best"` on the mirrored
+    /// one too: the better of the two (see [`better`]).
     pub(super) fn solve_at_with(&self, base: Base, start: Start<'_>) -> BaseResult {
+        let mut r = self.solve_branch(base, start);
+        if let Some(rep) = r.report.as_mut() {
+            rep.elbow = self.elbow;
+        }
+        match &self.other {
+            Some(o) => better(r, o.solve_at_with(base, start)),
+            None => r,
+        }
+    }
+
+    fn solve_branch(&self, base: Base, start: Start<'_>) -> BaseResult {
         let result = |status, cost, report, nodes| BaseResult {
             x: base[0],
             y: base[1],
@@ -225,6 +238,47 @@ pub(super) enum Start<'a> {
     /// The cubic, a few structured starts and these (y) of a sweep's
     /// continuation.
     Continued(&'a [&'a [f64]]),
+}
+
+/// The better of one base's results on the two elbow branches: the lower
+/// `ok` cost; with neither `ok`, the one that got further than the checks
+/// before any solve, the first on a tie, its reason naming the other's.
+fn better(a: BaseResult, b: BaseResult) -> BaseResult {
+    let ok = |r: &BaseResult| r.cost.filter(|_| r.status.is_ok());
+    match (ok(&a), ok(&b)) {
+        (Some(x), Some(y)) => {
+            if y < x {
+                b
+            } else {
+                a
+            }
+        }
+        (Some(_), None) => a,
+        (None, Some(_)) => b,
+        (None, None) => {
+            let ruled_out = |r: &BaseResult| {
+                matches!(
+                    r.status,
+                    PointStatus::Unreachable { .. }
+                        | PointStatus::Collides { .. }
+                        | PointStatus::OutOfRange { .. }
+                )
+            };
+            let (mut kept, other) = if ruled_out(&a) && !ruled_out(&b) {
+                (b, a)
+            } else {
+                (a, b)
+            };
+            if !matches!(kept.status, PointStatus::Unreachable { .. }) {
+                kept.status.append_reason(&format!(
+                    "; on the {} elbow: {}",
+                    other.elbow.name(),
+                    other.status
+                ));
+            }
+            kept
+        }
+    }
 }
 
 /// The status of a base that a check ruled out.

@@ -32,6 +32,7 @@ impl SolvedMotion {
             (Some(rep), true) => rep,
             _ => return Err(format!("there is no solved motion ({})", r.status.label())),
         };
+        let opt = opt.branch(r.elbow);
         let d = opt.dynamics();
         let fmax = opt.options().fmax;
         let traj = opt.trajectory(&rep.phi);

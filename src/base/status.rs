@@ -113,6 +113,20 @@ impl PointStatus {
         }
     }
 
+    /// Adds `extra` to the reason (nothing for `ok`).
+    pub fn append_reason(&mut self, extra: &str) {
+        match self {
+            PointStatus::Ok => {}
+            PointStatus::Unreachable { reason }
+            | PointStatus::OutOfRange { reason, .. }
+            | PointStatus::Collides { reason, .. }
+            | PointStatus::Singular { reason, .. }
+            | PointStatus::Infeasible { reason, .. }
+            | PointStatus::Unresolved { reason, .. }
+            | PointStatus::Failed { reason } => reason.push_str(extra),
+        }
+    }
+
     pub fn is_ok(&self) -> bool {
         matches!(self, PointStatus::Ok)
     }

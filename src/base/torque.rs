@@ -102,12 +102,12 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         let scan = (SCAN_PER_PIECE * self.map.segments()) + 1;
         let maxima = |y: &[f64]| -> Option<Vec<LocalMax>> {
             let traj = traj_of(y);
-            let at = Instants::new(self.dynamics, &traj, base, duration, fmax);
+            let at = Instants::new(self.dynamics(), &traj, base, duration, fmax);
             local_maxima(&at, duration, scan, max)
         };
         let window = self.reach.phi_window(&base);
         let cost = Cost {
-            kernel: self.dynamics,
+            kernel: self.dynamics(),
             base,
             maps: setup.maps,
             window,
@@ -155,7 +155,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         };
         let verified = |r: &SolveReport| {
             let traj = self.map.trajectory(&r.phi);
-            peak(self.dynamics, &traj, base, duration, fmax, max)
+            peak(self.dynamics(), &traj, base, duration, fmax, max)
         };
         // The unlimited optimum within the limits: nothing to do.
         if verdict.is_usable() {
@@ -230,7 +230,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
             }),
         };
         let mut limited = solve(
-            self.dynamics,
+            self.dynamics(),
             base,
             window,
             setup,

@@ -57,9 +57,9 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         for t in times {
             let e = traj.eval(t);
             let s = [e[0], e[1], e[2]];
-            let free = sample_at(self.dynamics, &traj, base, duration, t);
-            let u = lever(&self.dynamics.jacobian(&free.theta), s[0]);
-            let k3 = self.dynamics.door_load(&s);
+            let free = sample_at(self.dynamics(), &traj, base, duration, t);
+            let u = lever(&self.dynamics().jacobian(&free.theta), s[0]);
+            let k3 = self.dynamics().door_load(&s);
             let (lim, _) = l.apply_value(s[0], &free, u, k3);
             let f = lim.force[0].hypot(lim.force[1]);
             if !f.is_finite() {

@@ -112,6 +112,9 @@ impl Setup {
     pub fn apply(&mut self, a: &SolveArgs) -> CmdResult {
         self.options.fmax = check_fmax(a.fmax.as_deref())?;
         self.options.door_stop = !a.no_door_stop;
+        if let Some(why) = self.options.conflict() {
+            return Err(usage(anyhow!("--no-door-stop: {why}")));
+        }
         if let Some(t) = &a.tau_max {
             let parts: Vec<&str> = t.split(',').collect();
             let vals: Vec<Option<f64>> = parts

@@ -4,13 +4,13 @@
 //! enum (one `match`, no trait objects), so a new params file needs no
 //! change here.
 
-use door_params::Mechanism;
+use door_params::{Mechanism, N_PARAMS};
 use generated::math::Lanes;
 use generated::Model;
 
 use super::wide::{wide, Wide};
 use super::{
-    Base, DoorState, FourthDerivativeTerms, Joints, Kernel, LimitTerms, Mechanics, Sample,
+    Base, DoorState, FourthDerivativeTerms, Joints, Kernel, LimitTerms, Mechanics, OnBranch, Sample,
     SampleGrad, TorqueForce, TorqueGrad, TorqueGradLanes, LANES,
 };
 
@@ -18,6 +18,8 @@ use super::{
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GeneratedModel {
     model: Model,
+    /// The mechanism's values, to select again on another branch.
+    values: [f64; N_PARAMS],
 }
 
 impl GeneratedModel {
@@ -27,6 +29,7 @@ impl GeneratedModel {
     pub fn for_mechanism(m: &Mechanism) -> GeneratedModel {
         GeneratedModel {
             model: Model::select(&m.values()),
+            values: m.values(),
         }
     }
 
@@ -34,6 +37,7 @@ impl GeneratedModel {
     pub fn generic(m: &Mechanism) -> GeneratedModel {
         GeneratedModel {
             model: Model::generic(&m.values()),
+            values: m.values(),
         }
     }
 
@@ -175,6 +179,20 @@ impl Kernel for GeneratedModel {
             door: k.door.0[l],
             d_door: row(k.d_door, l),
         })
+    }
+}
+
+impl OnBranch for GeneratedModel {
+    fn on_branch(&self, elbow: f64) -> Self {
+        let m = Mechanism {
+            elbow,
+            ..Mechanism::from_values(self.values)
+        };
+        if self.model.is_folded() {
+            GeneratedModel::for_mechanism(&m)
+        } else {
+            GeneratedModel::generic(&m)
+        }
     }
 }
 

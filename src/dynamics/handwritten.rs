@@ -276,6 +276,12 @@ impl Kernel for Handwritten {
     }
 }
 
+impl super::OnBranch for Handwritten {
+    fn on_branch(&self, elbow: f64) -> Self {
+        Handwritten::new(Mechanism { elbow, ..self.m })
+    }
+}
+
 impl Mechanics for Handwritten {
     fn arm_lengths(&self) -> [f64; 3] {
         [self.m.l1, self.m.l2, self.m.l3]

@@ -158,6 +158,12 @@ pub trait Mechanics: Sync + Send {
     fn door_load(&self, s: &DoorState) -> f64;
 }
 
-/// Both traits: a whole evaluator.
-pub trait Dynamics: Kernel + Mechanics {}
-impl<T: Kernel + Mechanics> Dynamics for T {}
+/// The same evaluator on another elbow branch.
+pub trait OnBranch: Sized {
+    /// This evaluator with the elbow branch of sign `elbow` (±1).
+    fn on_branch(&self, elbow: f64) -> Self;
+}
+
+/// The three traits: a whole evaluator.
+pub trait Dynamics: Kernel + Mechanics + OnBranch {}
+impl<T: Kernel + Mechanics + OnBranch> Dynamics for T {}

@@ -89,9 +89,12 @@ impl BaseCheck for JointRanges {
     fn check(&self, base: Base, elbow: f64, facts: &mut BaseFacts) -> Result<(), Rejection> {
         let arm = &self.arm;
         let fixed = (!self.heading_any).then_some(arm.base_heading);
-        debug_assert!(elbow > 0.0, "joint ranges on the mirrored elbow: not yet");
-        let c = joints::check(&self.mech, &self.task, &base, arm, fixed)
-            .map_err(Rejection::OutOfRange)?;
+        let mech = Mechanism {
+            elbow,
+            ..self.mech
+        };
+        let c =
+            joints::check(&mech, &self.task, &base, arm, fixed).map_err(Rejection::OutOfRange)?;
         facts.heading = c.heading;
         facts.heading_used = c.heading.map(|iv| {
             if self.heading_any {

@@ -9,7 +9,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use crate::motion::spline::dot;
-use crate::solve::line_search::backtrack;
+use crate::numerics::line_search::backtrack;
 
 /// Hard rows lo_j < a_j·y + b_j < hi_j (a side may be infinite).
 #[derive(Clone, Debug, Default)]

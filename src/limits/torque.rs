@@ -16,7 +16,8 @@
 
 use serde::Serialize;
 
-use crate::base::history::{golden_max_to, Instants};
+use crate::base::history::Instants;
+use crate::numerics::golden_max;
 use crate::cost::Cost;
 use crate::dynamics::{Base, Dynamics, Kernel};
 use crate::motion::quadrature::Rule;
@@ -77,7 +78,7 @@ pub fn local_maxima<D: Dynamics>(
             let (lo, hi) = ((t0 - dt).max(0.0), (t0 + dt).min(duration));
             let g = |t: f64| ratio(t, k).unwrap_or(f64::NEG_INFINITY);
             // 1e-8 s in t: the value is flat to second order there.
-            let (t, r) = golden_max_to(&g, lo, hi, 1e-8);
+            let (t, r) = golden_max(&g, lo, hi, 1e-8);
             out.push(if r > v { (t, k, r) } else { (t0, k, v) });
         }
     }

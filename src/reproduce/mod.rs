@@ -208,7 +208,7 @@ fn histories_at<D: Dynamics>(
 ) -> Option<(Trajectory, Vec<Instant>)> {
     let rep = b.report.as_ref()?;
     let traj = opt.trajectory(&rep.phi);
-    let h = history(opt.dynamics(), &traj, b.base(), duration, SAMPLES);
+    let h = history(opt.branch(b.elbow).dynamics(), &traj, b.base(), duration, SAMPLES);
     Some((traj, h))
 }
 

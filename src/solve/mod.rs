@@ -13,7 +13,6 @@
 
 pub mod barrier;
 pub mod coords;
-pub mod line_search;
 pub mod precondition;
 pub mod quasi_newton;
 
@@ -128,6 +127,10 @@ pub struct SolveReport {
     /// the quadrature beyond the base's own rule, which J is over.
     #[serde(skip)]
     pub rule: Option<Vec<(f64, f64, usize)>>,
+    /// The elbow branch of the model it was solved with (the caller sets
+    /// it where it chose one).
+    #[serde(skip)]
+    pub elbow: f64,
 }
 
 /// How a reported J compares with the dense integral of its own motion.
@@ -325,6 +328,7 @@ pub fn solve<K: Kernel>(
         starts: None,
         check: None,
         rule: None,
+        elbow: 1.0,
     };
 
     let (x0, j0) = start_point(&cost, &coords, setup, start, bound.as_ref(), &y_of);

@@ -1,5 +1,5 @@
 //! The one quasi-Newton loop of the crate: dense BFGS with the Armijo
-//! backtracking line search of [`super::line_search`]. It serves the free
+//! backtracking line search of [`crate::numerics::line_search`]. It serves the free
 //! motion solve, the barrier stages of a limited solve and the continuous
 //! refinement of the base alike.
 //!
@@ -15,7 +15,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::line_search::backtrack;
+use crate::numerics::line_search::backtrack;
 
 /// What the loop minimises.
 pub trait Objective {

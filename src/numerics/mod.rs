@@ -1,6 +1,8 @@
-//! The scalar loops every stage shares, one copy each: golden-section
-//! search for a maximum and bisection for the last point of a segment
-//! where a condition holds.
+//! The loops every stage shares, one copy each: golden-section search for
+//! a maximum, bisection for the first point of a segment where a
+//! condition holds, and the backtracking line search ([`line_search`]).
+
+pub mod line_search;
 
 /// The maximiser of `f` on [lo, hi] (unimodal there) and its value, to a
 /// bracket of `tol`·(1 + |hi|); the ends count too (a peak at t = 0 or T
