@@ -72,17 +72,19 @@ pub fn run(model: &Model, options: Options, spec: GridSpec, refined: bool) -> Py
         let mut points = Vec::with_capacity(nx * ny);
         let mut cost = Vec::with_capacity(nx * ny);
         let mut status = Vec::with_capacity(nx * ny);
-        solve_rows(&opt, &spec, &GridOptions::default(), None, |_, row| {
-            for p in &row {
-                summary.add(p);
+        let mut best = None;
+        solve_rows(&opt, &spec, &GridOptions::default(), None, |j, row| {
+            for (i, p) in row.iter().enumerate() {
+                if summary.add(j * nx + i, p) {
+                    best = Some(p.clone());
+                }
                 points.push(p.point_json());
                 cost.push(p.cost.filter(|_| p.status.is_ok()).unwrap_or(f64::NAN));
                 status.push(p.status.label());
             }
         })
         .map_err(value_error)?;
-        let best = summary.best.as_ref();
-        let refined = match (refined, best) {
+        let refined = match (refined, best.as_ref()) {
             (true, Some(b)) => refine(&opt, b, &RefineOptions::default()).ok(),
             _ => None,
         };

@@ -69,15 +69,20 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
         let tick = || bar.inc(1);
         let start = Instant::now();
         let mut summary = GridSummary::default();
+        // The best point itself, to refine from (the summary keeps its place).
+        let mut best = None;
+        let nx = spec.shape().map_err(usage)?.0;
         let stdout = std::io::stdout();
         let mut out = std::io::BufWriter::new(stdout.lock());
         let mut first = true;
         if a.json {
             let _ = write!(out, "{{\"points\":[");
         }
-        solve_rows(&opt, &spec, &GridOptions::default(), Some(&tick), |_, row| {
-            for p in &row {
-                summary.add(p);
+        solve_rows(&opt, &spec, &GridOptions::default(), Some(&tick), |j, row| {
+            for (i, p) in row.iter().enumerate() {
+                if summary.add(j * nx + i, p) {
+                    best = Some(p.clone());
+                }
                 if a.json {
                     let sep = if first { "" } else { "," };
                     first = false;
@@ -87,7 +92,6 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
         })
         .map_err(usage)?;
         bar.finish_and_clear();
-        let best = summary.best.clone();
         let refined = match (a.refine, &best) {
             (true, Some(b)) => refine(&opt, b, &RefineOptions::default()).ok(),
             _ => None,
@@ -133,12 +137,12 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
                     b[0], b[1]
                 );
             }
-            match &best {
+            match &summary.best {
                 Some(b) => {
                     let _ = writeln!(
                         out,
                         "best grid point: ({:.4}, {:.4}) m, J = {:.6} N^2 m^2 s",
-                        b.x, b.y, b.cost.unwrap_or(f64::NAN)
+                        b.x, b.y, b.cost
                     );
                 }
                 None => {

@@ -8,14 +8,13 @@ use anyhow::{anyhow, Context};
 use serde_json::{json, Value};
 
 use door::base::{BaseResult, BaseSolver, PointStatus};
-use door::dynamics::evaluator::Evaluator;
 use door::dynamics::{Base, Dynamics};
 use door::figures::{Door, FigureSet};
-use door::search::{refine, GridSpec, RefineOptions, Refined, LARGE_GRID};
+use door::search::{refine, GridSpec, GridSummary, RefineOptions, Refined, LARGE_GRID};
 use door::sweep::figures::{robust_map, sweep_figure};
 use door::sweep::{
-    load_scenarios, nominal_index, refine_robust, sweep_grid, Robust, RobustKind, Scenario,
-    ScenarioGrid, Vary,
+    load_scenarios, nominal_index, refine_robust_sweep, sweep_grid, Robust, RobustKind, Scenario,
+    ScenarioGrid, ScenarioJson, SweepJson, Vary,
 };
 
 use super::args::{Common, GridArgs, OptimizeArgs, SolveArgs, VaryArgs};
@@ -63,34 +62,6 @@ fn load(c: &Common, v: &VaryArgs, solve: &SolveArgs) -> Result<Sweep, Failure> {
     })
 }
 
-/// Runs `$body` with `$models: Vec<&D>`, every scenario's evaluator.
-macro_rules! with_models {
-    ($setups:expr, $models:ident => $body:expr) => {
-        match $setups.first().map(|s| &s.evaluator) {
-            Some(Evaluator::Handwritten(_)) => {
-                let $models: Vec<_> = $setups
-                    .iter()
-                    .filter_map(|s| match &s.evaluator {
-                        Evaluator::Handwritten(h) => Some(h),
-                        _ => None,
-                    })
-                    .collect();
-                $body
-            }
-            _ => {
-                let $models: Vec<_> = $setups
-                    .iter()
-                    .filter_map(|s| match &s.evaluator {
-                        Evaluator::Generated(g) => Some(g),
-                        _ => None,
-                    })
-                    .collect();
-                $body
-            }
-        }
-    };
-}
-
 fn solvers<'a, D: Dynamics>(models: &[&'a D], setups: &[Setup]) -> Vec<BaseSolver<'a, D>> {
     models
         .iter()
@@ -107,15 +78,6 @@ fn values_json(s: &Scenario) -> Value {
         s.values
             .iter()
             .map(|(k, v)| (k.clone(), json!(v)))
-            .collect(),
-    )
-}
-
-fn counts_json(g: &door::search::GridResult) -> Value {
-    Value::Object(
-        PointStatus::LABELS
-            .iter()
-            .map(|l| ((*l).to_owned(), json!(g.count(l))))
             .collect(),
     )
 }
@@ -141,7 +103,7 @@ pub fn grid(c: &Common, a: &GridArgs, spec: GridSpec, n: usize) -> CmdResult {
     let sw = load(c, &a.vary, &a.solve)?;
     let count = sw.scenarios.len();
     let total = n.saturating_mul(count);
-    with_models!(&sw.setups, models => {
+    door::with_evaluators!(sw.setups.iter().map(|s| &s.evaluator), models => {
         let solvers = solvers(&models, &sw.setups);
         if !a.yes {
             let est = estimate_seconds(&solvers[0], &spec, total);
@@ -170,20 +132,13 @@ pub fn grid(c: &Common, a: &GridArgs, spec: GridSpec, n: usize) -> CmdResult {
         let rob = robust.map(|k| Robust::new(k, &grids));
         let rob_refined = match (&rob, a.refine) {
             (Some(r), true) => r.best.and_then(|k| {
-                // Regret against each scenario's refined optimum (else its
-                // grid best), so that the refined ratios stay at least 1.
-                let optima: Option<Vec<f64>> = r
-                    .optima
-                    .iter()
-                    .zip(&refined)
-                    .map(|(o, rf)| rf.as_ref().map(|rf| rf.cost).or(*o))
-                    .collect();
                 let warms: Vec<Option<Vec<f64>>> = grids
                     .iter()
                     .map(|g| g.grid.points[k].report.as_ref().map(|rep| rep.phi.clone()))
                     .collect();
-                let p = &r.points[k];
-                refine_robust(&solvers, r.kind, &optima?, [p.x, p.y], &warms, spec.step)
+                let optima: Vec<Option<f64>> =
+                    refined.iter().map(|rf| rf.as_ref().map(|rf| rf.cost)).collect();
+                refine_robust_sweep(&solvers, r, &optima, &warms, spec.step)
             }),
             _ => None,
         };
@@ -351,73 +306,44 @@ impl Outcome<'_> {
     }
 
     fn json(&self, points: bool) -> Value {
-        let scenarios: Vec<Value> = self
-            .sw
-            .scenarios
+        let summaries: Vec<GridSummary> = self
+            .grids
             .iter()
-            .zip(self.grids)
-            .zip(self.sw.setups.iter().zip(self.refined))
-            .map(|((sc, g), (setup, refd))| {
-                let mut v = json!({
-                    "values": values_json(sc),
-                    "params": setup.source.origin,
-                    "evaluator": setup.evaluator_name(),
-                    "best": g.grid.best().map(|b| json!({"x": b.x, "y": b.y, "cost": b.cost})),
-                    "refined": refd.as_ref().map(|r| json!({"x": r.x, "y": r.y, "cost": r.cost,
-                        "iterations": r.iterations, "stop": r.stop})),
-                    "counts": counts_json(&g.grid),
-                    "singular_location": g.singular_location,
-                    "continued": g.continued,
-                    "elapsed_s": g.elapsed_s,
-                });
-                if points {
-                    v["points"] =
-                        Value::Array(g.grid.points.iter().map(BaseResult::point_json).collect());
-                }
-                v
-            })
+            .map(|g| GridSummary::of(&g.grid))
             .collect();
-        let mut v = self.sw.nominal.run_json();
-        v["vary"] = json!(self.sw.varies);
-        v["grid"] = json!({"x": [self.spec.x.0, self.spec.x.1], "y": [self.spec.y.0, self.spec.y.1],
-                           "step": self.spec.step, "points": self.n});
-        v["scenarios"] = Value::Array(scenarios);
-        v["robust"] = match self.robust {
-            None => Value::Null,
-            Some(r) => {
-                let nominal = self.sw.nominal_at.and_then(|k| {
-                    let nb = self.grids[k].grid.best?;
-                    let p = &r.points[nb];
-                    Some(json!({"scenario": k, "x": p.x, "y": p.y, "score": p.score, "works": p.works}))
-                });
-                let mut o = json!({
-                    "kind": r.kind,
-                    "works_everywhere": r.works_everywhere(),
-                    "base": r.best().map(|b| json!({"x": b.x, "y": b.y, "score": b.score,
-                        "costs": b.costs, "optima": r.optima,
-                        "ratios": b.costs.iter().zip(&r.optima).map(|(c, o)| match (c, o) {
-                            (Some(c), Some(o)) => Some(c / o),
-                            _ => None,
-                        }).collect::<Vec<_>>()})),
-                    "nominal": nominal,
-                    "refined": self.robust_refined,
-                });
-                if points {
-                    o["points"] = Value::Array(
-                        r.points
-                            .iter()
-                            .map(|p| {
-                                json!({"x": p.x, "y": p.y,
-                        "score": p.score, "works": p.works})
-                            })
-                            .collect(),
-                    );
-                }
-                o
-            }
-        };
-        v["elapsed_s"] = json!(self.elapsed);
-        v
+        let point_lists: Vec<Option<Vec<Value>>> = self
+            .grids
+            .iter()
+            .map(|g| points.then(|| g.grid.points.iter().map(BaseResult::point_json).collect()))
+            .collect();
+        SweepJson {
+            run: self.sw.nominal.run_json(),
+            varies: &self.sw.varies,
+            spec: self.spec,
+            n: self.n,
+            scenarios: (0..self.grids.len())
+                .map(|k| {
+                    let (g, setup) = (&self.grids[k], &self.sw.setups[k]);
+                    ScenarioJson {
+                        scenario: &self.sw.scenarios[k],
+                        origin: &setup.source.origin,
+                        evaluator: setup.evaluator_name(),
+                        summary: &summaries[k],
+                        refined: self.refined[k].as_ref(),
+                        singular_location: g.singular_location,
+                        continued: g.continued,
+                        elapsed_s: g.elapsed_s,
+                        points: point_lists[k].as_deref(),
+                    }
+                })
+                .collect(),
+            robust: self.robust,
+            nominal_at: self.sw.nominal_at,
+            robust_refined: self.robust_refined,
+            points,
+            elapsed_s: self.elapsed,
+        }
+        .to_json()
     }
 
     fn plot(&self, dir: &Path) -> Result<(), Failure> {
@@ -496,7 +422,7 @@ pub fn optimize(c: &Common, a: &OptimizeArgs, base: Base) -> CmdResult {
         )));
     }
     let sw = load(c, &a.vary, &a.solve)?;
-    with_models!(&sw.setups, models => {
+    door::with_evaluators!(sw.setups.iter().map(|s| &s.evaluator), models => {
         let solvers = solvers(&models, &sw.setups);
         let start = Instant::now();
         let mut results: Vec<BaseResult> = Vec::with_capacity(solvers.len());

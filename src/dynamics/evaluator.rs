@@ -40,3 +40,39 @@ macro_rules! with_evaluator {
         }
     };
 }
+
+/// Runs `$body` with `$models: Vec<&D>`, the concrete evaluators of `$evs`
+/// (anything iterating over `&Evaluator`, all of one kind, as a sweep's
+/// scenarios are: each picks its own generated module, or all run the
+/// hand-written one).
+#[macro_export]
+macro_rules! with_evaluators {
+    ($evs:expr, $models:ident => $body:expr) => {{
+        use $crate::dynamics::evaluator::Evaluator as Ev;
+        let evs: Vec<&Ev> = $evs.into_iter().collect();
+        match evs.first() {
+            Some(Ev::Handwritten(_)) => {
+                let $models: Vec<_> = evs
+                    .iter()
+                    .filter_map(|e| match e {
+                        Ev::Handwritten(h) => Some(h),
+                        _ => None,
+                    })
+                    .collect();
+                assert_eq!($models.len(), evs.len(), "evaluators of one kind");
+                $body
+            }
+            _ => {
+                let $models: Vec<_> = evs
+                    .iter()
+                    .filter_map(|e| match e {
+                        Ev::Generated(g) => Some(g),
+                        _ => None,
+                    })
+                    .collect();
+                assert_eq!($models.len(), evs.len(), "evaluators of one kind");
+                $body
+            }
+        }
+    }};
+}

@@ -3,7 +3,14 @@
 //! Points are x_min + iΔ (by index, so no drift); the far end is included
 //! when it lands on the grid to within 1e−9 Δ. Rows run in parallel; along
 //! a row each solve is warm-started from its neighbour, so results do not
-//! depend on the number of threads.
+//! depend on the number of threads, and any range of rows solved on its
+//! own ([`solve_row_range`], a shard on another machine) gives exactly
+//! those rows of the whole grid. [`GridSummary`] is plain data that merges
+//! shard by shard into exactly the summary of the whole grid.
+
+use std::collections::BTreeMap;
+use std::ops::Range;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use rayon::prelude::*;
 
@@ -67,6 +74,15 @@ pub enum GridError {
         step: f64,
         points: f64,
     },
+    #[error("rows {start}..{end} are not a range of the grid's {rows} rows (0..{rows})")]
+    Rows {
+        start: usize,
+        end: usize,
+        rows: usize,
+    },
+    /// [`Watch::stop`] was set: the run ended early and its rows are not kept.
+    #[error("interrupted")]
+    Interrupted,
 }
 
 impl GridSpec {
@@ -195,6 +211,33 @@ impl Default for GridOptions {
 /// A progress callback: called once per finished point, from any thread.
 pub type Progress<'p> = &'p (dyn Fn() + Sync);
 
+/// A long grid watched from outside: `tick` after every solved point
+/// (from any thread), and `stop`, read before every solve: once it is set
+/// no new solve starts, and the run ends with [`GridError::Interrupted`]
+/// (a front end's Ctrl-C; a solve already running finishes first).
+#[derive(Clone, Copy, Default)]
+pub struct Watch<'a> {
+    pub tick: Option<Progress<'a>>,
+    pub stop: Option<&'a AtomicBool>,
+}
+
+impl<'a> Watch<'a> {
+    /// Progress only, never stopped.
+    pub fn ticking(tick: Option<Progress<'a>>) -> Watch<'a> {
+        Watch { tick, stop: None }
+    }
+
+    fn stopped(&self) -> bool {
+        self.stop.is_some_and(|s| s.load(Ordering::Relaxed))
+    }
+
+    fn tick(&self) {
+        if let Some(t) = self.tick {
+            t();
+        }
+    }
+}
+
 /// A solved point's motion (`report.x`), to warm-start another solve.
 fn solution(p: &BaseResult) -> Option<&[f64]> {
     match p.status.is_ok() {
@@ -211,33 +254,46 @@ fn motion(p: &BaseResult) -> Option<&[f64]> {
     }
 }
 
-/// One row of the grid, each solve warm-started from its left neighbour
-/// (and, in a sweep, continued from the same point of `parent`, the grid
-/// of a neighbouring scenario).
+/// Row `j` of the grid, each solve warm-started from its left neighbour
+/// (and, in a sweep, continued from the same point of `parent`, this row
+/// of a neighbouring scenario's grid). Every grid, row range and shard
+/// solves its rows here, so they cannot drift apart. None once stopped.
 fn solve_row<D: Dynamics>(
     opt: &BaseSolver<'_, D>,
     spec: &GridSpec,
     gopts: &GridOptions,
-    progress: Option<Progress<'_>>,
+    watch: Watch<'_>,
     j: usize,
     nx: usize,
     parent: Option<&[BaseResult]>,
-) -> Vec<BaseResult> {
+) -> Option<Vec<BaseResult>> {
     let mut row: Vec<BaseResult> = Vec::with_capacity(nx);
     for i in 0..nx {
+        if watch.stopped() {
+            return None;
+        }
         let left = row.last().filter(|_| gopts.warm_start).and_then(solution);
         let r = match parent {
             None => opt.solve_at(spec.point(i, j), left),
-            Some(par) => {
-                opt.solve_at_continued(spec.point(i, j), motion(&par[j * nx + i]), row.last())
-            }
+            Some(par) => opt.solve_at_continued(spec.point(i, j), motion(&par[i]), row.last()),
         };
-        if let Some(p) = progress {
-            p();
-        }
+        watch.tick();
         row.push(r);
     }
-    row
+    Some(row)
+}
+
+/// Checks that `rows` is a range of the grid's rows; returns (nx, ny).
+fn check_rows(spec: &GridSpec, rows: &Range<usize>) -> Result<(usize, usize), GridError> {
+    let (nx, ny) = spec.shape()?;
+    if rows.start > rows.end || rows.end > ny {
+        return Err(GridError::Rows {
+            start: rows.start,
+            end: rows.end,
+            rows: ny,
+        });
+    }
+    Ok((nx, ny))
 }
 
 /// Solves the grid in chunks of rows (the rows of a chunk in parallel) and
@@ -248,20 +304,70 @@ pub fn solve_rows<D: Dynamics>(
     spec: &GridSpec,
     gopts: &GridOptions,
     progress: Option<Progress<'_>>,
+    on_row: impl FnMut(usize, Vec<BaseResult>),
+) -> Result<(), GridError> {
+    let (_, ny) = spec.shape()?;
+    solve_rows_watched(opt, spec, 0..ny, gopts, Watch::ticking(progress), on_row)
+}
+
+/// [`solve_rows`] for the rows `rows` of the grid only (a shard: exactly
+/// those rows of the whole grid), watched by `watch`.
+pub fn solve_rows_watched<D: Dynamics>(
+    opt: &BaseSolver<'_, D>,
+    spec: &GridSpec,
+    rows: Range<usize>,
+    gopts: &GridOptions,
+    watch: Watch<'_>,
     mut on_row: impl FnMut(usize, Vec<BaseResult>),
 ) -> Result<(), GridError> {
-    let (nx, ny) = spec.shape()?;
+    let (nx, _) = check_rows(spec, &rows)?;
     let chunk = 4 * rayon::current_num_threads().max(1);
-    for start in (0..ny).step_by(chunk) {
-        let rows: Vec<Vec<BaseResult>> = (start..(start + chunk).min(ny))
+    for start in rows.clone().step_by(chunk) {
+        let solved: Option<Vec<Vec<BaseResult>>> = (start..(start + chunk).min(rows.end))
             .into_par_iter()
-            .map(|j| solve_row(opt, spec, gopts, progress, j, nx, None))
+            .map(|j| solve_row(opt, spec, gopts, watch, j, nx, None))
             .collect();
-        for (k, row) in rows.into_iter().enumerate() {
+        let solved = solved.ok_or(GridError::Interrupted)?;
+        for (k, row) in solved.into_iter().enumerate() {
             on_row(start + k, row);
         }
     }
     Ok(())
+}
+
+/// The rows `rows` of the grid, all in parallel, row by row; with
+/// `parent` (the same rows of a neighbouring scenario's grid, row by row)
+/// each solve is continued from the parent's point (see
+/// [`BaseSolver::solve_at_continued`]).
+pub fn solve_row_range<D: Dynamics>(
+    opt: &BaseSolver<'_, D>,
+    spec: &GridSpec,
+    rows: Range<usize>,
+    parent: Option<&[BaseResult]>,
+    watch: Watch<'_>,
+) -> Result<Vec<BaseResult>, GridError> {
+    let (nx, _) = check_rows(spec, &rows)?;
+    if let Some(par) = parent {
+        assert_eq!(
+            par.len(),
+            rows.len() * nx,
+            "a continuation needs the same rows"
+        );
+    }
+    let gopts = GridOptions::default();
+    let first = rows.start;
+    let solved: Option<Vec<Vec<BaseResult>>> = rows
+        .into_par_iter()
+        .map(|j| {
+            let par = parent.map(|p| &p[(j - first) * nx..(j - first + 1) * nx]);
+            solve_row(opt, spec, &gopts, watch, j, nx, par)
+        })
+        .collect();
+    Ok(solved
+        .ok_or(GridError::Interrupted)?
+        .into_iter()
+        .flatten()
+        .collect())
 }
 
 /// Solves every point of the grid and keeps them all.
@@ -290,14 +396,15 @@ pub fn solve_grid_continued<D: Dynamics>(
     parent: &GridResult,
     progress: Option<Progress<'_>>,
 ) -> Result<GridResult, GridError> {
-    let (nx, ny) = spec.shape()?;
+    let (_, ny) = spec.shape()?;
     assert_eq!(parent.spec, *spec, "a continuation needs the same grid");
-    let gopts = GridOptions::default();
-    let rows: Vec<Vec<BaseResult>> = (0..ny)
-        .into_par_iter()
-        .map(|j| solve_row(opt, spec, &gopts, progress, j, nx, Some(&parent.points)))
-        .collect();
-    let points: Vec<BaseResult> = rows.into_iter().flatten().collect();
+    let points = solve_row_range(
+        opt,
+        spec,
+        0..ny,
+        Some(&parent.points),
+        Watch::ticking(progress),
+    )?;
     let best = best_index(&points);
     Ok(GridResult {
         spec: *spec,
@@ -306,13 +413,25 @@ pub fn solve_grid_continued<D: Dynamics>(
     })
 }
 
+/// The best `ok` point of a grid: its index (row by row, in the whole
+/// grid), where, and its cost.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct GridBest {
+    pub index: usize,
+    pub x: f64,
+    pub y: f64,
+    pub cost: f64,
+}
+
 /// What a grid found without keeping its points: status counts and the
-/// best `ok` point.
-#[derive(Clone, Debug, Default)]
+/// best `ok` point. Plain data (serde both ways), so that the summaries of
+/// row shards solved apart [`merge`](GridSummary::merge), in row order,
+/// into exactly the whole grid's.
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct GridSummary {
-    /// Points per status label, in the order first seen.
-    pub counts: Vec<(&'static str, usize)>,
-    pub best: Option<BaseResult>,
+    /// Points per status label (labels with no point are absent).
+    pub counts: BTreeMap<String, usize>,
+    pub best: Option<GridBest>,
     /// With torque limits: the least torque scale s and where.
     pub least_torque: Option<(f64, [f64; 2])>,
     /// The lowest rest-enforced cost at a singular point, and where (never
@@ -320,50 +439,76 @@ pub struct GridSummary {
     pub lowest_rest: Option<(f64, [f64; 2])>,
 }
 
-impl GridSummary {
-    /// Adds one point; ties keep the earlier best.
-    pub fn add(&mut self, p: &BaseResult) {
-        if let Some(s) = p.torque.map(|t| t.scale).filter(|s| s.is_finite()) {
-            if self.least_torque.is_none_or(|(b, _)| s < b) {
-                self.least_torque = Some((s, p.base()));
-            }
+/// `later` replaces `best` only when strictly lower, so that ties keep the
+/// earlier point (in grid order) however the grid was split.
+fn keep_lower<T: Copy>(best: &mut Option<(f64, T)>, later: Option<(f64, T)>) -> bool {
+    match later {
+        Some((c, at)) if best.is_none_or(|(b, _)| c < b) => {
+            *best = Some((c, at));
+            true
         }
+        _ => false,
+    }
+}
+
+impl GridSummary {
+    /// Adds point `index` (row by row in the whole grid); true when it is
+    /// the new best (a front end that refines keeps that point). Ties keep
+    /// the earlier best.
+    pub fn add(&mut self, index: usize, p: &BaseResult) -> bool {
+        let torque = p.torque.map(|t| t.scale).filter(|s| s.is_finite());
+        keep_lower(&mut self.least_torque, torque.map(|s| (s, p.base())));
         if let PointStatus::Singular {
             rest_cost: Some(c), ..
         } = &p.status
         {
-            if self.lowest_rest.is_none_or(|(b, _)| *c < b) {
-                self.lowest_rest = Some((*c, p.base()));
-            }
+            keep_lower(&mut self.lowest_rest, Some((*c, p.base())));
         }
-        let label = p.status.label();
-        match self.counts.iter_mut().find(|(l, _)| *l == label) {
-            Some((_, n)) => *n += 1,
-            None => self.counts.push((label, 1)),
+        *self.counts.entry(p.status.label().to_owned()).or_default() += 1;
+        let ok = p.cost.filter(|_| p.status.is_ok());
+        self.merge_best(ok.map(|cost| GridBest {
+            index,
+            x: p.x,
+            y: p.y,
+            cost,
+        }))
+    }
+
+    fn merge_best(&mut self, later: Option<GridBest>) -> bool {
+        let mut best = self.best.map(|b| (b.cost, b));
+        let better = keep_lower(&mut best, later.map(|b| (b.cost, b)));
+        self.best = best.map(|(_, b)| b);
+        better
+    }
+
+    /// The summary of this grid's points followed by `later`'s (the next
+    /// rows): exactly what adding them one by one gives.
+    pub fn merge(&mut self, later: &GridSummary) {
+        for (label, n) in &later.counts {
+            *self.counts.entry(label.clone()).or_default() += n;
         }
-        if let (true, Some(c)) = (p.status.is_ok(), p.cost) {
-            if self
-                .best
-                .as_ref()
-                .and_then(|b| b.cost)
-                .is_none_or(|b| c < b)
-            {
-                self.best = Some(p.clone());
-            }
+        self.merge_best(later.best);
+        keep_lower(&mut self.least_torque, later.least_torque);
+        keep_lower(&mut self.lowest_rest, later.lowest_rest);
+    }
+
+    /// The summary of a solved grid.
+    pub fn of(grid: &GridResult) -> GridSummary {
+        let mut s = GridSummary::default();
+        for (k, p) in grid.points.iter().enumerate() {
+            s.add(k, p);
         }
+        s
     }
 
     /// Points with this status label.
     pub fn count(&self, label: &str) -> usize {
-        self.counts
-            .iter()
-            .find(|(l, _)| *l == label)
-            .map_or(0, |(_, n)| *n)
+        self.counts.get(label).copied().unwrap_or(0)
     }
 
     /// All points.
     pub fn total(&self) -> usize {
-        self.counts.iter().map(|(_, n)| n).sum()
+        self.counts.values().sum()
     }
 }
 

@@ -9,8 +9,8 @@ pub mod refine;
 
 pub use coarse_to_fine::{coarse_to_fine, fine_spec};
 pub use grid::{
-    solve_grid, solve_grid_continued, solve_rows, GridError, GridOptions, GridResult, GridSpec,
-    GridSummary, LARGE_GRID,
+    solve_grid, solve_grid_continued, solve_row_range, solve_rows, solve_rows_watched, GridBest,
+    GridError, GridOptions, GridResult, GridSpec, GridSummary, Watch, LARGE_GRID,
 };
 pub use json::grid_json;
 pub use refine::{refine, RefineOptions, RefineStop, Refined};

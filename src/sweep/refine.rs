@@ -114,3 +114,25 @@ pub fn refine_robust<D: Dynamics>(
             .load(std::sync::atomic::Ordering::Relaxed),
     })
 }
+
+/// The robust refinement of a solved sweep, from its robust grid point:
+/// regret is taken against each scenario's refined optimum where it has
+/// one (`refined_optima[s]`, else its grid best), so that the refined
+/// ratios stay at least 1; `warms[s]` is scenario s's motion Φ at the
+/// robust grid point. None without a robust point.
+pub fn refine_robust_sweep<D: Dynamics>(
+    solvers: &[BaseSolver<'_, D>],
+    robust: &super::Robust,
+    refined_optima: &[Option<f64>],
+    warms: &[Option<Vec<f64>>],
+    step: f64,
+) -> Option<RobustRefined> {
+    let p = robust.best()?;
+    let optima: Option<Vec<f64>> = robust
+        .optima
+        .iter()
+        .zip(refined_optima)
+        .map(|(o, rf)| rf.or(*o))
+        .collect();
+    refine_robust(solvers, robust.kind, &optima?, [p.x, p.y], warms, step)
+}

@@ -4,6 +4,7 @@
 
 use serde::Serialize;
 
+use crate::dynamics::Base;
 use crate::search::GridResult;
 
 /// How the scenarios' costs at one base make its score.
@@ -95,28 +96,46 @@ impl Robust {
             .iter()
             .map(|g| g.best().and_then(|b| b.cost))
             .collect();
+        let bases: Vec<Base> = grids
+            .first()
+            .map_or(Vec::new(), |g| g.points.iter().map(|p| p.base()).collect());
+        let costs: Vec<Vec<Option<f64>>> = grids
+            .iter()
+            .map(|g| {
+                g.points
+                    .iter()
+                    .map(|p| p.cost.filter(|_| p.status.is_ok()))
+                    .collect()
+            })
+            .collect();
+        Robust::from_costs(kind, &bases, &costs, optima)
+    }
+
+    /// Scores every base from plain data (a sweep merged from shards):
+    /// `bases` row by row, `costs[s][k]` scenario s's J at base k (None
+    /// where it is not `ok` there), `optima[s]` its best on the grid.
+    pub fn from_costs(
+        kind: RobustKind,
+        bases: &[Base],
+        costs: &[Vec<Option<f64>>],
+        optima: Vec<Option<f64>>,
+    ) -> Robust {
         // No score anywhere when some scenario has no optimum.
         let all_optima: Option<Vec<f64>> = optima.iter().copied().collect();
-        let n = grids.first().map_or(0, |g| g.points.len());
-        let points: Vec<RobustPoint> = (0..n)
-            .map(|k| {
-                let costs: Vec<Option<f64>> = grids
-                    .iter()
-                    .map(|g| {
-                        let p = &g.points[k];
-                        p.cost.filter(|_| p.status.is_ok())
-                    })
-                    .collect();
+        let points: Vec<RobustPoint> = bases
+            .iter()
+            .enumerate()
+            .map(|(k, b)| {
+                let costs: Vec<Option<f64>> = costs.iter().map(|c| c[k]).collect();
                 let works = costs.iter().flatten().count();
                 let all: Option<Vec<f64>> = costs.iter().copied().collect();
                 let score = match (all, &all_optima) {
                     (Some(c), Some(o)) => Some(kind.score(&c, o)),
                     _ => None,
                 };
-                let p = &grids[0].points[k];
                 RobustPoint {
-                    x: p.x,
-                    y: p.y,
+                    x: b[0],
+                    y: b[1],
                     score,
                     works,
                     costs,

@@ -2,17 +2,16 @@
 //! continuation: a scenario starts each base's solve from its parent
 //! scenario's solution there (and from its left neighbour's).
 
+use std::ops::Range;
 use std::path::Path;
 use std::time::Instant;
 
 use door_params::{Set, Source};
 
-use crate::base::{BaseSolver, Options};
+use crate::base::{BaseResult, BaseSolver, Options};
 use crate::dynamics::{Base, Dynamics};
-use crate::search::grid::Progress;
-use crate::search::{
-    solve_grid, solve_grid_continued, GridError, GridOptions, GridResult, GridSpec,
-};
+use crate::search::grid::{best_index, Progress};
+use crate::search::{solve_row_range, GridError, GridResult, GridSpec, Watch};
 
 use super::vary::{scenarios, InertiaScale, Scenario, Vary};
 
@@ -82,6 +81,19 @@ pub fn scenario_solvers<'a, D: Dynamics>(
         .collect()
 }
 
+/// The scenario each continues from: its parent, where both have the same
+/// task (the motion coordinates match).
+fn continued_from<D: Dynamics>(
+    solvers: &[BaseSolver<'_, D>],
+    scenarios: &[Scenario],
+) -> Vec<Option<usize>> {
+    solvers
+        .iter()
+        .zip(scenarios)
+        .map(|(opt, s)| s.parent.filter(|&p| solvers[p].task() == opt.task()))
+        .collect()
+}
+
 /// Solves `spec` for every scenario, `solvers[k]` being scenario k's, in
 /// order (a parent always comes first); a scenario continues from its
 /// parent where both have the same task (the motion coordinates match).
@@ -91,23 +103,90 @@ pub fn sweep_grid<D: Dynamics>(
     spec: &GridSpec,
     progress: Option<Progress<'_>>,
 ) -> Result<Vec<ScenarioGrid>, GridError> {
-    let mut out: Vec<ScenarioGrid> = Vec::with_capacity(scenarios.len());
-    for (opt, s) in solvers.iter().zip(scenarios) {
+    let (_, ny) = spec.shape()?;
+    let rows = sweep_rows(
+        solvers,
+        scenarios,
+        spec,
+        0..ny,
+        None,
+        Watch::ticking(progress),
+    )?;
+    Ok(rows
+        .into_iter()
+        .zip(solvers)
+        .map(|(r, opt)| {
+            let r = r.expect("every scenario is solved");
+            let best = best_index(&r.points);
+            ScenarioGrid {
+                grid: GridResult {
+                    spec: *spec,
+                    points: r.points,
+                    best,
+                },
+                singular_location: opt.reachability().singular_location(),
+                continued: r.continued,
+                elapsed_s: r.elapsed_s,
+            }
+        })
+        .collect())
+}
+
+/// Rows of one scenario's grid ([`sweep_rows`]).
+#[derive(Clone, Debug)]
+pub struct ScenarioRows {
+    /// The points of the rows, row by row.
+    pub points: Vec<BaseResult>,
+    /// Whether they were continued from the parent scenario's.
+    pub continued: bool,
+    pub elapsed_s: f64,
+}
+
+/// The rows `rows` of `spec` for every scenario (as [`sweep_grid`] solves
+/// them, so a sweep split by rows into shards gives exactly the whole
+/// sweep's points), or only for those with `want[k]` and the scenarios
+/// they continue from (None for the others). The continuation runs from a
+/// parent's point to the same point of its child, so it stays inside
+/// the rows.
+pub fn sweep_rows<D: Dynamics>(
+    solvers: &[BaseSolver<'_, D>],
+    scenarios: &[Scenario],
+    spec: &GridSpec,
+    rows: Range<usize>,
+    want: Option<&[bool]>,
+    watch: Watch<'_>,
+) -> Result<Vec<Option<ScenarioRows>>, GridError> {
+    let from = continued_from(solvers, scenarios);
+    let mut need: Vec<bool> = match want {
+        Some(w) => w.to_vec(),
+        None => vec![true; solvers.len()],
+    };
+    // Parents come first, so one pass from the end marks every ancestor.
+    for k in (0..need.len()).rev() {
+        if let (true, Some(p)) = (need[k], from[k]) {
+            need[p] = true;
+        }
+    }
+    let mut out: Vec<Option<ScenarioRows>> = Vec::with_capacity(solvers.len());
+    for (k, opt) in solvers.iter().enumerate() {
+        if !need[k] {
+            out.push(None);
+            continue;
+        }
         let start = Instant::now();
-        let parent = s
-            .parent
-            .filter(|&p| solvers[p].task() == opt.task())
-            .map(|p| &out[p].grid);
-        let grid = match parent {
-            None => solve_grid(opt, spec, &GridOptions::default(), progress)?,
-            Some(par) => solve_grid_continued(opt, spec, par, progress)?,
-        };
-        out.push(ScenarioGrid {
-            grid,
-            singular_location: opt.reachability().singular_location(),
+        let parent = from[k].map(|p| {
+            out[p]
+                .as_ref()
+                .expect("a parent is solved before its child")
+                .points
+                .as_slice()
+        });
+        let points = solve_row_range(opt, spec, rows.clone(), parent, watch)?;
+        out.push(Some(ScenarioRows {
+            points,
             continued: parent.is_some(),
             elapsed_s: start.elapsed().as_secs_f64(),
-        });
+        }));
     }
     Ok(out)
 }

@@ -41,5 +41,6 @@ mod reach;
 mod remarks_physics;
 mod robustness_props;
 mod search_grid;
+mod shards;
 mod singular_histories;
 mod sweep;
