@@ -13,7 +13,7 @@ mod validate;
 use std::path::Path;
 
 pub use error::ParamsError;
-pub use table::parse_table;
+pub use table::{parse_table, parse_table_with};
 /// The TOML crate the tables of [`parse_table`] and
 /// [`ParamsFile::to_table`] come from.
 pub use toml;

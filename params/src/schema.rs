@@ -89,10 +89,20 @@ pub(crate) fn read_with(text: &str, sets: &[(String, toml::Value)]) -> Result<Ra
     let mut table: toml::Table = text
         .parse()
         .map_err(|e: toml::de::Error| Fault::Toml(e.message().to_owned()))?;
+    put_sets(&mut table, sets)?;
+    read_table(table)
+}
+
+/// Puts `sets` ("section.key", value) over a parsed table, as if the file
+/// said so.
+pub(crate) fn put_sets(
+    table: &mut toml::Table,
+    sets: &[(String, toml::Value)],
+) -> Result<(), Fault> {
     for (key, value) in sets {
         let mut parts: Vec<&str> = key.split('.').collect();
         let last = parts.pop().unwrap_or_default();
-        let mut t = &mut table;
+        let mut t = &mut *table;
         for p in parts {
             let entry = t
                 .entry(p.to_owned())
@@ -104,7 +114,7 @@ pub(crate) fn read_with(text: &str, sets: &[(String, toml::Value)]) -> Result<Ra
         }
         t.insert(last.to_owned(), value.clone());
     }
-    read_table(table)
+    Ok(())
 }
 
 /// Reads an already parsed table (a file's, or one a front end built).

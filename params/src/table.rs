@@ -6,13 +6,26 @@ use std::path::Path;
 
 use toml::{Table, Value};
 
-use crate::{schema, validate, ParamsError, ParamsFile};
+use crate::{schema, validate, ParamsError, ParamsFile, Set};
 
 /// Reads and validates a table shaped like a params file; `label` stands
 /// for the file's name in errors.
 pub fn parse_table(table: Table, label: &Path) -> Result<ParamsFile, ParamsError> {
     let raw = schema::read_table(table).map_err(|e| e.at(label))?;
     validate::validate(raw).map_err(|e| e.at(label))
+}
+
+/// [`parse_table`] with `sets` put over the table first, exactly as
+/// [`parse_with`](crate::parse_with) puts them over a file's text (the
+/// Python package's `Model.with_set` and its sweeps' scenarios).
+pub fn parse_table_with(
+    mut table: Table,
+    label: &Path,
+    sets: &[Set],
+) -> Result<ParamsFile, ParamsError> {
+    let values: Vec<(String, Value)> = sets.iter().map(|s| (s.key.clone(), s.toml())).collect();
+    schema::put_sets(&mut table, &values).map_err(|e| e.at(label))?;
+    parse_table(table, label)
 }
 
 impl ParamsFile {

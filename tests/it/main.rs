@@ -37,6 +37,7 @@ mod optim_gradient;
 mod optim_paper;
 mod optim_quadrature;
 mod optim_spline;
+mod params_sets;
 mod reach;
 mod remarks_physics;
 mod robustness_props;
