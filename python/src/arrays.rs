@@ -6,7 +6,7 @@
 
 use std::borrow::Cow;
 
-use numpy::ndarray::{ArrayD, ArrayViewD, IxDyn};
+use numpy::ndarray::{ArrayD, ArrayViewD, Dimension, IxDyn};
 use numpy::{AllowTypeChange, IntoPyArray, PyArrayLikeDyn};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
@@ -80,6 +80,15 @@ fn broadcast<'a>(what: &str, inputs: &[Input<'a>]) -> PyResult<Broadcast<'a>> {
                     listed.join(", ")
                 )));
             }
+        }
+    }
+    // A NaN or an infinity in gives no number out: refuse it, naming where.
+    for (name, a, _) in inputs {
+        if let Some((at, v)) = a.indexed_iter().find(|(_, v)| !v.is_finite()) {
+            return Err(value_error(format!(
+                "{what}: {name} is {v} at index {}; need finite numbers",
+                shape_text(at.slice())
+            )));
         }
     }
     let n = shape.iter().product();

@@ -1,22 +1,14 @@
-//! `Model.grid`: the base-location grid search, as `door-opt grid`, and
-//! its result object (arrays for plotting, the CLI's JSON for the rest).
+//! The results of `Model.grid` and `Model.sweep` (and of a plan's merge):
+//! arrays for plotting, the CLI's JSON for the rest. Both pickle.
 
-use std::time::Instant;
-
-use numpy::ndarray::Array2;
+use numpy::ndarray::{Array2, Array3};
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
-use serde_json::{json, Value};
-
-use door::base::{merge_json, BaseSolver, Options};
-use door::dynamics::Kernel;
-use door::search::{
-    grid_json, refine, solve_rows, GridOptions, GridSpec, GridSummary, RefineOptions, LARGE_GRID,
-};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
 
 use crate::guard::value_error;
-use crate::model::Model;
-use crate::options::range_arg;
+use crate::job::{Finished, Loaded, Rows};
 
 /// A JSON value as Python objects (through `json.loads`, so every float
 /// comes back bit for bit).
@@ -24,22 +16,54 @@ pub fn json_to_py<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>
     py.import("json")?.call_method1("loads", (v.to_string(),))
 }
 
-/// The grid of `x`, `y` and `step`, checked (and counted) before anything
-/// runs.
-pub fn spec(x: &[f64], y: &[f64], step: f64, yes: bool) -> PyResult<GridSpec> {
-    let spec = GridSpec {
-        x: range_arg("x", x)?,
-        y: range_arg("y", y)?,
-        step,
-    };
-    let n = spec.count().map_err(value_error)?;
-    if n > LARGE_GRID && !yes {
-        return Err(value_error(format!(
-            "this grid has {n} points, more than the {LARGE_GRID} allowed without yes=True; \
-             use a coarser step or a smaller region, or pass yes=True to run it anyway"
-        )));
+/// What a result holds, as plain data (its pickled state).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Solved {
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    /// One per scenario (one for a grid).
+    pub rows: Vec<Rows>,
+    pub elapsed_s: f64,
+    pub json: Value,
+}
+
+impl Solved {
+    pub fn new(l: &Loaded, f: Finished) -> Solved {
+        Solved {
+            x: (0..l.nx).map(|i| l.spec.point(i, 0)[0]).collect(),
+            y: (0..l.ny).map(|j| l.spec.point(0, j)[1]).collect(),
+            rows: f.rows,
+            elapsed_s: f.elapsed_s,
+            json: f.json,
+        }
     }
-    Ok(spec)
+
+    fn state(&self) -> PyResult<String> {
+        serde_json::to_string(self).map_err(value_error)
+    }
+
+    fn restore(state: &str) -> PyResult<Solved> {
+        serde_json::from_str(state).map_err(value_error)
+    }
+
+    fn costs(&self) -> Vec<f64> {
+        self.rows
+            .iter()
+            .flat_map(|r| r.cost.iter().map(|c| c.unwrap_or(f64::NAN)))
+            .collect()
+    }
+
+    fn statuses<'py>(&self, py: Python<'py>, nested: bool) -> PyResult<Bound<'py, PyAny>> {
+        let nx = self.x.len().max(1);
+        let grid = |r: &Rows| -> Vec<Vec<String>> {
+            r.status.chunks(nx).map(<[String]>::to_vec).collect()
+        };
+        let np = py.import("numpy")?;
+        match nested {
+            false => np.call_method1("array", (grid(&self.rows[0]),)),
+            true => np.call_method1("array", (self.rows.iter().map(grid).collect::<Vec<_>>(),)),
+        }
+    }
 }
 
 /// A solved grid (`Model.grid`).
@@ -51,55 +75,14 @@ pub fn spec(x: &[f64], y: &[f64], step: f64, yes: bool) -> PyResult<GridSpec> {
 /// `door-opt grid --json` prints.
 #[pyclass(frozen, module = "door_opt")]
 pub struct GridResult {
-    x: Vec<f64>,
-    y: Vec<f64>,
-    cost: Vec<f64>,
-    status: Vec<&'static str>,
-    /// Seconds the grid (and its refinement) took.
-    #[pyo3(get)]
-    elapsed_s: f64,
-    json: Value,
+    pub solved: Solved,
 }
 
-/// Solves every point (rows in parallel), then refines from the best.
-pub fn run(model: &Model, options: Options, spec: GridSpec, refined: bool) -> PyResult<GridResult> {
-    let file = &model.source.file;
-    let (nx, ny) = spec.shape().map_err(value_error)?;
-    door::with_evaluator!(&model.evaluator, d => {
-        let opt = BaseSolver::new(d, &file.mechanism, &file.task, options);
-        let start = Instant::now();
-        let mut summary = GridSummary::default();
-        let mut points = Vec::with_capacity(nx * ny);
-        let mut cost = Vec::with_capacity(nx * ny);
-        let mut status = Vec::with_capacity(nx * ny);
-        let mut best = None;
-        solve_rows(&opt, &spec, &GridOptions::default(), None, |j, row| {
-            for (i, p) in row.iter().enumerate() {
-                if summary.add(j * nx + i, p) {
-                    best = Some(p.clone());
-                }
-                points.push(p.point_json());
-                cost.push(p.cost.filter(|_| p.status.is_ok()).unwrap_or(f64::NAN));
-                status.push(p.status.label());
-            }
-        })
-        .map_err(value_error)?;
-        let refined = match (refined, best.as_ref()) {
-            (true, Some(b)) => refine(&opt, b, &RefineOptions::default()).ok(),
-            _ => None,
-        };
-        let elapsed_s = start.elapsed().as_secs_f64();
-        let mut json = json!({"points": points});
-        merge_json(&mut json, options.run_json(&model.source, &d.name()));
-        merge_json(&mut json, grid_json(&summary, refined.as_ref(), &spec, opt.min_fmax(), elapsed_s));
-        Ok(GridResult {
-            x: (0..nx).map(|i| spec.point(i, 0)[0]).collect(),
-            y: (0..ny).map(|j| spec.point(0, j)[1]).collect(),
-            cost,
-            status,
-            elapsed_s,
-            json,
-        })
+/// `GridResult` from its pickled state.
+#[pyfunction]
+pub fn _restore_grid(state: &str) -> PyResult<GridResult> {
+    Ok(GridResult {
+        solved: Solved::restore(state)?,
     })
 }
 
@@ -108,71 +91,229 @@ impl GridResult {
     /// The grid's x coordinates [m], (nx,).
     #[getter]
     fn x<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        self.x.clone().into_pyarray(py).into_any()
+        self.solved.x.clone().into_pyarray(py).into_any()
     }
 
     /// The grid's y coordinates [m], (ny,).
     #[getter]
     fn y<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
-        self.y.clone().into_pyarray(py).into_any()
+        self.solved.y.clone().into_pyarray(py).into_any()
     }
 
     /// J [N²m²s] at each base, (ny, nx); NaN where the status is not "ok".
     #[getter]
     fn cost<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let a = Array2::from_shape_vec((self.y.len(), self.x.len()), self.cost.clone())
-            .map_err(value_error)?;
+        let s = &self.solved;
+        let a = Array2::from_shape_vec((s.y.len(), s.x.len()), s.costs()).map_err(value_error)?;
         Ok(a.into_pyarray(py).into_any())
     }
 
     /// The status label at each base, (ny, nx), a numpy array of str.
     #[getter]
     fn status<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let rows: Vec<Vec<&str>> = self
-            .status
-            .chunks(self.x.len().max(1))
-            .map(<[&str]>::to_vec)
-            .collect();
-        py.import("numpy")?.call_method1("array", (rows,))
+        self.solved.statuses(py, false)
     }
 
     /// The best "ok" grid point: {"x", "y", "cost"}, or None.
     #[getter]
     fn best<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        json_to_py(py, &self.json["best"])
+        json_to_py(py, &self.solved.json["best"])
     }
 
     /// The continuous refinement from the best point (with `refine=True`):
     /// {"x", "y", "cost", "iterations", "stop", "grad_norm"}, or None.
     #[getter]
     fn refined<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        json_to_py(py, &self.json["refined"])
+        json_to_py(py, &self.solved.json["refined"])
     }
 
     /// Points per status label (every label, 0 where none).
     #[getter]
     fn counts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        json_to_py(py, &self.json["counts"])
+        json_to_py(py, &self.solved.json["counts"])
+    }
+
+    /// Seconds the grid (and its refinement) took; for a merged plan, the
+    /// shards' seconds added up.
+    #[getter]
+    fn elapsed_s(&self) -> f64 {
+        self.solved.elapsed_s
     }
 
     /// The object `door-opt grid --json` prints for the same model, grid
     /// and options (`elapsed_s` aside).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        json_to_py(py, &self.json)
+        json_to_py(py, &self.solved.json)
+    }
+
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
+        Ok((
+            py.import("door_opt")?.getattr("_restore_grid")?,
+            (self.solved.state()?,),
+        ))
     }
 
     fn __repr__(&self) -> String {
-        let best = &self.json["best"];
+        let s = &self.solved;
+        let best = &s.json["best"];
         format!(
             "GridResult({} x {} points, best={}, elapsed_s={:.3})",
-            self.x.len(),
-            self.y.len(),
+            s.x.len(),
+            s.y.len(),
             if best.is_null() {
                 "None".to_owned()
             } else {
                 best.to_string()
             },
-            self.elapsed_s
+            s.elapsed_s
+        )
+    }
+}
+
+/// A solved sweep (`Model.sweep`): every scenario on one grid, and with
+/// `robust` the one base for all of them.
+///
+/// `scenarios` lists each scenario's values ({"door.mass": 15.0, ...}),
+/// in order; `cost` and `status` are (scenarios, ny, nx); `best` and
+/// `refined` list each scenario's; `robust` is the robust placement (the
+/// `robust` object of the CLI's JSON) and `score` (ny, nx) its score at
+/// each base (NaN where a base does not work in every scenario).
+/// `to_dict()` is the object `door-opt grid --vary … --points --json`
+/// prints.
+#[pyclass(frozen, module = "door_opt")]
+pub struct SweepResult {
+    pub solved: Solved,
+}
+
+/// `SweepResult` from its pickled state.
+#[pyfunction]
+pub fn _restore_sweep(state: &str) -> PyResult<SweepResult> {
+    Ok(SweepResult {
+        solved: Solved::restore(state)?,
+    })
+}
+
+impl SweepResult {
+    fn each<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Bound<'py, PyAny>> {
+        let list: Vec<Value> = self
+            .scenarios_json()
+            .iter()
+            .map(|s| s[key].clone())
+            .collect();
+        json_to_py(py, &Value::Array(list))
+    }
+
+    fn scenarios_json(&self) -> &[Value] {
+        self.solved.json["scenarios"]
+            .as_array()
+            .map_or(&[], Vec::as_slice)
+    }
+}
+
+#[pymethods]
+impl SweepResult {
+    /// The grid's x coordinates [m], (nx,).
+    #[getter]
+    fn x<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        self.solved.x.clone().into_pyarray(py).into_any()
+    }
+
+    /// The grid's y coordinates [m], (ny,).
+    #[getter]
+    fn y<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        self.solved.y.clone().into_pyarray(py).into_any()
+    }
+
+    /// Each scenario's values: a list of {"section.key": value}.
+    #[getter]
+    fn scenarios<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.each(py, "values")
+    }
+
+    /// J [N²m²s], (scenarios, ny, nx); NaN where the status is not "ok".
+    #[getter]
+    fn cost<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let s = &self.solved;
+        let shape = (s.rows.len(), s.y.len(), s.x.len());
+        let a = Array3::from_shape_vec(shape, s.costs()).map_err(value_error)?;
+        Ok(a.into_pyarray(py).into_any())
+    }
+
+    /// The status labels, (scenarios, ny, nx).
+    #[getter]
+    fn status<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.solved.statuses(py, true)
+    }
+
+    /// Each scenario's best grid point {"x", "y", "cost"} (None where no
+    /// base works).
+    #[getter]
+    fn best<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.each(py, "best")
+    }
+
+    /// Each scenario's refined optimum (with `refine=True`), or None.
+    #[getter]
+    fn refined<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.each(py, "refined")
+    }
+
+    /// The robust placement: {"kind", "works_everywhere", "base",
+    /// "nominal", "refined", "points"}, or None without `robust`.
+    #[getter]
+    fn robust<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        json_to_py(py, &self.solved.json["robust"])
+    }
+
+    /// The robust score at each base, (ny, nx) (NaN where the base does not
+    /// work in every scenario), or None without `robust`.
+    #[getter]
+    fn score<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+        let s = &self.solved;
+        let Some(points) = s.json["robust"]["points"].as_array() else {
+            return Ok(None);
+        };
+        let v: Vec<f64> = points
+            .iter()
+            .map(|p| p["score"].as_f64().unwrap_or(f64::NAN))
+            .collect();
+        let a = Array2::from_shape_vec((s.y.len(), s.x.len()), v).map_err(value_error)?;
+        Ok(Some(a.into_pyarray(py).into_any()))
+    }
+
+    /// Seconds the sweep took; for a merged plan, the shards' seconds added up.
+    #[getter]
+    fn elapsed_s(&self) -> f64 {
+        self.solved.elapsed_s
+    }
+
+    /// The object `door-opt grid --vary … --points --json` prints for the
+    /// same model, sweep and options (the `elapsed_s` fields aside).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        json_to_py(py, &self.solved.json)
+    }
+
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
+        Ok((
+            py.import("door_opt")?.getattr("_restore_sweep")?,
+            (self.solved.state()?,),
+        ))
+    }
+
+    fn __repr__(&self) -> String {
+        let s = &self.solved;
+        let robust = &s.json["robust"]["base"];
+        format!(
+            "SweepResult({} scenarios on {} x {} points, robust base={}, elapsed_s={:.3})",
+            s.rows.len(),
+            s.x.len(),
+            s.y.len(),
+            if robust.is_null() {
+                "None".to_owned()
+            } else {
+                robust.to_string()
+            },
+            s.elapsed_s
         )
     }
 }

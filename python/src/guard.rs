@@ -28,11 +28,25 @@ pub fn value_error(msg: impl std::fmt::Display) -> PyErr {
 }
 
 /// A params file or mapping refused: `ValueError` with the CLI's message,
-/// which names the file and the field (`OSError` when the file cannot be
-/// read at all).
+/// which names the file and the field. A file that cannot be read at all
+/// is an `OSError` built from its errno, so Python gives the subclass
+/// (`FileNotFoundError`, `PermissionError`, `IsADirectoryError`, …) with
+/// the path as its `filename`.
 pub fn params_error(e: &ParamsError) -> PyErr {
     match e {
-        ParamsError::Read { .. } => PyOSError::new_err(e.to_string()),
+        ParamsError::Read { path, reason } => {
+            let text = reason.to_string();
+            // io::Error's text ends in " (os error N)"; Python shows errno itself.
+            let strerror = match text.rfind(" (os error ") {
+                Some(i) => text[..i].to_owned(),
+                None => text,
+            };
+            let path = path.display().to_string();
+            match reason.raw_os_error() {
+                Some(errno) => PyOSError::new_err((errno, strerror, path)),
+                None => PyOSError::new_err(format!("{path}: cannot read: {strerror}")),
+            }
+        }
         _ => PyValueError::new_err(e.to_string()),
     }
 }

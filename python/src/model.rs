@@ -1,53 +1,146 @@
-//! `Model`: one params file (built in, a TOML file or a dict) with its
-//! evaluator, and every computation on it as a method.
+//! `Model`: one params file (built in, a TOML file or a dict, with any
+//! `with_set` values over it) with its evaluator, and every computation on
+//! it as a method. A model pickles as its parameters (never a path: a
+//! worker on another machine loads nothing else).
 
 use std::path::Path;
 
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyTuple};
+use serde::{Deserialize, Serialize};
 use serde_json::json;
 
 use door::dynamics::evaluator::{Evaluator, EvaluatorKind};
 use door::dynamics::generated::GeneratedModel;
 use door::dynamics::reach::{Reach, Reachability};
 use door::dynamics::{Kernel, Mechanics};
-use door::params::{parse_table, Source};
+use door::params::toml::Table;
+use door::params::{parse_table, parse_table_with, ParamsFile, Set, Source};
 
+use crate::args::{numbers, repr, whole};
 use crate::arrays::{self, ArrayIn};
 use crate::guard::{guarded, params_error, value_error};
-use crate::options::{base_arg, Limits};
+use crate::job::{Job, SweepArgs};
+use crate::options::{base_arg, range_arg, step_arg, LimitArgs};
 use crate::params_dict::{dict_to_table, table_to_dict};
-use crate::{grid, optimize};
+use crate::run::Reporter;
+use crate::{optimize, plan};
+
+/// A model as plain data: its parameters before any `with_set`, where they
+/// came from, the values put over them and the evaluator asked for. What a
+/// plan carries to another machine.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ModelSpec {
+    /// The parameters (a params file's table, every key written out).
+    base: serde_json::Value,
+    /// How errors name them: the file, "params/paper.toml" for a built-in
+    /// one, or "Model.from_dict".
+    label: String,
+    /// Where they came from, as every output records it.
+    origin: String,
+    /// `with_set` values, in order: (key, value, list).
+    sets: Vec<(String, f64, Option<Vec<f64>>)>,
+    evaluator: String,
+}
+
+impl ModelSpec {
+    fn new(file: &ParamsFile, label: &str, origin: &str, evaluator: &str) -> ModelSpec {
+        ModelSpec {
+            base: serde_json::to_value(file.to_table()).expect("a table is JSON"),
+            label: label.to_owned(),
+            origin: origin.to_owned(),
+            sets: Vec::new(),
+            evaluator: evaluator.to_owned(),
+        }
+    }
+
+    fn table(&self) -> Table {
+        serde_json::from_value(self.base.clone()).expect("a table from to_table")
+    }
+
+    pub fn sets(&self) -> Vec<Set> {
+        self.sets
+            .iter()
+            .map(|(key, value, list)| Set {
+                key: key.clone(),
+                value: *value,
+                list: list.clone(),
+            })
+            .collect()
+    }
+
+    /// The parameters with this model's sets and then `more` over them,
+    /// checked; the origin says what was set, as `--set` does.
+    pub fn source_with(&self, more: &[Set]) -> Result<Source, door::params::ParamsError> {
+        let all: Vec<Set> = self
+            .sets()
+            .into_iter()
+            .chain(more.iter().cloned())
+            .collect();
+        let file = parse_table_with(self.table(), Path::new(&self.label), &all)?;
+        let origin = match all.is_empty() {
+            true => self.origin.clone(),
+            false => {
+                let list: Vec<String> = all.iter().map(|s| s.to_string()).collect();
+                format!("{} with {}", self.origin, list.join(", "))
+            }
+        };
+        Ok(Source { file, origin })
+    }
+
+    /// The evaluator this model asks for, for `m`.
+    pub fn evaluator_for(&self, m: &door::params::Mechanism) -> Evaluator {
+        match self.evaluator.as_str() {
+            "generic" => Evaluator::Generated(GeneratedModel::generic(m)),
+            "handwritten" => Evaluator::new(EvaluatorKind::Handwritten, m),
+            _ => Evaluator::new(EvaluatorKind::Generated, m),
+        }
+    }
+}
 
 /// A mechanism, task and evaluator, from a params file.
 ///
 /// Build one with `Model.paper()`, `Model.light_door()`,
 /// `Model.door_closer()`, `Model.from_toml(path)` or
-/// `Model.from_dict(mapping)`. `evaluator` chooses the dynamics as the
-/// CLI's `--evaluator` does: "generated" (the default: a folded generated
-/// module when the parameters match one exactly, else the generic one),
-/// "generic" (the generic generated module even so) or "handwritten" (the
-/// nalgebra baseline).
+/// `Model.from_dict(mapping)`, and put values over it with
+/// `model.with_set({"door.closer.preload": 9})` (as the CLI's `--set`).
+/// `evaluator` chooses the dynamics as the CLI's `--evaluator` does:
+/// "generated" (the default: a folded generated module when the parameters
+/// match one exactly, else the generic one), "generic" (the generic
+/// generated module even so) or "handwritten" (the nalgebra baseline).
+/// Models pickle (as their parameters).
 #[pyclass(frozen, module = "door_opt")]
 pub struct Model {
+    pub spec: ModelSpec,
     pub source: Source,
     pub evaluator: Evaluator,
 }
 
 impl Model {
-    fn new(source: Source, evaluator: &str) -> PyResult<Model> {
-        let m = &source.file.mechanism;
-        let evaluator = match evaluator {
-            "generated" => Evaluator::new(EvaluatorKind::Generated, m),
-            "generic" => Evaluator::Generated(GeneratedModel::generic(m)),
-            "handwritten" => Evaluator::new(EvaluatorKind::Handwritten, m),
-            other => {
-                return Err(value_error(format!(
-                    "evaluator={other:?}: need \"generated\", \"generic\" or \"handwritten\""
-                )))
-            }
-        };
-        Ok(Model { source, evaluator })
+    /// The model `spec` describes (its parameters were checked when it
+    /// was made, so only a hand-made state can fail here).
+    pub fn from_spec(spec: ModelSpec) -> PyResult<Model> {
+        if !["generated", "generic", "handwritten"].contains(&spec.evaluator.as_str()) {
+            return Err(value_error(format!(
+                "evaluator={:?}: need \"generated\", \"generic\" or \"handwritten\"",
+                spec.evaluator
+            )));
+        }
+        let source = spec.source_with(&[]).map_err(|e| params_error(&e))?;
+        let evaluator = spec.evaluator_for(&source.file.mechanism);
+        Ok(Model {
+            spec,
+            source,
+            evaluator,
+        })
+    }
+
+    fn new(file: &ParamsFile, label: &str, origin: &str, evaluator: &str) -> PyResult<Model> {
+        Model::from_spec(ModelSpec::new(file, label, origin, evaluator))
+    }
+
+    fn builtin(src: Source, label: &str, evaluator: &str) -> PyResult<Model> {
+        Model::new(&src.file, label, &src.origin, evaluator)
     }
 
     /// The evaluator's name, as the CLI reports it.
@@ -56,20 +149,27 @@ impl Model {
     }
 }
 
+/// `Model` from its pickled state.
+#[pyfunction]
+pub fn _restore_model(state: &str) -> PyResult<Model> {
+    let spec: ModelSpec = serde_json::from_str(state).map_err(value_error)?;
+    Model::from_spec(spec)
+}
+
 #[pymethods]
 impl Model {
     /// The paper's arm and door (Sec. V), built in: `params/paper.toml`.
     #[staticmethod]
     #[pyo3(signature = (evaluator = "generated"))]
     fn paper(evaluator: &str) -> PyResult<Model> {
-        Model::new(Source::paper(), evaluator)
+        Model::builtin(Source::paper(), "params/paper.toml", evaluator)
     }
 
     /// The light door of Remark 5, built in: `params/light-door.toml`.
     #[staticmethod]
     #[pyo3(signature = (evaluator = "generated"))]
     fn light_door(evaluator: &str) -> PyResult<Model> {
-        Model::new(Source::light_door(), evaluator)
+        Model::builtin(Source::light_door(), "params/light-door.toml", evaluator)
     }
 
     /// The paper's door with an EN 1154 size 2 closer, built in:
@@ -77,32 +177,91 @@ impl Model {
     #[staticmethod]
     #[pyo3(signature = (evaluator = "generated"))]
     fn door_closer(evaluator: &str) -> PyResult<Model> {
-        Model::new(Source::door_closer(), evaluator)
+        Model::builtin(Source::door_closer(), "params/door-closer.toml", evaluator)
     }
 
-    /// A params file, loaded and checked as `door-opt --params PATH` does;
-    /// a bad file raises ValueError naming the file and the field.
+    /// A params file, loaded and checked as `door-opt --params PATH` does.
+    ///
+    /// A file that cannot be read raises OSError naming the path
+    /// (FileNotFoundError when it does not exist); a file that is not a
+    /// valid params file raises ValueError naming the file and the field.
     #[staticmethod]
     #[pyo3(signature = (path, evaluator = "generated"))]
     fn from_toml(path: std::path::PathBuf, evaluator: &str) -> PyResult<Model> {
         let source = Source::load(Some(&path)).map_err(|e| params_error(&e))?;
-        Model::new(source, evaluator)
+        Model::new(
+            &source.file,
+            &path.display().to_string(),
+            &source.origin,
+            evaluator,
+        )
     }
 
     /// A mapping shaped like a params file ({"arm": {...}, "door": {...},
     /// "task": {...}}, as `Model.params` returns), checked exactly like a
-    /// file: ValueError names the field.
+    /// file: ValueError names the field. Values may be numpy numbers and
+    /// arrays.
     #[staticmethod]
     #[pyo3(signature = (params, evaluator = "generated"))]
-    fn from_dict(params: &Bound<'_, PyDict>, evaluator: &str) -> PyResult<Model> {
+    fn from_dict(params: &Bound<'_, PyAny>, evaluator: &str) -> PyResult<Model> {
         let label = "Model.from_dict";
+        let params = params.cast::<PyDict>().map_err(|_| {
+            value_error(format!(
+                "Model.from_dict: need a dict shaped like a params file, got {}",
+                repr(params)
+            ))
+        })?;
         let table = dict_to_table(params, "")?;
         let file = parse_table(table, Path::new(label)).map_err(|e| params_error(&e))?;
-        let source = Source {
-            file,
-            origin: label.to_owned(),
-        };
-        Model::new(source, evaluator)
+        Model::new(&file, label, label, evaluator)
+    }
+
+    /// This model with params keys set, as the CLI's `--set KEY=VALUE`:
+    /// `values` maps "section.key" to a number, or to a sequence of
+    /// numbers for a pair such as "arm.torque_max". The new model is
+    /// checked like a file (ValueError names the field), and its `origin`
+    /// says what was set. Setting a key twice keeps the last value.
+    fn with_set(&self, values: &Bound<'_, PyAny>) -> PyResult<Model> {
+        let dict = values.cast::<PyDict>().map_err(|_| {
+            value_error(format!(
+                "with_set({}): need a dict of \"section.key\": value, e.g. \
+                 {{\"door.closer.preload\": 9}}",
+                repr(values)
+            ))
+        })?;
+        let mut spec = self.spec.clone();
+        for (k, v) in dict.iter() {
+            let key: String = k.extract().map_err(|_| {
+                value_error(format!(
+                    "with_set: the key {} is not a string \"section.key\"",
+                    repr(&k)
+                ))
+            })?;
+            let entry = match (crate::args::number(&v), numbers(&v)) {
+                (Some(x), _) if x.is_finite() => (key.clone(), x, None),
+                (None, Ok(list)) if !list.is_empty() && list.iter().all(|x| x.is_finite()) => {
+                    (key.clone(), list[0], Some(list))
+                }
+                _ => {
+                    return Err(value_error(format!(
+                        "with_set: {key}={}: need a finite number or a sequence of them",
+                        repr(&v)
+                    )))
+                }
+            };
+            spec.sets.retain(|(k, _, _)| *k != key);
+            spec.sets.push(entry);
+        }
+        let source = spec.source_with(&[]).map_err(|e| match e {
+            door::params::ParamsError::Read { .. } => params_error(&e),
+            _ => value_error(format!("with_set: {e}")),
+        })?;
+        let evaluator = spec.evaluator_for(&source.file.mechanism);
+        Ok(Model {
+            spec,
+            source,
+            evaluator,
+        })
     }
 
     /// "folded", "generic" or "handwritten": which dynamics run.
@@ -123,7 +282,7 @@ impl Model {
     }
 
     /// Where the parameters came from ("built-in params/paper.toml", a
-    /// path, or "Model.from_dict").
+    /// path, or "Model.from_dict"), with what `with_set` put over them.
     #[getter]
     fn origin(&self) -> &str {
         &self.source.origin
@@ -141,16 +300,18 @@ impl Model {
     /// `phi`, `phi_d` and `phi_dd` are numbers or arrays that broadcast to
     /// one shape S (numpy's rules); returns `(tau, F)`, each of shape
     /// S + (2,). Runs the batched generated kernel without the GIL, in
-    /// parallel for large arrays; NaN where the base cannot hold the knob.
+    /// parallel for large arrays. A NaN or infinite input raises
+    /// ValueError naming the argument and the first such index; a state
+    /// the base cannot hold (the knob out of the arm's reach) gives NaN.
     fn torque_force<'py>(
         &self,
         py: Python<'py>,
         phi: ArrayIn<'py>,
         phi_d: ArrayIn<'py>,
         phi_dd: ArrayIn<'py>,
-        base: Vec<f64>,
+        base: &Bound<'py, PyAny>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-        let base = base_arg("base", &base)?;
+        let base = base_arg("base", base)?;
         let inputs = [
             ("phi", phi.as_array(), 0),
             ("phi_d", phi_d.as_array(), 0),
@@ -167,18 +328,19 @@ impl Model {
 
     /// τ, ∂τ, F and ∂F at door states (φ, φ̇, φ̈) for the base (x_b, y_b).
     ///
-    /// Broadcasts like `torque_force`; returns `(tau, d_tau, F, d_F)` of
-    /// shapes S + (2,), S + (2, 5), S + (2,), S + (2, 5), where
-    /// `d_tau[..., i, j]` = ∂τ_i/∂x_j with x = (φ, φ̇, φ̈, x_b, y_b).
+    /// Broadcasts and checks its inputs like `torque_force`; returns
+    /// `(tau, d_tau, F, d_F)` of shapes S + (2,), S + (2, 5), S + (2,),
+    /// S + (2, 5), where `d_tau[..., i, j]` = ∂τ_i/∂x_j with
+    /// x = (φ, φ̇, φ̈, x_b, y_b).
     fn torque_grad<'py>(
         &self,
         py: Python<'py>,
         phi: ArrayIn<'py>,
         phi_d: ArrayIn<'py>,
         phi_dd: ArrayIn<'py>,
-        base: Vec<f64>,
-    ) -> PyResult<Bound<'py, pyo3::types::PyTuple>> {
-        let base = base_arg("base", &base)?;
+        base: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        let base = base_arg("base", base)?;
         let inputs = [
             ("phi", phi.as_array(), 0),
             ("phi_d", phi_d.as_array(), 0),
@@ -258,8 +420,8 @@ impl Model {
     /// {"verdict": "usable", "margins", "min_margin", "interior"} (relative
     /// to l1 + l2), {"verdict": "unreachable", "excess" [m], "limit"} or
     /// {"verdict": "singular", "at": [[where, limit], ...]}.
-    fn reach<'py>(&self, py: Python<'py>, base: Vec<f64>) -> PyResult<Bound<'py, PyAny>> {
-        let base = base_arg("base", &base)?;
+    fn reach<'py>(&self, py: Python<'py>, base: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let base = base_arg("base", base)?;
         let f = &self.source.file;
         let v = match Reachability::new(&f.mechanism, &f.task).check(&base) {
             Reach::Usable {
@@ -290,79 +452,200 @@ impl Model {
     /// Keywords: `spline` ("quintic" or "cubic"), `fmax` (the hand-force
     /// limit [N]), `tau_max` ((A, B) [N m]), `heading` (the base's yaw
     /// [rad] or "any"), `starts` (1 to 64), `door_stop`, `samples` (of the
-    /// time histories). Returns an `OptimizeResult`; a base without an
-    /// optimum is a status there, not an exception.
+    /// time histories). Numbers may be numpy numbers, pairs tuples, lists
+    /// or arrays; a bare number where a pair is needed is refused. Returns
+    /// an `OptimizeResult`; a base without an optimum is a status there,
+    /// not an exception.
     #[pyo3(signature = (base, *, spline = "quintic", fmax = None, tau_max = None,
-                        heading = None, starts = None, door_stop = true, samples = 201))]
+                        heading = None, starts = None, door_stop = true, samples = None),
+           text_signature = "(self, base, *, spline='quintic', fmax=None, tau_max=None, \
+                             heading=None, starts=None, door_stop=True, samples=201)")]
     #[allow(clippy::too_many_arguments)]
     fn optimize<'py>(
         &self,
         py: Python<'py>,
-        base: Vec<f64>,
-        spline: &'py str,
-        fmax: Option<f64>,
-        tau_max: Option<Vec<f64>>,
-        heading: Option<Bound<'py, PyAny>>,
-        starts: Option<i64>,
+        base: &Bound<'py, PyAny>,
+        spline: &str,
+        fmax: Option<&Bound<'py, PyAny>>,
+        tau_max: Option<&Bound<'py, PyAny>>,
+        heading: Option<&Bound<'py, PyAny>>,
+        starts: Option<&Bound<'py, PyAny>>,
         door_stop: bool,
-        samples: i64,
+        samples: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<optimize::OptimizeResult> {
-        let base = base_arg("base", &base)?;
-        let limits = Limits {
-            spline,
-            fmax,
-            tau_max,
-            heading,
-            starts,
-            door_stop,
+        let base = base_arg("base", base)?;
+        let limits = LimitArgs::new(spline, fmax, tau_max, heading, starts, door_stop)?;
+        let options = limits.options(&self.source.file);
+        let samples = match samples.filter(|s| !s.is_none()) {
+            None => 201,
+            Some(s) => match whole(s) {
+                Some(n) if n >= 2 => n as usize,
+                _ => {
+                    return Err(value_error(format!(
+                        "samples={}: need a whole number, at least 2",
+                        repr(s)
+                    )))
+                }
+            },
         };
-        let options = limits.options(self)?;
-        if samples < 2 {
-            return Err(value_error(format!("samples={samples}: need at least 2")));
-        }
-        py.detach(|| {
-            guarded("optimize", || {
-                optimize::run(self, options, base, samples as usize)
-            })
-        })
+        py.detach(|| guarded("optimize", || optimize::run(self, options, base, samples)))
     }
 
-    /// The base-location grid search, as `door-opt grid` (optionally
-    /// refined continuously from its best point).
+    /// The base-location grid search, as `door-opt grid` (with
+    /// `refine=True`, refined continuously from its best point, as
+    /// `--refine`).
     ///
     /// `x` and `y` are (min, max) [m], `step` [m]; the keywords are
     /// `optimize`'s, and `yes=True` allows more than a million points.
-    /// Returns a `GridResult`.
-    #[pyo3(signature = (x = vec![-1.0, 0.0], y = vec![-1.0, 0.0], step = 0.05, refine = false, *,
+    /// `progress` is None, True (a line on stderr) or a callable
+    /// `progress(done, total)` called with solves done so far (from this
+    /// thread, at most five times a second). Ctrl-C stops the grid within
+    /// one solve per thread and raises KeyboardInterrupt. Returns a
+    /// `GridResult`.
+    #[pyo3(signature = (x = None, y = None, step = None, refine = false, *,
                         spline = "quintic", fmax = None, tau_max = None, heading = None,
-                        starts = None, door_stop = true, yes = false))]
+                        starts = None, door_stop = true, progress = None, yes = false),
+           text_signature = "(self, x=(-1.0, 0.0), y=(-1.0, 0.0), step=0.05, refine=False, *, \
+                             spline='quintic', fmax=None, tau_max=None, heading=None, \
+                             starts=None, door_stop=True, progress=None, yes=False)")]
     #[allow(clippy::too_many_arguments)]
     fn grid<'py>(
         &self,
         py: Python<'py>,
-        x: Vec<f64>,
-        y: Vec<f64>,
-        step: f64,
+        x: Option<&Bound<'py, PyAny>>,
+        y: Option<&Bound<'py, PyAny>>,
+        step: Option<&Bound<'py, PyAny>>,
         refine: bool,
-        spline: &'py str,
-        fmax: Option<f64>,
-        tau_max: Option<Vec<f64>>,
-        heading: Option<Bound<'py, PyAny>>,
-        starts: Option<i64>,
+        spline: &str,
+        fmax: Option<&Bound<'py, PyAny>>,
+        tau_max: Option<&Bound<'py, PyAny>>,
+        heading: Option<&Bound<'py, PyAny>>,
+        starts: Option<&Bound<'py, PyAny>>,
+        door_stop: bool,
+        progress: Option<&Bound<'py, PyAny>>,
+        yes: bool,
+    ) -> PyResult<Py<PyAny>> {
+        let job = self.job(
+            x,
+            y,
+            step,
+            refine,
+            None,
+            (spline, fmax, tau_max, heading, starts, door_stop),
+            yes,
+        )?;
+        let reporter = Reporter::new(progress, "grid")?;
+        plan::Plan::new(job)?.run_all(py, &reporter)
+    }
+
+    /// A sweep over params keys on one grid, as `door-opt grid --vary …`
+    /// (with `robust`, as `--robust`: the one base for every scenario).
+    ///
+    /// `vary` maps "section.key" to its values, in order (the last key
+    /// varies fastest): a sequence of numbers (a list, an ndarray, a
+    /// range), one number, or "MIN:MAX:STEP" as the CLI takes it. `robust`
+    /// is None, "worst", "regret" or "mean"; `scale_inertia=True` scales
+    /// door.inertia with a varied door.mass (`--vary-scale-inertia`).
+    /// The other arguments are `grid`'s. Returns a `SweepResult`, whose
+    /// `to_dict()` is `door-opt grid --vary … --points --json`'s object.
+    #[pyo3(signature = (vary, x = None, y = None, step = None, refine = false, *, robust = None,
+                        scale_inertia = false, spline = "quintic", fmax = None, tau_max = None,
+                        heading = None, starts = None, door_stop = true, progress = None,
+                        yes = false),
+           text_signature = "(self, vary, x=(-1.0, 0.0), y=(-1.0, 0.0), step=0.05, refine=False, \
+                             *, robust=None, scale_inertia=False, spline='quintic', fmax=None, \
+                             tau_max=None, heading=None, starts=None, door_stop=True, \
+                             progress=None, yes=False)")]
+    #[allow(clippy::too_many_arguments)]
+    fn sweep<'py>(
+        &self,
+        py: Python<'py>,
+        vary: &Bound<'py, PyAny>,
+        x: Option<&Bound<'py, PyAny>>,
+        y: Option<&Bound<'py, PyAny>>,
+        step: Option<&Bound<'py, PyAny>>,
+        refine: bool,
+        robust: Option<&str>,
+        scale_inertia: bool,
+        spline: &str,
+        fmax: Option<&Bound<'py, PyAny>>,
+        tau_max: Option<&Bound<'py, PyAny>>,
+        heading: Option<&Bound<'py, PyAny>>,
+        starts: Option<&Bound<'py, PyAny>>,
+        door_stop: bool,
+        progress: Option<&Bound<'py, PyAny>>,
+        yes: bool,
+    ) -> PyResult<Py<PyAny>> {
+        let sweep = SweepArgs::new(vary, robust, scale_inertia)?;
+        let job = self.job(
+            x,
+            y,
+            step,
+            refine,
+            Some(sweep),
+            (spline, fmax, tau_max, heading, starts, door_stop),
+            yes,
+        )?;
+        let reporter = Reporter::new(progress, "sweep")?;
+        plan::Plan::new(job)?.run_all(py, &reporter)
+    }
+
+    /// A grid (as `grid`) or, with `vary`, a sweep (as `sweep`) planned to
+    /// be solved in shards of rows, on other processes or machines: a
+    /// `Plan`. `plan.solve(rows)` solves the rows of one shard,
+    /// `plan.merge(shards)` gives exactly what `grid` or `sweep` would
+    /// (bit for bit). The plan, its shards and the result pickle.
+    #[pyo3(signature = (x = None, y = None, step = None, refine = false, *, vary = None,
+                        robust = None, scale_inertia = false, spline = "quintic", fmax = None,
+                        tau_max = None, heading = None, starts = None, door_stop = true,
+                        yes = false),
+           text_signature = "(self, x=(-1.0, 0.0), y=(-1.0, 0.0), step=0.05, refine=False, *, \
+                             vary=None, robust=None, scale_inertia=False, spline='quintic', \
+                             fmax=None, tau_max=None, heading=None, starts=None, \
+                             door_stop=True, yes=False)")]
+    #[allow(clippy::too_many_arguments)]
+    fn plan<'py>(
+        &self,
+        x: Option<&Bound<'py, PyAny>>,
+        y: Option<&Bound<'py, PyAny>>,
+        step: Option<&Bound<'py, PyAny>>,
+        refine: bool,
+        vary: Option<&Bound<'py, PyAny>>,
+        robust: Option<&str>,
+        scale_inertia: bool,
+        spline: &str,
+        fmax: Option<&Bound<'py, PyAny>>,
+        tau_max: Option<&Bound<'py, PyAny>>,
+        heading: Option<&Bound<'py, PyAny>>,
+        starts: Option<&Bound<'py, PyAny>>,
         door_stop: bool,
         yes: bool,
-    ) -> PyResult<grid::GridResult> {
-        let limits = Limits {
-            spline,
-            fmax,
-            tau_max,
-            heading,
-            starts,
-            door_stop,
+    ) -> PyResult<plan::Plan> {
+        let sweep = match vary.filter(|v| !v.is_none()) {
+            Some(v) => Some(SweepArgs::new(v, robust, scale_inertia)?),
+            None if robust.is_some() || scale_inertia => {
+                return Err(value_error(
+                    "robust= and scale_inertia= need vary={\"section.key\": values}, a sweep",
+                ))
+            }
+            None => None,
         };
-        let options = limits.options(self)?;
-        let spec = grid::spec(&x, &y, step, yes)?;
-        py.detach(|| guarded("grid", || grid::run(self, options, spec, refine)))?
+        let job = self.job(
+            x,
+            y,
+            step,
+            refine,
+            sweep,
+            (spline, fmax, tau_max, heading, starts, door_stop),
+            yes,
+        )?;
+        plan::Plan::new(job)
+    }
+
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
+        let restore = py.import("door_opt")?.getattr("_restore_model")?;
+        let state = serde_json::to_string(&self.spec).map_err(value_error)?;
+        Ok((restore, (state,)))
     }
 
     fn __repr__(&self) -> String {
@@ -371,5 +654,47 @@ impl Model {
             self.source.origin,
             self.evaluator_name()
         )
+    }
+}
+
+/// The keyword arguments of the limits, as the methods take them.
+type LimitKw<'a, 'py> = (
+    &'a str,
+    Option<&'a Bound<'py, PyAny>>,
+    Option<&'a Bound<'py, PyAny>>,
+    Option<&'a Bound<'py, PyAny>>,
+    Option<&'a Bound<'py, PyAny>>,
+    bool,
+);
+
+impl Model {
+    /// A grid or sweep job on this model, every argument checked.
+    #[allow(clippy::too_many_arguments)]
+    fn job(
+        &self,
+        x: Option<&Bound<'_, PyAny>>,
+        y: Option<&Bound<'_, PyAny>>,
+        step: Option<&Bound<'_, PyAny>>,
+        refine: bool,
+        sweep: Option<SweepArgs>,
+        (spline, fmax, tau_max, heading, starts, door_stop): LimitKw<'_, '_>,
+        yes: bool,
+    ) -> PyResult<Job> {
+        let limits = LimitArgs::new(spline, fmax, tau_max, heading, starts, door_stop)?;
+        let step = match step.filter(|s| !s.is_none()) {
+            None => 0.05,
+            Some(s) => step_arg(s)?,
+        };
+        let job = Job {
+            model: self.spec.clone(),
+            limits,
+            x: range_arg("x", x, (-1.0, 0.0))?,
+            y: range_arg("y", y, (-1.0, 0.0))?,
+            step,
+            refine,
+            sweep,
+        };
+        job.check_size(yes)?;
+        Ok(job)
     }
 }

@@ -1,107 +1,179 @@
-//! The keyword arguments of `optimize` and `grid` as the solver's
-//! [`Options`], checked as the CLI checks its flags (each message names the
-//! keyword instead of the flag).
+//! The keyword arguments every solving call takes (`optimize`, `grid`,
+//! `sweep`, the plans), checked as the CLI checks its flags (each message
+//! names the keyword instead of the flag), as plain data: a plan carries
+//! them to other machines and builds the same [`Options`] there.
 
 use pyo3::prelude::*;
+use serde::{Deserialize, Serialize};
 
 use door::base::{Options, MAX_STARTS};
 use door::dynamics::Base;
 use door::motion::SplineKind;
+use door::params::ParamsFile;
 
+use crate::args::{number, pair, repr, whole};
 use crate::guard::value_error;
-use crate::model::Model;
 
-/// The limits and solver choices both `optimize` and `grid` take.
-pub struct Limits<'py> {
-    pub spline: &'py str,
+/// A base heading: an angle [rad], or any that fits the θ1 range.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Heading {
+    Angle(f64),
+    Any,
+}
+
+/// The limits and solver choices, checked.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LimitArgs {
+    pub spline: SplineName,
     pub fmax: Option<f64>,
-    pub tau_max: Option<Vec<f64>>,
-    pub heading: Option<Bound<'py, PyAny>>,
-    pub starts: Option<i64>,
+    pub tau_max: Option<[f64; 2]>,
+    pub heading: Option<Heading>,
+    pub starts: Option<usize>,
     pub door_stop: bool,
 }
 
-impl Limits<'_> {
-    /// The options a run at `model` uses: the params file's arm limits,
-    /// with these over them.
-    pub fn options(&self, model: &Model) -> PyResult<Options> {
-        let mut o = Options {
-            arm: model.source.file.limits,
-            kind: spline_kind(self.spline)?,
-            door_stop: self.door_stop,
-            ..Options::default()
-        };
-        if let Some(f) = self.fmax {
-            if !(f.is_finite() && f > 0.0) {
+/// "quintic" or "cubic".
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum SplineName {
+    Quintic,
+    Cubic,
+}
+
+impl LimitArgs {
+    /// Checks the keywords as given.
+    pub fn new(
+        spline: &str,
+        fmax: Option<&Bound<'_, PyAny>>,
+        tau_max: Option<&Bound<'_, PyAny>>,
+        heading: Option<&Bound<'_, PyAny>>,
+        starts: Option<&Bound<'_, PyAny>>,
+        door_stop: bool,
+    ) -> PyResult<LimitArgs> {
+        let spline = match spline {
+            "quintic" => SplineName::Quintic,
+            "cubic" => SplineName::Cubic,
+            _ => {
                 return Err(value_error(format!(
-                    "fmax={f}: the force limit must be a positive number of newtons"
-                )));
+                    "spline={spline:?}: need \"quintic\" or \"cubic\""
+                )))
             }
-            o.fmax = Some(f);
-        }
-        if let Some(t) = &self.tau_max {
-            match t.as_slice() {
-                [a, b] if [a, b].iter().all(|v| v.is_finite() && **v > 0.0) => {
-                    o.arm.torque_max = Some([*a, *b]);
-                }
+        };
+        let fmax = match fmax.filter(|f| !f.is_none()) {
+            None => None,
+            Some(f) => match number(f) {
+                Some(v) if v.is_finite() && v > 0.0 => Some(v),
                 _ => {
                     return Err(value_error(format!(
-                        "tau_max={t:?}: need two positive numbers (A, B) [N m], e.g. \
-                         tau_max=(1.8, 3.5)"
+                        "fmax={}: the force limit must be a positive number of newtons",
+                        repr(f)
                     )))
                 }
+            },
+        };
+        let need_tau = "need two positive numbers (A, B) [N m], e.g. tau_max=(1.8, 3.5)";
+        let tau_max = match tau_max.filter(|t| !t.is_none()) {
+            None => None,
+            Some(t) => {
+                let [a, b] = pair("tau_max", t, need_tau)?;
+                if !(a.is_finite() && a > 0.0 && b.is_finite() && b > 0.0) {
+                    return Err(value_error(format!("tau_max={}: {need_tau}", repr(t))));
+                }
+                Some([a, b])
             }
-        }
-        if let Some(h) = &self.heading {
-            match (h.extract::<f64>(), h.extract::<String>()) {
-                (Ok(v), _) if v.is_finite() => o.arm.base_heading = v,
-                (_, Ok(s)) if s.trim() == "any" => o.heading_any = true,
+        };
+        let heading = match heading.filter(|h| !h.is_none()) {
+            None => None,
+            Some(h) => match (number(h), h.extract::<String>()) {
+                (Some(v), _) if v.is_finite() => Some(Heading::Angle(v)),
+                (_, Ok(s)) if s.trim() == "any" => Some(Heading::Any),
                 _ => {
                     return Err(value_error(format!(
                         "heading={}: need an angle in rad or \"any\"",
-                        h.repr()?
+                        repr(h)
                     )))
                 }
-            }
-        }
-        if let Some(n) = self.starts {
-            if !(1..=MAX_STARTS as i64).contains(&n) {
-                return Err(value_error(format!(
-                    "starts={n}: need a whole number from 1 to {MAX_STARTS}"
-                )));
-            }
-            o.starts = Some(n as usize);
-        }
-        Ok(o)
+            },
+        };
+        let starts = match starts.filter(|s| !s.is_none()) {
+            None => None,
+            Some(s) => match whole(s) {
+                Some(n) if (1..=MAX_STARTS as i64).contains(&n) => Some(n as usize),
+                _ => {
+                    return Err(value_error(format!(
+                        "starts={}: need a whole number from 1 to {MAX_STARTS}",
+                        repr(s)
+                    )))
+                }
+            },
+        };
+        Ok(LimitArgs {
+            spline,
+            fmax,
+            tau_max,
+            heading,
+            starts,
+            door_stop,
+        })
     }
-}
 
-fn spline_kind(s: &str) -> PyResult<SplineKind> {
-    match s {
-        "quintic" => Ok(SplineKind::Quintic),
-        "cubic" => Ok(SplineKind::Cubic),
-        _ => Err(value_error(format!(
-            "spline={s:?}: need \"quintic\" or \"cubic\""
-        ))),
+    /// The options a run on `file` uses: its arm limits, with these over
+    /// them (as the CLI's `Setup::apply`).
+    pub fn options(&self, file: &ParamsFile) -> Options {
+        let mut o = Options {
+            arm: file.limits,
+            kind: match self.spline {
+                SplineName::Quintic => SplineKind::Quintic,
+                SplineName::Cubic => SplineKind::Cubic,
+            },
+            door_stop: self.door_stop,
+            fmax: self.fmax,
+            starts: self.starts,
+            ..Options::default()
+        };
+        if let Some(t) = self.tau_max {
+            o.arm.torque_max = Some(t);
+        }
+        match self.heading {
+            Some(Heading::Angle(v)) => o.arm.base_heading = v,
+            Some(Heading::Any) => o.heading_any = true,
+            None => {}
+        }
+        o
     }
 }
 
 /// A base location (x_b, y_b) [m]: two finite numbers.
-pub fn base_arg(name: &str, v: &[f64]) -> PyResult<Base> {
-    match v {
-        [x, y] if x.is_finite() && y.is_finite() => Ok([*x, *y]),
-        _ => Err(value_error(format!(
-            "{name}={v:?}: need (x_b, y_b), two finite numbers [m], e.g. (-0.9, -0.9)"
-        ))),
+pub fn base_arg(name: &str, v: &Bound<'_, PyAny>) -> PyResult<Base> {
+    let need = "need (x_b, y_b), two finite numbers [m], e.g. (-0.9, -0.9)";
+    let b = pair(name, v, need)?;
+    if !b.iter().all(|x| x.is_finite()) {
+        return Err(value_error(format!("{name}={}: {need}", repr(v))));
+    }
+    Ok(b)
+}
+
+/// A grid axis (min, max) [m], `default` when None.
+pub fn range_arg(
+    name: &str,
+    v: Option<&Bound<'_, PyAny>>,
+    default: (f64, f64),
+) -> PyResult<(f64, f64)> {
+    match v.filter(|v| !v.is_none()) {
+        None => Ok(default),
+        Some(v) => {
+            let need = format!("need (min, max), two numbers [m], e.g. {name}=(-1, 0)");
+            let [lo, hi] = pair(name, v, &need)?;
+            Ok((lo, hi))
+        }
     }
 }
 
-/// A grid axis (min, max) [m].
-pub fn range_arg(name: &str, v: &[f64]) -> PyResult<(f64, f64)> {
-    match v {
-        [lo, hi] => Ok((*lo, *hi)),
-        _ => Err(value_error(format!(
-            "{name}={v:?}: need (min, max), two numbers [m], e.g. {name}=(-1, 0)"
-        ))),
-    }
+/// A grid step [m] (its range is checked with the grid).
+pub fn step_arg(v: &Bound<'_, PyAny>) -> PyResult<f64> {
+    number(v).ok_or_else(|| {
+        value_error(format!(
+            "step={}: need the grid step, a positive number of metres, e.g. step=0.05",
+            repr(v)
+        ))
+    })
 }

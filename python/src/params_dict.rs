@@ -62,7 +62,15 @@ fn to_value(v: &Bound<'_, PyAny>, path: &str) -> PyResult<Value> {
             .collect::<PyResult<Vec<_>>>()?;
         return Ok(Value::Array(items));
     }
-    // numpy scalars and other numbers.
+    // numpy scalars and arrays: as the Python values they hold (an
+    // np.int64 stays an integer, so that task.segments takes it).
+    if v.hasattr("tolist")? {
+        let plain = v.call_method0("tolist")?;
+        if !plain.is(v) {
+            return to_value(&plain, path);
+        }
+    }
+    // Other numbers.
     if let Ok(x) = v.extract::<f64>() {
         return Ok(Value::Float(x));
     }

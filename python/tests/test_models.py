@@ -65,19 +65,21 @@ def test_a_bad_file_gives_the_cli_message(tmp_path, cli):
     p = cli("--params", str(bad), "optimize", "--base=-0.9,-0.9", check=False)
     assert p.returncode == 2
     assert p.stderr.strip() == f"error: {e.value}"
-    with pytest.raises(OSError, match="cannot read"):
-        door_opt.Model.from_toml(tmp_path / "missing.toml")
+    missing = tmp_path / "missing.toml"
+    with pytest.raises(FileNotFoundError) as e:
+        door_opt.Model.from_toml(missing)
+    assert e.value.filename == str(missing) and str(missing) in str(e.value)
 
 
 @pytest.mark.parametrize(
     "kwargs, message",
     [
-        (dict(fmax=-1.0), "fmax=-1: the force limit must be a positive number of newtons"),
+        (dict(fmax=-1.0), "fmax=-1.0: the force limit must be a positive number of newtons"),
         (dict(spline="septic"), 'spline="septic"'),
-        (dict(tau_max=(1.0,)), "tau_max=[1.0]: need two positive numbers"),
+        (dict(tau_max=(1.0,)), "tau_max=(1.0,): need two positive numbers (A, B) [N m]"),
         (dict(heading="north"), "heading='north'"),
         (dict(starts=0), "starts=0: need a whole number from 1 to 64"),
-        (dict(samples=1), "samples=1: need at least 2"),
+        (dict(samples=1), "samples=1: need a whole number, at least 2"),
     ],
 )
 def test_bad_options_raise_value_error_naming_the_keyword(kwargs, message):
@@ -96,3 +98,17 @@ def test_bad_grids_raise_value_error():
         m.grid(x=(-1, 0), y=(-1, 0), step=0.0005)
     with pytest.raises(ValueError, match="evaluator"):
         door_opt.Model.paper("fast")
+
+
+def test_the_stub_names_every_public_method_and_nothing_else():
+    import ast
+
+    tree = ast.parse((ROOT / "python" / "door_opt.pyi").read_text())
+    stub = {c.name: {n.name if isinstance(n, ast.FunctionDef) else n.target.id
+                     for n in c.body if isinstance(n, (ast.FunctionDef, ast.AnnAssign))}
+            for c in tree.body if isinstance(c, ast.ClassDef)}
+    for name, names in stub.items():
+        cls = getattr(door_opt, name)
+        public = {a for a in dir(cls) if not a.startswith("_")}
+        assert names == public, (name, names ^ public)
+    assert set(stub) == {n for n in dir(door_opt) if isinstance(getattr(door_opt, n), type)}
