@@ -116,11 +116,10 @@ impl LimitArgs {
         })
     }
 
-    /// The options a run on `file` uses: its arm limits, with these over
-    /// them (as the CLI's `Setup::apply`).
+    /// The options a run on `file` uses: its arm limits, geometry and
+    /// elbow, with these over them (as the CLI's `Setup::apply`).
     pub fn options(&self, file: &ParamsFile) -> Options {
         let mut o = Options {
-            arm: file.limits,
             kind: match self.spline {
                 SplineName::Quintic => SplineKind::Quintic,
                 SplineName::Cubic => SplineKind::Cubic,
@@ -128,7 +127,7 @@ impl LimitArgs {
             door_stop: self.door_stop,
             fmax: self.fmax,
             starts: self.starts,
-            ..Options::default()
+            ..Options::for_file(file)
         };
         if let Some(t) = self.tau_max {
             o.arm.torque_max = Some(t);

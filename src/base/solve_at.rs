@@ -1,0 +1,247 @@
+//! The entry points: one base solved end to end, from the checks that
+//! need no solve to the status.
+
+use door_params::Elbow;
+
+use crate::dynamics::reach::Reach;
+use crate::dynamics::{Base, Dynamics};
+use crate::limits::base_check::{BaseFacts, Rejection};
+use crate::motion::NodeMaps;
+use crate::solve::Setup;
+
+use super::torque::Unusable;
+use super::{BaseResult, BaseSolver, PointStatus};
+
+impl<D: Dynamics> BaseSolver<'_, D> {
+    /// The quadrature nodes for a usable base: Ok(None) for the shared
+    /// regular table, Err(nodes per piece needed) where no rule within the
+    /// cap resolves the interior spike.
+    pub(super) fn node_maps(
+        &self,
+        margins: [f64; 2],
+        interior: f64,
+    ) -> Result<Option<NodeMaps>, f64> {
+        let q = &self.opts.quad;
+        if q.is_regular(margins, interior) {
+            return Ok(None);
+        }
+        match q.rule(self.map.duration(), self.map.segments(), margins, interior) {
+            Some(rule) => Ok(Some(NodeMaps::new(&self.map, &self.free, &rule))),
+            None => Err((q.interior_factor / interior).ceil()),
+        }
+    }
+    /// The rule of a usable base, as [`BaseSolver::node_maps`]: Some(None)
+    /// for the shared regular one; None where the base is not usable or
+    /// no rule within the cap resolves it.
+    pub(super) fn own_rule(&self, base: Base) -> Option<Option<NodeMaps>> {
+        let Reach::Usable {
+            margins, interior, ..
+        } = self.reach.check(&base)
+        else {
+            return None;
+        };
+        self.node_maps(margins, interior).ok()
+    }
+    /// Solves the motion at `base`, optionally warm-started from a
+    /// neighbour's `report.x`. Never panics.
+    pub fn solve_at(&self, base: Base, warm: Option<&[f64]>) -> BaseResult {
+        match warm {
+            Some(x) => self.solve_at_with(base, Start::Warm(x)),
+            None => self.solve_at_with(base, Start::Cold),
+        }
+    }
+
+    /// Solves the motion at `base` by continuation: from `parent`, the
+    /// motion (Φ) of the same base in a neighbouring scenario, and from
+    /// `left`, the solved neighbouring base of this scenario. A multi-start
+    /// solve runs the cubic, a few structured starts and both instead of
+    /// all its structured starts; a single-start one starts from the parent
+    /// or the neighbour, whichever costs less there (as any warm start).
+    pub fn solve_at_continued(
+        &self,
+        base: Base,
+        parent: Option<&[f64]>,
+        left: Option<&BaseResult>,
+    ) -> BaseResult {
+        let left = left
+            .filter(|r| r.status.is_ok())
+            .and_then(|r| r.report.as_ref());
+        let parent = parent
+            .filter(|phi| phi.len() == self.map.n_params())
+            .map(|phi| self.coordinates_of(phi));
+        let Some(y) = parent else {
+            return self.solve_at(base, left.map(|r| r.x.as_slice()));
+        };
+        if !self.multi_start() {
+            let warm = left.map(|r| r.x.as_slice());
+            return self.solve_at_with(base, Start::From { cold: &y, warm });
+        }
+        let own = left.map(|r| self.coordinates_of(&r.phi));
+        let ys: Vec<&[f64]> = std::iter::once(y.as_slice())
+            .chain(own.as_deref())
+            .collect();
+        self.solve_at_with(base, Start::Continued(&ys))
+    }
+
+    /// Solves the motion at `base` from the one cold start `start` (y, in
+    /// the free subspace: e.g. [`BaseSolver::start_candidate`]), instead
+    /// of the structured starts.
+    pub fn solve_at_from(&self, base: Base, start: &[f64]) -> BaseResult {
+        self.solve_at_with(
+            base,
+            Start::From {
+                cold: start,
+                warm: None,
+            },
+        )
+    }
+
+    /// The checks of the base alone, in their order: what they learned, or
+    /// the status of the first that rules the base out.
+    pub(super) fn pre_checks(&self, base: Base) -> Result<BaseFacts, PointStatus> {
+        let mut facts = BaseFacts::default();
+        for c in &self.checks {
+            c.check(base, self.elbow, &mut facts).map_err(rejected)?;
+        }
+        Ok(facts)
+    }
+
+    pub(super) fn solve_at_with(&self, base: Base, start: Start<'_>) -> BaseResult {
+        let result = |status, cost, report, nodes| BaseResult {
+            x: base[0],
+            y: base[1],
+            cost,
+            status,
+            report,
+            nodes,
+            heading: None,
+            heading_used: None,
+            torque: None,
+            elbow: Elbow::of_sign(self.elbow),
+            clearance: None,
+        };
+        let facts = match self.pre_checks(base) {
+            Ok(f) => f,
+            Err(status) => {
+                // A collision still says where and how deep.
+                return result(status, None, None, 0);
+            }
+        };
+        let result = |status, cost, report, nodes| BaseResult {
+            heading: facts.heading,
+            heading_used: facts.heading_used,
+            clearance: facts.clearance,
+            ..result(status, cost, report, nodes)
+        };
+        let (margins, interior) = match facts.reach {
+            Some(Reach::Usable {
+                margins, interior, ..
+            }) => (margins, interior),
+            Some(Reach::Singular { at }) => return self.singular(base, &at, result),
+            _ => unreachable!("the reach check runs first and rejects unreachable bases"),
+        };
+        // No motion at all is feasible: that outranks anything else.
+        if let Some(status) = self.infeasible() {
+            return result(status, None, None, 0);
+        }
+        let own = match self.node_maps(margins, interior) {
+            Ok(own) => own,
+            Err(need) => {
+                let reason = format!(
+                    "the knob passes within {:.2e} m of the arm's reach limit mid-motion: \
+                     resolving that torque spike needs ~{need} nodes per piece, above the cap \
+                     of {}",
+                    interior * self.reach.reach_max(),
+                    self.opts.quad.max_nodes_per_segment
+                );
+                let status = PointStatus::Unresolved { reason, gap: None };
+                return result(status, None, None, 0);
+            }
+        };
+        let maps = own.as_ref().unwrap_or(&self.regular);
+        let setup = Setup {
+            map: &self.map,
+            sub: &self.free,
+            maps,
+            limit: self.force.as_ref(),
+            cold: None,
+        };
+        let (rep, verdict) = match start {
+            Start::From { cold, warm } => {
+                let solver = self.opts.solver;
+                self.solve_checked(base, &setup, &self.bounds, cold, warm, &solver)
+            }
+            Start::Continued(warms) => self.run_continued(base, &setup, &self.bounds, warms),
+            Start::Warm(x) => self.run_solve(base, &setup, &self.bounds, Some(x)),
+            Start::Cold => self.run_solve(base, &setup, &self.bounds, None),
+        };
+        let (rep, why, torque) = match self.opts.arm.torque_max {
+            Some(max) => self.torque_limited(base, &setup, &self.bounds, rep, verdict, max),
+            None => (rep, verdict.into(), None),
+        };
+        let nodes = rep.check.as_ref().map_or(maps.len(), |c| c.nodes);
+        let mut r = match why {
+            None => {
+                let cost = rep.cost;
+                result(PointStatus::Ok, cost, Some(rep), nodes)
+            }
+            Some(Unusable::Failed(reason)) => {
+                result(PointStatus::Failed { reason }, None, Some(rep), nodes)
+            }
+            Some(Unusable::CostGap { reason, gap }) => {
+                let status = PointStatus::Unresolved {
+                    reason,
+                    gap: Some(gap),
+                };
+                result(status, None, Some(rep), nodes)
+            }
+            Some(Unusable::Torque { reason, scale }) => {
+                let status = PointStatus::Infeasible {
+                    reason,
+                    min_fmax: None,
+                    torque_scale: Some(scale),
+                };
+                result(status, None, None, nodes)
+            }
+        };
+        r.torque = torque;
+        r.locate_clearance(self);
+        r
+    }
+}
+
+/// Where a solve starts.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Start<'a> {
+    /// The single cubic, or the structured starts of a multi-start solve.
+    Cold,
+    /// As `Cold`, plus a neighbour's solution (solver coordinates x).
+    Warm(&'a [f64]),
+    /// One cold start y instead of the structured ones, and a warm one.
+    From {
+        cold: &'a [f64],
+        warm: Option<&'a [f64]>,
+    },
+    /// The cubic, a few structured starts and these (y) of a sweep's
+    /// continuation.
+    Continued(&'a [&'a [f64]]),
+}
+
+/// The status of a base that a check ruled out.
+fn rejected(r: Rejection) -> PointStatus {
+    match r {
+        Rejection::Unreachable { reason } => PointStatus::Unreachable { reason },
+        Rejection::OutOfRange(o) => PointStatus::OutOfRange {
+            reason: o.reason,
+            joint: o.joint,
+            by: o.by,
+        },
+        Rejection::Collides { reason, clearance } => PointStatus::Collides {
+            reason,
+            body: clearance.body,
+            obstacle: clearance.obstacle,
+            phi: clearance.phi,
+            depth: -clearance.value,
+        },
+    }
+}
