@@ -241,7 +241,15 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
         } else {
             Held::Owned(dynamics.on_branch(sign))
         };
-        let mut solver = Self::on_branch(held, &Mechanism { elbow: sign, ..*mech }, task, opts);
+        let mut solver = Self::on_branch(
+            held,
+            &Mechanism {
+                elbow: sign,
+                ..*mech
+            },
+            task,
+            opts,
+        );
         if opts.elbow == Elbow::Best {
             let mirrored = Options {
                 elbow: Elbow::Negative,

@@ -10,8 +10,8 @@ use generated::Model;
 
 use super::wide::{wide, Wide};
 use super::{
-    Base, DoorState, FourthDerivativeTerms, Joints, Kernel, LimitTerms, Mechanics, OnBranch, Sample,
-    SampleGrad, TorqueForce, TorqueGrad, TorqueGradLanes, LANES,
+    Base, DoorState, FourthDerivativeTerms, Joints, Kernel, LimitTerms, Mechanics, OnBranch,
+    Sample, SampleGrad, TorqueForce, TorqueGrad, TorqueGradLanes, LANES,
 };
 
 /// The generated evaluators for one mechanism.

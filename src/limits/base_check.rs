@@ -89,10 +89,7 @@ impl BaseCheck for JointRanges {
     fn check(&self, base: Base, elbow: f64, facts: &mut BaseFacts) -> Result<(), Rejection> {
         let arm = &self.arm;
         let fixed = (!self.heading_any).then_some(arm.base_heading);
-        let mech = Mechanism {
-            elbow,
-            ..self.mech
-        };
+        let mech = Mechanism { elbow, ..self.mech };
         let c =
             joints::check(&mech, &self.task, &base, arm, fixed).map_err(Rejection::OutOfRange)?;
         facts.heading = c.heading;

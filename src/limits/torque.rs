@@ -17,11 +17,11 @@
 use serde::Serialize;
 
 use crate::base::history::Instants;
-use crate::numerics::golden_max;
 use crate::cost::Cost;
 use crate::dynamics::{Base, Dynamics, Kernel};
 use crate::motion::quadrature::Rule;
 use crate::motion::{NodeMaps, SplineMap, Subspace, Trajectory};
+use crate::numerics::golden_max;
 
 /// Uniform instants of the final check (t = 0 and T included).
 pub const VERIFY_SAMPLES: usize = 20001;
