@@ -9,6 +9,7 @@
 //! batched kernel call.
 
 use crate::dynamics::{Base, DoorState, Kernel, Lanes, TorqueGrad, TorqueGradLanes, LANES};
+use crate::limits::constraint::Probe;
 use crate::limits::ForceLimit;
 use crate::motion::NodeMaps;
 
@@ -24,6 +25,17 @@ pub struct Cost<'a, K: Kernel> {
     pub window: (f64, f64),
     /// The per-node force limit, if any.
     pub limit: Option<&'a ForceLimit>,
+}
+
+impl<K: Kernel> Probe for Cost<'_, K> {
+    fn torque_grads(
+        &self,
+        maps: &NodeMaps,
+        y: &[f64],
+        f: &mut dyn FnMut(usize, &TorqueGrad),
+    ) -> Option<()> {
+        Cost { maps, ..*self }.torque_grads(y, f)
+    }
 }
 
 impl<K: Kernel> Cost<'_, K> {

@@ -4,6 +4,7 @@
 use door_params::Mechanism;
 
 use crate::dynamics::{Base, Dynamics};
+use crate::limits::constraint::PathConstraint;
 use crate::limits::minmax::MinMax;
 use crate::limits::{ForceLimit, PathBound};
 use crate::motion::{SplineMap, Subspace};
@@ -111,24 +112,19 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         let stop_first = stop.is_some() && !self.free_door;
         if !stop_first {
             let first = go(force.map(|(b, start)| Bounds {
-                bounds: vec![b],
+                constraints: vec![b as &dyn PathConstraint],
                 start,
-                torque: None,
             }));
             if stop.is_none() || self.door_stop_check(&first.phi).is_ok() {
                 return first;
             }
         }
-        let (mut bounds, start) = match force {
+        let (mut constraints, start): (Vec<&dyn PathConstraint>, _) = match force {
             Some((b, start)) => (vec![b], start),
             None => (Vec::new(), cold),
         };
-        bounds.extend(stop.into_iter().flatten());
-        go(Some(Bounds {
-            bounds,
-            start,
-            torque: None,
-        }))
+        constraints.extend(stop.into_iter().flatten().map(|b| b as &dyn PathConstraint));
+        go(Some(Bounds { constraints, start }))
     }
 }
 

@@ -7,13 +7,15 @@ use serde::Serialize;
 
 use crate::cost::Cost;
 use crate::dynamics::{Base, Dynamics};
+use crate::limits::constraint::PathConstraint;
+use crate::limits::torque::TorqueBound;
 use crate::limits::torque::{
     local_maxima, peak, LocalMax, TorqueSamples, START_PER_PIECE, VERIFY_SLACK,
 };
 use crate::limits::torque_scale::{min_scale, Scale};
 use crate::limits::PathBound;
 use crate::motion::{NodeMaps, Rule};
-use crate::solve::{solve, Bounds, Setup, SolveReport, TorqueBound};
+use crate::solve::{solve, Bounds, Setup, SolveReport};
 
 use super::check::Verdict;
 use super::history::Instants;
@@ -103,7 +105,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         let maxima = |y: &[f64]| -> Option<Vec<LocalMax>> {
             let traj = traj_of(y);
             let at = Instants::new(self.dynamics(), &traj, base, duration, fmax);
-            local_maxima(&at, duration, scan, max)
+            local_maxima(&|t| at.at(t).tau, duration, scan, max)
         };
         let window = self.reach.phi_window(&base);
         let cost = Cost {
@@ -155,7 +157,8 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         };
         let verified = |r: &SolveReport| {
             let traj = self.map.trajectory(&r.phi);
-            peak(self.dynamics(), &traj, base, duration, fmax, max)
+            let at = Instants::new(self.dynamics(), &traj, base, duration, fmax);
+            peak(&|t| at.at(t).tau, duration, max)
         };
         // The unlimited optimum within the limits: nothing to do.
         if verdict.is_usable() {
@@ -219,15 +222,18 @@ impl<D: Dynamics> BaseSolver<'_, D> {
             lo = 1.0;
         }
         let start = at(lo);
+        let torque = TorqueBound {
+            samples: least.samples.clone(),
+            maxima: &maxima,
+            map: &self.map,
+            sub,
+        };
+        let mut constraints: Vec<&dyn PathConstraint> =
+            hard.iter().map(|b| *b as &dyn PathConstraint).collect();
+        constraints.push(&torque);
         let bounds = Bounds {
-            bounds: hard.clone(),
+            constraints,
             start: &start,
-            torque: Some(TorqueBound {
-                samples: least.samples.clone(),
-                maxima: &maxima,
-                map: &self.map,
-                sub,
-            }),
         };
         let mut limited = solve(
             self.dynamics(),

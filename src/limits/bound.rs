@@ -17,6 +17,7 @@ use door_params::Mechanism;
 use crate::motion::spline::{SplineMap, Trajectory};
 use crate::motion::Subspace;
 
+use super::constraint::{Barrier, PathConstraint, Probe, Row, EXCHANGE_TOL, WALL_SLACK};
 use super::path::{PathMap, Samples};
 
 /// What a bound is, for messages.
@@ -246,4 +247,81 @@ pub fn check_door_stop(
         }
     }
     Ok(())
+}
+
+/// Uniform barrier instants per piece at the start of a bounded solve.
+const BARRIER_SAMPLES: usize = 8;
+
+impl PathConstraint for PathBound {
+    fn holds(&self, _probe: &dyn Probe, y: &[f64]) -> bool {
+        PathBound::holds(self, y, WALL_SLACK)
+    }
+
+    fn barrier<'s>(&'s self, _probe: &dyn Probe, y0: &[f64]) -> Box<dyn Barrier + 's> {
+        let mut samples = self.samples(BARRIER_SAMPLES);
+        self.map.add_samples(&mut samples, &self.extreme_points(y0));
+        Box::new(BoundBarrier {
+            bound: self,
+            samples,
+        })
+    }
+
+    fn rows(&self, y: &[f64], near: f64) -> Vec<Row> {
+        let mut pts = self.instants(super::torque_scale::HARD_PER_PIECE);
+        pts.extend(self.extreme_points(y));
+        let mut out = Vec::new();
+        let mut row = vec![0.0; self.map.dim()];
+        for (i, s) in pts {
+            let c = self.map.affine_at(i, s, &mut row);
+            let q = crate::motion::spline::dot(&row, y) + c;
+            if (q - self.lo).min(self.hi - q) < near * self.radius() {
+                out.push(Row {
+                    a: row.clone(),
+                    b: c,
+                    lo: self.lo,
+                    hi: self.hi,
+                });
+            }
+        }
+        out
+    }
+}
+
+/// A path bound's barrier: its instants, which grow by its exact extremes.
+struct BoundBarrier<'s> {
+    bound: &'s PathBound,
+    samples: Samples,
+}
+
+impl Barrier for BoundBarrier<'_> {
+    fn value_grad(&self, _probe: &dyn Probe, y: &[f64], grad: &mut [f64]) -> Option<f64> {
+        self.samples.barrier(y, grad)
+    }
+
+    fn hessian(&self, _probe: &dyn Probe, y: &[f64]) -> Option<Vec<f64>> {
+        self.samples.hessian(y)
+    }
+
+    /// A bound the run kept within its instants (to rounding) only needs to
+    /// stay strictly inside; it does along the segment to the start (both
+    /// ends are). Otherwise its extremes go back to the sampled ones, or to
+    /// the start's where the start itself is nearer the bound (the segment
+    /// must end within every target).
+    fn restore_target(&self, y: &[f64], start: &[f64]) -> Option<f64> {
+        let b = self.bound;
+        let balanced = self.samples.measure(y).min(b.wall(WALL_SLACK));
+        Some(if b.measure(y) <= balanced + 1e-12 * b.radius() {
+            b.wall(WALL_SLACK)
+        } else {
+            balanced.max(b.measure(start))
+        })
+    }
+
+    fn within(&self, y: &[f64], target: f64) -> bool {
+        self.bound.measure(y) <= target
+    }
+
+    fn exchange(&mut self, y: &[f64]) -> bool {
+        self.bound.exchange(&mut self.samples, y) > EXCHANGE_TOL * self.bound.radius()
+    }
 }

@@ -12,6 +12,7 @@
 pub mod base_check;
 pub mod bound;
 pub mod clearance;
+pub mod constraint;
 pub mod force;
 pub mod joints;
 pub mod lp;

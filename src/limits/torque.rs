@@ -16,12 +16,11 @@
 
 use serde::Serialize;
 
-use crate::base::history::Instants;
-use crate::cost::Cost;
-use crate::dynamics::{Base, Dynamics, Kernel};
 use crate::motion::quadrature::Rule;
-use crate::motion::{NodeMaps, SplineMap, Subspace, Trajectory};
-use crate::numerics::golden_max;
+use crate::motion::{NodeMaps, SplineMap, Subspace};
+
+use super::constraint::{Barrier, PathConstraint, Probe, EXCHANGE_TOL, WALL_SLACK};
+use crate::numerics::{first_holding, golden_max};
 
 /// Uniform instants of the final check (t = 0 and T included).
 pub const VERIFY_SAMPLES: usize = 20001;
@@ -46,22 +45,25 @@ pub struct TorquePeak {
     pub t: f64,
 }
 
-/// |τ_i(t)|/m_i of a concrete motion at the uniform samples and at the
-/// local maxima between them, refined by golden-section search: the local
-/// maxima (t, joint index, ratio), largest first. None where τ is not
-/// finite somewhere sampled.
-pub fn local_maxima<D: Dynamics>(
-    at: &Instants<'_, D>,
+/// τ of a concrete motion at any instant [s], None where not finite.
+pub type TorqueAt<'a> = &'a dyn Fn(f64) -> Option<[f64; 2]>;
+
+/// |τ_i(t)|/m_i of a concrete motion (`tau` at any instant) at the uniform
+/// samples and at the local maxima between them, refined by golden-section
+/// search: the local maxima (t, joint index, ratio), largest first. None
+/// where τ is not finite somewhere sampled.
+pub fn local_maxima(
+    tau: TorqueAt<'_>,
     duration: f64,
     samples: usize,
     max: [f64; 2],
 ) -> Option<Vec<LocalMax>> {
     let n = samples.max(3);
     let dt = duration / (n - 1) as f64;
-    let ratio = |t: f64, k: usize| at.at(t).tau.map(|tau| tau[k].abs() / max[k]);
+    let ratio = |t: f64, k: usize| tau(t).map(|tau| tau[k].abs() / max[k]);
     let mut vals = vec![[0.0; 2]; n];
     for (j, v) in vals.iter_mut().enumerate() {
-        let tau = at.at(j as f64 * dt).tau?;
+        let tau = tau(j as f64 * dt)?;
         *v = [tau[0].abs() / max[0], tau[1].abs() / max[1]];
     }
     let mut out = Vec::new();
@@ -86,18 +88,11 @@ pub fn local_maxima<D: Dynamics>(
     Some(out)
 }
 
-/// The verified peak of a concrete motion: [`VERIFY_SAMPLES`] uniform
-/// instants and a local maximisation around each sampled peak.
-pub fn peak<D: Dynamics>(
-    d: &D,
-    traj: &Trajectory,
-    base: Base,
-    duration: f64,
-    fmax: Option<f64>,
-    max: [f64; 2],
-) -> Option<TorquePeak> {
-    let at = Instants::new(d, traj, base, duration, fmax);
-    let m = local_maxima(&at, duration, VERIFY_SAMPLES, max)?;
+/// The verified peak of a concrete motion (`tau` at any instant):
+/// [`VERIFY_SAMPLES`] uniform instants and a local maximisation around
+/// each sampled peak.
+pub fn peak(tau: TorqueAt<'_>, duration: f64, max: [f64; 2]) -> Option<TorquePeak> {
+    let m = local_maxima(tau, duration, VERIFY_SAMPLES, max)?;
     m.first().map(|&(t, k, ratio)| TorquePeak {
         ratio,
         joint: k as u8 + 1,
@@ -157,23 +152,10 @@ impl TorqueSamples {
         self.times.is_empty()
     }
 
-    /// The cost's model at these instants (the same base, window and force
-    /// limit as `cost`).
-    fn at_instants<'a, K: Kernel>(&'a self, cost: &Cost<'a, K>) -> Cost<'a, K> {
-        Cost {
-            kernel: cost.kernel,
-            base: cost.base,
-            maps: &self.maps,
-            window: cost.window,
-            limit: cost.limit,
-        }
-    }
-
     /// max_j max_i |τ_i(t_j)|/m_i, None off the window.
-    pub fn ratio<K: Kernel>(&self, cost: &Cost<'_, K>, y: &[f64]) -> Option<f64> {
-        let c = self.at_instants(cost);
+    pub fn ratio(&self, probe: &dyn Probe, y: &[f64]) -> Option<f64> {
         let mut r = 0.0f64;
-        c.torque_grads(y, |_, g| {
+        probe.torque_grads(&self.maps, y, &mut |_, g| {
             r = r
                 .max(g.tau[0].abs() / self.max[0])
                 .max(g.tau[1].abs() / self.max[1]);
@@ -184,18 +166,17 @@ impl TorqueSamples {
     /// The barrier B = −Σ_j Σ_i ln((z m_i − τ_i)/(z m_i)) + ln((z m_i +
     /// τ_i)/(z m_i)) at scale z, ∂B/∂y into `grad` (overwritten) and ∂B/∂z;
     /// None unless every instant is strictly inside.
-    pub fn barrier<K: Kernel>(
+    pub fn barrier(
         &self,
-        cost: &Cost<'_, K>,
+        probe: &dyn Probe,
         y: &[f64],
         z: f64,
         grad: &mut [f64],
     ) -> Option<(f64, f64)> {
-        let c = self.at_instants(cost);
         grad.iter_mut().for_each(|g| *g = 0.0);
         let (mut b, mut bz) = (0.0, 0.0);
         let mut inside = true;
-        c.torque_grads(y, |q, g| {
+        probe.torque_grads(&self.maps, y, &mut |q, g| {
             for i in 0..2 {
                 let zm = z * self.max[i];
                 let (up, down) = (zm - g.tau[i], zm + g.tau[i]);
@@ -220,13 +201,12 @@ impl TorqueSamples {
 
     /// The Gauss–Newton Hessian of the barrier in y at scale 1,
     /// Σ (1/(m − τ)² + 1/(m + τ)²) ∂τ/∂y ∂τ/∂yᵀ (row-major).
-    pub fn hessian<K: Kernel>(&self, cost: &Cost<'_, K>, y: &[f64]) -> Option<Vec<f64>> {
-        let c = self.at_instants(cost);
+    pub fn hessian(&self, probe: &dyn Probe, y: &[f64]) -> Option<Vec<f64>> {
         let d = self.maps.dim();
         let mut h = vec![0.0; d * d];
         let mut a = vec![0.0; d];
         let mut inside = true;
-        c.torque_grads(y, |q, g| {
+        probe.torque_grads(&self.maps, y, &mut |q, g| {
             for i in 0..2 {
                 let m = self.max[i];
                 let (up, down) = (m - g.tau[i], m + g.tau[i]);
@@ -253,15 +233,10 @@ impl TorqueSamples {
 
     /// Rows of the linearised min–max at y: |τ_i(t_j) + ∂τ_i/∂y (y′ − y)|
     /// /m_i ≤ z as |a·y′ + b| ≤ z (rows of length dim).
-    pub fn linearised<K: Kernel>(
-        &self,
-        cost: &Cost<'_, K>,
-        y: &[f64],
-    ) -> Option<(Vec<f64>, Vec<f64>)> {
-        let c = self.at_instants(cost);
+    pub fn linearised(&self, probe: &dyn Probe, y: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
         let d = self.maps.dim();
         let (mut a, mut b) = (Vec::new(), Vec::new());
-        c.torque_grads(y, |q, g| {
+        probe.torque_grads(&self.maps, y, &mut |q, g| {
             for i in 0..2 {
                 let mut row = vec![0.0; d];
                 for r in 0..3 {
@@ -275,5 +250,89 @@ impl TorqueSamples {
             }
         })?;
         Some((a, b))
+    }
+}
+
+/// At most this many of the largest local maxima join the torque
+/// instants per exchange.
+const TORQUE_EXCHANGE: usize = 8;
+
+/// The torque limits as a path constraint: the barrier's first instants,
+/// and the motion's local maxima of |τ_i|/m_i (exactly, between any
+/// instants) for the exchange and the restoration.
+pub struct TorqueBound<'a> {
+    pub samples: TorqueSamples,
+    /// (t, joint index, ratio) of y's motion, largest first; None where
+    /// the model has no finite torque.
+    pub maxima: MaximaFn<'a>,
+    pub map: &'a SplineMap,
+    pub sub: &'a Subspace,
+}
+
+impl PathConstraint for TorqueBound<'_> {
+    fn holds(&self, probe: &dyn Probe, y: &[f64]) -> bool {
+        self.samples
+            .ratio(probe, y)
+            .is_some_and(|r| r < 1.0 - WALL_SLACK)
+    }
+
+    fn barrier<'s>(&'s self, _probe: &dyn Probe, y0: &[f64]) -> Box<dyn Barrier + 's> {
+        let more: Vec<f64> = (self.maxima)(y0)
+            .unwrap_or_default()
+            .iter()
+            .take(TORQUE_EXCHANGE)
+            .map(|m| m.0)
+            .collect();
+        Box::new(TorqueBarrier {
+            bound: self,
+            samples: self.samples.with(self.map, self.sub, &more),
+        })
+    }
+}
+
+/// The torque limits' barrier: the instants, which grow by the motion's
+/// largest local maxima.
+struct TorqueBarrier<'s> {
+    bound: &'s TorqueBound<'s>,
+    samples: TorqueSamples,
+}
+
+impl Barrier for TorqueBarrier<'_> {
+    fn value_grad(&self, probe: &dyn Probe, y: &[f64], grad: &mut [f64]) -> Option<f64> {
+        self.samples.barrier(probe, y, 1.0, grad).map(|(b, _)| b)
+    }
+
+    fn hessian(&self, probe: &dyn Probe, y: &[f64]) -> Option<Vec<f64>> {
+        self.samples.hessian(probe, y)
+    }
+
+    /// The largest local maxima join the instants. They may lie nearer the
+    /// limit than the instants the run balanced, but then the motion moves
+    /// towards the start until they are no more than halfway from those to
+    /// the limit: the barrier stays moderate there, and the motion keeps
+    /// what the run gained (the maxima move as the motion does, so a
+    /// stricter target would undo every run).
+    fn settle(&mut self, probe: &dyn Probe, y: &[f64], start: &[f64]) -> (Option<Vec<f64>>, bool) {
+        let b = self.bound;
+        let Some(maxima) = (b.maxima)(y) else {
+            return (None, false);
+        };
+        let exact = maxima.first().map_or(0.0, |m| m.2);
+        let sampled = self.samples.ratio(probe, y).unwrap_or(f64::INFINITY);
+        let far = exact - sampled > EXCHANGE_TOL;
+        let times: Vec<f64> = maxima.iter().take(TORQUE_EXCHANGE).map(|m| m.0).collect();
+        self.samples = self.samples.with(b.map, b.sub, &times);
+        let target = (sampled + 0.5 * (1.0 - sampled)).min(1.0 - WALL_SLACK);
+        let ok = |y: &[f64]| self.samples.ratio(probe, y).is_some_and(|r| r <= target);
+        if ok(y) {
+            return (None, far);
+        }
+        let at = |lam: f64| -> Vec<f64> {
+            y.iter()
+                .zip(start)
+                .map(|(a, b)| a + lam * (b - a))
+                .collect()
+        };
+        (Some(at(first_holding(&|l| ok(&at(l)), 50))), far)
     }
 }

@@ -11,9 +11,9 @@
 // Negated comparisons are deliberate: NaN must fail them.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-use crate::cost::Cost;
-use crate::dynamics::Kernel;
 use crate::motion::{SplineMap, Subspace};
+
+use super::constraint::{PathConstraint, Probe};
 
 use super::lp::{epigraph, HardRows};
 use super::torque::{MaximaFn, TorqueSamples};
@@ -24,7 +24,7 @@ use super::PathBound;
 const MAX_STEPS: usize = 60;
 const GAIN_TOL: f64 = 1e-7;
 /// Uniform instants per piece of the hard bounds' rows.
-const HARD_PER_PIECE: usize = 16;
+pub(super) const HARD_PER_PIECE: usize = 16;
 
 /// The least-torque motion at one base.
 #[derive(Clone, Debug)]
@@ -50,15 +50,8 @@ fn hard_rows(hard: &[&PathBound], map: &SplineMap, sub: &Subspace, y: &[f64]) ->
     let mut rows = HardRows::default();
     let mut row = vec![0.0; d];
     for b in hard {
-        let mut pts = b.instants(HARD_PER_PIECE);
-        pts.extend(b.extreme_points(y));
-        for (i, s) in pts {
-            let c = b.map.affine_at(i, s, &mut row);
-            let q = crate::motion::spline::dot(&row, y) + c;
-            let slack = (q - b.lo).min(b.hi - q);
-            if slack < near * b.radius() {
-                rows.push(&row, c, b.lo, b.hi);
-            }
+        for r in b.rows(y, near) {
+            rows.push(&r.a, r.b, r.lo, r.hi);
         }
     }
     let nk = sub.n_knots();
@@ -92,8 +85,8 @@ fn inside(hard: &[&PathBound], sub: &Subspace, map: &SplineMap, y: &[f64]) -> bo
 /// The least-torque motion from `y0` (strictly within `hard`). `maxima`
 /// gives y's exact local maxima (t, joint, ratio), largest first.
 #[allow(clippy::too_many_arguments)]
-pub fn min_scale<K: Kernel>(
-    cost: &Cost<'_, K>,
+pub fn min_scale(
+    cost: &dyn Probe,
     map: &SplineMap,
     sub: &Subspace,
     hard: &[&PathBound],

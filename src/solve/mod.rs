@@ -26,10 +26,10 @@ use crate::dynamics::{Base, Kernel};
 use crate::limits::ForceLimit;
 use crate::motion::{NodeMaps, SplineMap, Subspace};
 
-pub use barrier::{Bounds, TorqueBound};
+pub use barrier::Bounds;
 pub use coords::Coordinates;
 
-use barrier::Barrier;
+use barrier::Penalty;
 use quasi_newton::{InitialHessian, Objective, Settings, Stop};
 
 /// Stopping criteria.
@@ -201,7 +201,7 @@ fn eval_x<K: Kernel>(
     cost: &Cost<'_, K>,
     coords: &Coordinates,
     inv_scale: f64,
-    barrier: Barrier<'_>,
+    barrier: Penalty<'_, '_>,
     x: &[f64],
     sc: &mut Scratch,
     gx: &mut [f64],
@@ -214,12 +214,8 @@ fn eval_x<K: Kernel>(
         let mut gb = vec![0.0; y.len()];
         let mut b = 0.0;
         let mut gf = vec![0.0; y.len()];
-        for samples in terms.paths {
-            b += samples.barrier(y, &mut gf)?;
-            gb.iter_mut().zip(&gf).for_each(|(g, v)| *g += v);
-        }
-        if let Some(ts) = terms.torque {
-            b += ts.barrier(cost, y, 1.0, &mut gf)?.0;
+        for bar in terms.barriers {
+            b += bar.value_grad(cost, y, &mut gf)?;
             gb.iter_mut().zip(&gf).for_each(|(g, v)| *g += v);
         }
         extra = Some((terms.mu * b, gb, terms.mu));
@@ -240,16 +236,16 @@ fn eval_x<K: Kernel>(
 }
 
 /// The motion problem for the quasi-Newton loop.
-struct Motion<'a, 'b, K: Kernel> {
+struct Motion<'a, 'b, 'c, K: Kernel> {
     cost: &'a Cost<'a, K>,
     coords: &'a Coordinates,
     inv_scale: f64,
-    barrier: Barrier<'b>,
+    barrier: Penalty<'b, 'c>,
     scratch: Scratch,
     passes: &'a Cell<u64>,
 }
 
-impl<K: Kernel> Objective for Motion<'_, '_, K> {
+impl<K: Kernel> Objective for Motion<'_, '_, '_, K> {
     fn eval(&mut self, x: &[f64], g: &mut [f64]) -> Option<f64> {
         self.passes.set(self.passes.get() + 1);
         eval_x(
@@ -339,7 +335,7 @@ pub fn solve<K: Kernel>(
         return report(x0, Some(j0), StopReason::NoFreeParameters, 0, 1, Some(0.0));
     }
     let inv_scale = 1.0 / j0;
-    let (x, it, evals, stop, samples, torque) = match &bound {
+    let (x, it, evals, stop, barriers) = match &bound {
         None => {
             let t = precondition::preconditioner(&cost, &coords, &x0, inv_scale, None);
             let mut problem = Motion {
@@ -365,9 +361,8 @@ pub fn solve<K: Kernel>(
                     run.evaluations,
                     stop_reason(run.stop),
                     None,
-                    None,
                 ),
-                None => (x0, 0, 1, StopReason::InfeasibleStart, None, None),
+                None => (x0, 0, 1, StopReason::InfeasibleStart, None),
             }
         }
         Some(b) => {
@@ -377,16 +372,14 @@ pub fn solve<K: Kernel>(
                 out.iterations,
                 out.evaluations,
                 out.stop,
-                Some(out.samples),
-                out.torque,
+                Some(out.barriers),
             )
         }
     };
     // Re-evaluate the reported point exactly (never trust a cached scaled
     // value): J without the barrier, the gradient of the last objective.
-    let final_barrier: Barrier<'_> = samples.as_deref().map(|s| barrier::Terms {
-        paths: s,
-        torque: torque.as_ref(),
+    let final_barrier: Penalty<'_, '_> = barriers.as_deref().map(|b| barrier::Terms {
+        barriers: b,
         mu: barrier::MU_END,
     });
     let mut gx = vec![0.0; dim];
@@ -447,7 +440,7 @@ fn start_point<K: Kernel>(
     let mut scratch = vec![0.0; setup.sub.dim()];
     let mut feasible = |x: &[f64]| {
         let y = y_of(x);
-        if bound.is_some_and(|b| !b.holds(&y)) {
+        if bound.is_some_and(|b| !b.holds(cost, &y)) {
             return None;
         }
         cost.value_grad(&y, &mut scratch)

@@ -9,7 +9,7 @@ use nalgebra::DMatrix;
 use crate::cost::Cost;
 use crate::dynamics::Kernel;
 
-use super::barrier::Barrier;
+use super::barrier::Penalty;
 use super::coords::Coordinates;
 
 /// T with Tᵀ H T ≈ I for the Gauss–Newton Hessian H of J/J₀ in x at x0
@@ -22,7 +22,7 @@ pub fn preconditioner<K: Kernel>(
     coords: &Coordinates,
     x0: &[f64],
     inv_scale: f64,
-    barrier: Barrier<'_>,
+    barrier: Penalty<'_, '_>,
 ) -> Vec<f64> {
     let d = x0.len();
     let identity = || {
@@ -40,13 +40,10 @@ pub fn preconditioner<K: Kernel>(
     let mut hy = DMatrix::from_row_slice(d, d, &hy) * inv_scale;
     // The barrier's stiff directions near the bound (Gauss–Newton part).
     if let Some(terms) = barrier {
-        for samples in terms.paths {
-            if let Some(h) = samples.hessian(&y) {
+        for b in terms.barriers {
+            if let Some(h) = b.hessian(cost, &y) {
                 hy += DMatrix::from_row_slice(d, d, &h) * terms.mu;
             }
-        }
-        if let Some(h) = terms.torque.and_then(|ts| ts.hessian(cost, &y)) {
-            hy += DMatrix::from_row_slice(d, d, &h) * terms.mu;
         }
     }
     let mut hx = k.transpose() * hy * &k;
