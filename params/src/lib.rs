@@ -204,6 +204,9 @@ pub const PAPER_TOML: &str = include_str!("../paper.toml");
 pub const LIGHT_DOOR_TOML: &str = include_str!("../light-door.toml");
 /// The paper's door with a closer (the real-doors section), built in.
 pub const DOOR_CLOSER_TOML: &str = include_str!("../door-closer.toml");
+/// That door with a robot that has a body (the robot-has-a-body issue),
+/// built in.
+pub const DOOR_CLOSER_ROBOT_TOML: &str = include_str!("../door-closer-robot.toml");
 
 impl Source {
     /// The paper's model, built in.

@@ -86,6 +86,7 @@ fn door_of(s: &Setup) -> Door {
     Door {
         length: s.source.file.mechanism.l3,
         final_angle: s.source.file.task.final_angle,
+        ..Default::default()
     }
 }
 

@@ -59,6 +59,10 @@ pub struct CostMap {
     /// The optimum's name on the map; "optimum" when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub optimum_label: Option<String>,
+    /// A second base marked beside the optimum (e.g. the optimum without
+    /// the robot's body), and its name.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub other: Option<([f64; 2], String)>,
 }
 
 /// A bold level of a cost map.
@@ -70,12 +74,22 @@ pub struct Boundary {
 
 /// The door as drawn on a cost map: hinge at the origin, the door along
 /// −x at φ = 0, the knob at (−l3 cos φ, −l3 sin φ) for φ ∈ [0, φ_T].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Door {
     /// Hinge to knob, l3 [m].
     pub length: f64,
     /// Final door angle φ_T [rad].
     pub final_angle: f64,
+    /// With geometry: the leaf's width [m], whose swept sector is drawn.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub width: Option<f64>,
+    /// With geometry: the wall in the plane of the closed door.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub wall: bool,
+    /// With geometry: the robot's footprint radius [m], drawn at the
+    /// optimum.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub footprint: Option<f64>,
 }
 
 /// One curve of a time history.

@@ -38,6 +38,7 @@ pub fn cost_map(
         door,
         boundary: None,
         optimum_label: None,
+        other: None,
     })
 }
 
@@ -97,6 +98,7 @@ pub fn torque_map(
             label: "s = 1 (limits just met)".to_owned(),
         }),
         optimum_label: Some(label),
+        other: None,
     })
 }
 

@@ -189,6 +189,8 @@ pub struct Reproduction {
     pub singular: SingularReport,
     /// The paper's arm and door with EN 1154 closers of sizes 1–4.
     pub real_doors: Vec<RealDoor>,
+    /// The same with the robot's body (params/door-closer-robot.toml).
+    pub real_doors_body: Vec<RealDoor>,
     /// The paper's arm with torque limits below its optimum's peaks.
     pub actuator_limits: ActuatorLimits,
     pub robust_placement: RobustPlacement,
@@ -394,7 +396,8 @@ fn run<D: Dynamics, L: Dynamics>(
     let limited_peaks = force_s
         .best()
         .and_then(|b| refined_peaks(&limited, b, Some(FMAX)));
-    let doors = real_doors(make, base_opts, SAMPLES);
+    let doors = real_doors(make, base_opts, SAMPLES, false);
+    let doors_body = real_doors(make, base_opts, SAMPLES, true);
     let act = actuator_limits(make, (&f.mechanism, &f.task), &COARSE, base_opts, SAMPLES);
     let robust = robust_placement(make, base_opts);
     let rows = summary_rows(&Results {
@@ -411,6 +414,7 @@ fn run<D: Dynamics, L: Dynamics>(
         rest_at_s,
         printed_i1: printed_j,
         real_doors: &doors,
+        real_doors_body: &doors_body,
         actuator: &act,
         robust: &robust,
     });
@@ -431,12 +435,14 @@ fn run<D: Dynamics, L: Dynamics>(
         &doors,
         opt_hist.as_ref().map(|(b, _, h)| (b, h)),
     );
+    body_figures(&mut figures, &doors_body, &doors);
 
     // Figures of the grids and of the mechanism at S.
     let door_of = |m: &door_params::Mechanism, t: &door_params::Task| {
         Some(crate::figures::Door {
             length: m.l3,
             final_angle: t.final_angle,
+            ..Default::default()
         })
     };
     let paper_door = door_of(&f.mechanism, &f.task);
@@ -512,6 +518,7 @@ fn run<D: Dynamics, L: Dynamics>(
         approach,
         singular,
         real_doors: doors,
+        real_doors_body: doors_body,
         actuator_limits: act,
         robust_placement: robust,
         figures,
@@ -525,6 +532,7 @@ fn paper_door_of(
     Some(crate::figures::Door {
         length: m.l3,
         final_angle: t.final_angle,
+        ..Default::default()
     })
 }
 
@@ -602,6 +610,60 @@ fn actuator_figures(
             ),
         ));
     }
+}
+
+/// The real door of the shown size with the robot's body: the cost map of
+/// its grid with the best collision-free base (its footprint drawn) and
+/// the optimum without the body, the leaf's swept sector and the wall; and
+/// the least clearance over the motion at each base.
+fn body_figures(figures: &mut FigureSet, body: &[RealDoor], bare: &[RealDoor]) {
+    let find = |v: &'_ [RealDoor]| -> Option<usize> { v.iter().position(|d| d.size == SHOWN_SIZE) };
+    let (Some(d), Some(b)) = (find(body).map(|i| &body[i]), find(bare).map(|i| &bare[i])) else {
+        return;
+    };
+    let src = real_doors::robot_source(d.preload);
+    let Some(g) = src.file.geometry else { return };
+    let door = crate::figures::Door {
+        length: src.file.mechanism.l3,
+        final_angle: src.file.task.final_angle,
+        width: Some(g.door_width),
+        wall: g.wall,
+        footprint: Some(g.base_radius),
+    };
+    let title = format!(
+        "Size {} closer ({} N m) with the robot's body: J over the base",
+        d.size, d.preload
+    );
+    let Some(mut m) = cost_map(&title, &d.coarse, None, Some(door)) else {
+        return;
+    };
+    m.optimum_label = Some("best clear base".to_owned());
+    m.other = b
+        .refined
+        .as_ref()
+        .map(|r| ([r.x, r.y], "optimum without the body".to_owned()));
+    let mut c = m.clone();
+    figures.maps.push(("real_doors_body_map".into(), m));
+    c.title = format!(
+        "Size {} closer with the robot's body: least clearance over the motion",
+        d.size
+    );
+    c.cost_label = "clearance".to_owned();
+    c.unit = "cm".to_owned();
+    c.door = Some(crate::figures::Door {
+        footprint: None,
+        ..door
+    });
+    c.other = None;
+    for (k, p) in d.coarse.points.iter().enumerate() {
+        let (nx, _) = d.coarse.spec.shape().unwrap_or((1, 1));
+        let (i, j) = (k % nx, k / nx);
+        c.cost[j][i] = p
+            .clearance
+            .filter(|_| p.status.is_ok())
+            .map(|cl| 100.0 * cl.value);
+    }
+    figures.maps.push(("real_doors_clearance_map".into(), c));
 }
 
 /// The real-doors figures: J*, the best base and the peak force against

@@ -5,7 +5,7 @@
 
 use serde::Serialize;
 
-use door_params::{Mechanism, Set, Source, DOOR_CLOSER_TOML};
+use door_params::{Mechanism, Set, Source, DOOR_CLOSER_ROBOT_TOML, DOOR_CLOSER_TOML};
 
 use crate::base::history::{history, Instant, Instants, Peaks};
 use crate::base::{BaseResult, BaseSolver, Options};
@@ -51,32 +51,68 @@ pub fn closer_source(preload: f64) -> Source {
     Source::builtin_with(DOOR_CLOSER_TOML, "params/door-closer.toml", &[set])
 }
 
-/// Every size, with `make` building the model of a mechanism.
+/// The same door and robot with a body (params/door-closer-robot.toml).
+pub fn robot_source(preload: f64) -> Source {
+    let set = Set::number("door.closer.preload", preload);
+    Source::builtin_with(
+        DOOR_CLOSER_ROBOT_TOML,
+        "params/door-closer-robot.toml",
+        &[set],
+    )
+}
+
+/// Every size, with `make` building the model of a mechanism; with
+/// `body`, the robot of params/door-closer-robot.toml (its geometry, its
+/// joint ranges and both elbows).
 pub fn real_doors<D: Dynamics>(
     make: &dyn Fn(&Mechanism) -> D,
     opts: Options,
     samples: usize,
+    body: bool,
 ) -> Vec<RealDoor> {
     CLOSER_SIZES
         .iter()
         .map(|&(size, preload)| {
-            let src = closer_source(preload);
+            let src = if body {
+                robot_source(preload)
+            } else {
+                closer_source(preload)
+            };
             let (m, t) = (&src.file.mechanism, &src.file.task);
+            let f = &src.file;
+            let opts = Options {
+                arm: f.limits,
+                geometry: f.geometry,
+                elbow: f.elbow,
+                ..opts
+            };
             let d = make(m);
             let opt = BaseSolver::new(&d, m, t, opts);
             let coarse = solve_grid(&opt, &GRID, &GridOptions::default(), None)
                 .expect("valid real-doors grid");
-            let refined = coarse
-                .best()
-                .and_then(|b| refine(&opt, b, &RefineOptions::default()).ok());
-            let at_best = refined.as_ref().map(|r| opt.solve_at([r.x, r.y], None));
+            // With the body the best base presses against the footprint or a
+            // joint range, where the continuous refinement stalls at many
+            // multi-start solves: the grid's best stands.
+            let refined = if body {
+                None
+            } else {
+                coarse
+                    .best()
+                    .and_then(|b| refine(&opt, b, &RefineOptions::default()).ok())
+            };
+            let at_best = match &refined {
+                Some(r) => Some(opt.solve_at([r.x, r.y], None)),
+                None if body => coarse.best().cloned(),
+                None => None,
+            };
             let (peaks, history) =
                 match at_best.as_ref().and_then(|b| Some((b, b.report.as_ref()?))) {
                     Some((b, rep)) => {
                         let traj = opt.trajectory(&rep.phi);
-                        let h = history(&d, &traj, b.base(), t.duration, samples);
+                        let d = opt.branch(b.elbow).dynamics();
+                        let h = history(d, &traj, b.base(), t.duration, samples);
                         let p =
-                            Instants::new(&d, &traj, b.base(), t.duration, None).refined_peaks(&h);
+                            Instants::new(d, &traj, b.base(), t.duration, None).refined_peaks(&h);
                         (Some(p), Some(h))
                     }
                     None => (None, None),

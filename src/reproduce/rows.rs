@@ -32,6 +32,7 @@ pub struct Results<'a> {
     pub printed_i1: Option<f64>,
     /// The real-doors section.
     pub real_doors: &'a [super::RealDoor],
+    pub real_doors_body: &'a [super::RealDoor],
     /// The actuator-limits section.
     pub actuator: &'a super::ActuatorLimits,
     /// The robust-placement section.
@@ -391,6 +392,7 @@ pub fn summary_rows(r: &Results<'_>) -> Vec<Row> {
         );
     }
     real_door_rows(&mut rows, r.real_doors);
+    body_rows(&mut rows, r.real_doors_body, r.real_doors);
     actuator_rows(&mut rows, r);
     robust_rows(&mut rows, r.robust);
     rows
@@ -548,6 +550,71 @@ fn actuator_rows(rows: &mut Vec<Row>, r: &Results<'_>) {
             )
             .values([a.closer.count("ok") as f64, s, b.x, b.y])
             .checked(&cmd, &["/counts/ok", "/least_torque/scale", "/least_torque/x", "/least_torque/y"]),
+        );
+    }
+}
+
+/// The real doors with the robot's body: each size's best collision-free
+/// base (refined), J, the least clearance and the elbow there, beside the
+/// optimum without the body and how deep the body would overlap there.
+fn body_rows(rows: &mut Vec<Row>, body: &[super::RealDoor], bare: &[super::RealDoor]) {
+    let sec = "Real doors, robot's body";
+    for (d, b) in body.iter().zip(bare) {
+        let params = format!(
+            "--params params/door-closer-robot.toml --set door.closer.preload={} ",
+            d.preload
+        );
+        let what = format!("EN 1154 size {} closer ({} N m)", d.size, d.preload);
+        let Some(at) = &d.at_best else {
+            continue;
+        };
+        let (Some(c), Some(j)) = (at.clearance, at.cost) else {
+            continue;
+        };
+        let cmd = grid_command(&params, &super::real_doors::GRID, "");
+        let bare_text = match &b.refined {
+            Some(o) => format!(
+                "; without the body ({:.3}, {:.3}), {:.2} m from the hinge",
+                o.x,
+                o.y,
+                o.x.hypot(o.y)
+            ),
+            None => String::new(),
+        };
+        rows.push(
+            Row::new(
+                sec,
+                &format!("{what}: best collision-free grid base (x_b, y_b) [m], J [N²m²s]"),
+                None,
+                format!(
+                    "({:.4}, {:.4}), J = {:.4}, {:.2} m from the hinge{bare_text}",
+                    at.x,
+                    at.y,
+                    j,
+                    at.x.hypot(at.y)
+                ),
+                cmd.clone(),
+            )
+            .values([at.x, at.y, j])
+            .checked(&cmd, &["/best/x", "/best/y", "/best/cost"]),
+        );
+        let rf = at;
+        let cmd = optimize_command(&params, [rf.x, rf.y], "");
+        rows.push(
+            Row::new(
+                sec,
+                &format!("{what}: least clearance over the motion [m], and where, on which elbow"),
+                None,
+                format!(
+                    "{:.4} ({}), {} elbow",
+                    c.value,
+                    c.describe(),
+                    at.elbow.name()
+                ),
+                cmd.clone(),
+            )
+            .values([c.value, c.phi])
+            .checked(&cmd, &["/clearance/value", "/clearance/phi"]),
         );
     }
 }

@@ -124,6 +124,9 @@ pub fn refine<D: Dynamics>(
     start: &BaseResult,
     ro: &RefineOptions,
 ) -> Result<Refined, RefineStop> {
+    // The refinement follows the start's elbow branch: the other is
+    // another problem, with its own optimum.
+    let opt = opt.branch(start.elbow);
     let (Some(c0), Some(rep0)) = (start.cost.filter(|_| start.status.is_ok()), &start.report)
     else {
         return Err(RefineStop::BadStart);

@@ -173,5 +173,6 @@ pub fn robust_map<G: AsRef<GridResult>>(
         door,
         boundary: None,
         optimum_label: Some(label),
+        other: None,
     })
 }

@@ -80,6 +80,7 @@ pub(crate) fn map(
         door: None,
         boundary: None,
         optimum_label: None,
+        other: None,
     }
 }
 

@@ -17,6 +17,9 @@ use std::f64::consts::PI;
 const PAPER_DOOR: Door = Door {
     length: 0.5,
     final_angle: PI / 2.0,
+    width: None,
+    wall: false,
+    footprint: None,
 };
 
 fn coarse(mark: impl Fn([f64; 2]) -> Option<CellStatus>) -> CostMap {
@@ -271,6 +274,7 @@ fn the_door_outline_follows_the_hinge_the_door_and_the_knob() {
     let bad = Door {
         length: f64::NAN,
         final_angle: 1.0,
+        ..PAPER_DOOR
     };
     assert!(door_outline(&bad, window).is_empty());
 

@@ -10,6 +10,7 @@ use super::contours::draw_line;
 use super::door::{dashes, DOOR};
 use super::geometry::{BAR_COLUMN, SIZE};
 use super::layout::{fmt_sig, Swatch};
+use super::marks::FOOTPRINT;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -165,6 +166,21 @@ fn draw_swatch<DB: DrawingBackend>(
         Swatch::Hinge => {
             let c = ((r[0] + r[2]) / 2, mid);
             root.draw(&Circle::new(c, 4, BLACK.filled()))?;
+        }
+        Swatch::Wall => {
+            root.draw(&PathElement::new(
+                vec![(r[0], mid), (r[2], mid)],
+                super::door::WALL.stroke_width(6),
+            ))?;
+        }
+        Swatch::Sector => {
+            for d in dashes(&[(r[0], mid), (r[2], mid)], 3.0, 4.0) {
+                root.draw(&PathElement::new(d, DOOR.stroke_width(2)))?;
+            }
+        }
+        Swatch::Footprint => {
+            let c = ((r[0] + r[2]) / 2, mid);
+            root.draw(&Circle::new(c, 6, FOOTPRINT.stroke_width(2)))?;
         }
         Swatch::Boundary => {
             root.draw(&PathElement::new(

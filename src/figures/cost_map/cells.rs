@@ -59,8 +59,8 @@ pub(super) fn look(s: CellStatus) -> Look {
             ..plain(RGBColor(190, 210, 235), "joint out of range")
         },
         CellStatus::Collides => Look {
-            symbol: Some(("×", WHITE)),
-            ..plain(RGBColor(140, 95, 60), "collides")
+            symbol: Some(("×", RGBColor(150, 30, 60))),
+            ..plain(RGBColor(240, 190, 200), "collides")
         },
         CellStatus::Unresolved => Look {
             symbol: Some(("?", BLACK)),

@@ -19,6 +19,11 @@ pub struct DoorOutline {
     pub hinge: Option<(f64, f64)>,
     /// The knob at φ = 0 and at φ_T, those inside.
     pub knobs: Vec<(f64, f64)>,
+    /// With geometry: the arc the leaf's free edge sweeps, bounding the
+    /// sector no base can take.
+    pub sector: Vec<Polyline>,
+    /// With geometry: the wall outside the doorway.
+    pub wall: Vec<Polyline>,
 }
 
 impl DoorOutline {
@@ -44,7 +49,29 @@ pub fn door_outline(door: &Door, window: [f64; 4]) -> DoorOutline {
     let inside = |p: &(f64, f64)| {
         (window[0]..=window[1]).contains(&p.0) && (window[2]..=window[3]).contains(&p.1)
     };
+    let w = door.width.filter(|w| w.is_finite() && *w > 0.0);
+    let edge: Polyline = w
+        .map(|w| {
+            (0..=ARC_SAMPLES)
+                .map(|k| {
+                    let phi = phi_t * k as f64 / ARC_SAMPLES as f64;
+                    (-w * phi.cos(), -w * phi.sin())
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let far = w.unwrap_or(l3);
+    let reach = 1e3;
+    let wall = if door.wall {
+        let mut v = clip(&[(-reach, 0.0), (-far, 0.0)], window);
+        v.extend(clip(&[(0.0, 0.0), (reach, 0.0)], window));
+        v
+    } else {
+        Vec::new()
+    };
     DoorOutline {
+        sector: clip(&edge, window),
+        wall,
         closed: clip(&[(0.0, 0.0), knob(0.0)], window),
         open: clip(&[(0.0, 0.0), knob(phi_t)], window),
         arc: clip(&arc, window),
@@ -122,6 +149,9 @@ fn clip_segment(
     ))
 }
 
+/// The wall's colour: a concrete grey, darker than the unreachable cells.
+pub(super) const WALL: plotters::style::RGBColor = plotters::style::RGBColor(90, 90, 90);
+
 /// The door's colour: a wood brown, outside viridis and the status fills.
 pub(super) const DOOR: plotters::style::RGBColor = plotters::style::RGBColor(125, 78, 36);
 
@@ -133,7 +163,19 @@ pub(super) fn draw_door<DB: plotters::prelude::DrawingBackend>(
 ) -> Result<(), super::super::FigureError> {
     use plotters::prelude::*;
     let px = |line: &Polyline| -> Vec<(i32, i32)> { line.iter().map(|&(x, y)| pt(x, y)).collect() };
-    // The knob's path first, dashed, on a faint white edge.
+    // The wall, a thick grey line, and the leaf's swept sector, dotted.
+    for line in &outline.wall {
+        let p = px(line);
+        root.draw(&PathElement::new(p.clone(), WHITE.stroke_width(9)))?;
+        root.draw(&PathElement::new(p, WALL.stroke_width(6)))?;
+    }
+    for line in &outline.sector {
+        let p = px(line);
+        for dash in dashes(&p, 3.0, 4.0) {
+            root.draw(&PathElement::new(dash, DOOR.stroke_width(2)))?;
+        }
+    }
+    // The knob's path, dashed, on a faint white edge.
     for line in &outline.arc {
         let p = px(line);
         root.draw(&PathElement::new(p.clone(), WHITE.stroke_width(4)))?;

@@ -24,6 +24,8 @@ pub(super) const MARK_R: i32 = 7;
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MarkKind {
     Optimum,
+    /// A second base named beside the optimum.
+    Other,
     Singular,
     Hinge,
 }
@@ -63,6 +65,9 @@ pub(super) enum Swatch {
     Knob,
     Hinge,
     Boundary,
+    Wall,
+    Sector,
+    Footprint,
 }
 
 /// The placed parts of one cost map.
@@ -128,6 +133,15 @@ impl MapLayout {
                 o[1]
             ),
         ));
+        if let Some((p, label)) = &map.other {
+            if g.contains(p[0], p[1]) {
+                marks.push(mark(MarkKind::Other, g.pt(p[0], p[1]), MARK_R + 2));
+                named.push((
+                    marks.len() - 1,
+                    format!("{label} ({:.*}, {:.*})", d + 2, p[0], d + 2, p[1]),
+                ));
+            }
+        }
         for m in &marks {
             placer.block(m.rect);
         }
@@ -209,6 +223,15 @@ impl MapLayout {
         }
         if door.hinge.is_some() {
             legend.push((Swatch::Hinge, "hinge".to_owned()));
+        }
+        if !door.sector.is_empty() {
+            legend.push((Swatch::Sector, "the leaf's swept sector".to_owned()));
+        }
+        if !door.wall.is_empty() {
+            legend.push((Swatch::Wall, "wall".to_owned()));
+        }
+        if map.door.and_then(|d| d.footprint).is_some() {
+            legend.push((Swatch::Footprint, "the robot's footprint".to_owned()));
         }
         let boundary = match &map.boundary {
             Some(b) => {

@@ -8,6 +8,10 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+/// Colour of the robot's footprint: a deep blue, apart from the door's
+/// brown and the cells.
+pub(crate) const FOOTPRINT: RGBColor = RGBColor(20, 60, 170);
+
 /// Colour of S, the singular location.
 pub(super) const S_COLOUR: RGBColor = RGBColor(220, 20, 60);
 
@@ -50,11 +54,36 @@ pub(super) fn draw_marks<DB: DrawingBackend>(
 ) -> Result<(), FigureError> {
     // The optimum is often the grid point next to S, a few pixels away:
     // S's thin cross on top leaves the ring under it visible.
+    for m in marks.iter().filter(|m| m.kind == MarkKind::Other) {
+        root.draw(&Circle::new(
+            m.at,
+            (MARK_R - 1) as u32,
+            WHITE.stroke_width(4),
+        ))?;
+        root.draw(&Circle::new(
+            m.at,
+            (MARK_R - 1) as u32,
+            BLACK.stroke_width(2),
+        ))?;
+    }
     for m in marks.iter().filter(|m| m.kind == MarkKind::Optimum) {
         draw_optimum(root, m.at, MARK_R - 1)?;
     }
     for m in marks.iter().filter(|m| m.kind == MarkKind::Singular) {
         draw_s(root, m.at, MARK_R - 1)?;
+    }
+    Ok(())
+}
+
+/// The robot's footprint, a circle (pixel polylines, already clipped to
+/// the plot) about the optimum.
+pub(super) fn draw_footprint<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    lines: &[Vec<(i32, i32)>],
+) -> Result<(), FigureError> {
+    for p in lines {
+        root.draw(&PathElement::new(p.clone(), WHITE.stroke_width(4)))?;
+        root.draw(&PathElement::new(p.clone(), FOOTPRINT.stroke_width(2)))?;
     }
     Ok(())
 }

@@ -158,6 +158,20 @@ impl Figure for MapFigure<'_> {
         contours::draw_isolines(root, &l.isolines)?;
         contours::draw_boundary(root, &l.boundary)?;
         door::draw_door(root, &l.door, |x, y| g.pt(x, y))?;
+        if let Some(r) = self.map.door.and_then(|d| d.footprint) {
+            let o = self.map.optimum;
+            let circle: Vec<(f64, f64)> = (0..=180)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * k as f64 / 180.0;
+                    (o[0] + r * a.cos(), o[1] + r * a.sin())
+                })
+                .collect();
+            let lines: Vec<Vec<(i32, i32)>> = door::clip(&circle, g.window)
+                .iter()
+                .map(|l| l.iter().map(|&(x, y)| g.pt(x, y)).collect())
+                .collect();
+            marks::draw_footprint(root, &lines)?;
+        }
         axes::draw_axes(root, g)?;
         marks::draw_marks(root, &l.marks)?;
         marks::draw_labels(root, &l.labels)?;
