@@ -10,6 +10,7 @@ use cli::args::{Cli, Command};
 use cli::common::{check_output_dir, refuse_options};
 
 fn main() -> ExitCode {
+    quiet_on_closed_pipe();
     let args = Cli::parse();
     let c = &args.common;
     let run = match &args.command {
@@ -29,5 +30,18 @@ fn main() -> ExitCode {
             eprintln!("error: {:#}", e.error);
             ExitCode::from(e.code)
         }
+    }
+}
+
+/// Rust ignores SIGPIPE, so a write to a closed pipe (`door-opt … | head`)
+/// is an error that `println!` turns into a panic. With the default action
+/// back, the run ends there quietly, as cat or grep do: killed by SIGPIPE,
+/// which a shell reports as exit status 141.
+fn quiet_on_closed_pipe() {
+    #[cfg(unix)]
+    // SAFETY: called first in main, before any other thread exists; sets
+    // a standard disposition and installs no handler.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
 }

@@ -8,6 +8,7 @@ mod arm_limits;
 mod cli_errors;
 mod cli_grid;
 mod cli_newcomer;
+mod cli_output;
 mod cli_reproduce;
 mod cost_check;
 mod degenerate_vi_a;

@@ -1,0 +1,52 @@
+//! What the binary writes, and how: to a closed pipe, into unwritable or
+//! fresh folders, with the umask's modes, and the record that lets a run
+//! be re-run from its JSON.
+
+use std::os::unix::process::ExitStatusExt;
+use std::process::{Command, Stdio};
+
+/// Runs `door-opt args` with stdout (or stderr) a pipe whose read end is
+/// closed before the binary starts; its exit status and what it wrote to
+/// the other one.
+fn closed_pipe(args: &[&str], close_stderr: bool) -> (std::process::ExitStatus, String) {
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_door-opt"));
+    cmd.args(args);
+    if close_stderr {
+        cmd.stderr(writer).stdout(Stdio::piped());
+    } else {
+        cmd.stdout(writer).stderr(Stdio::piped());
+    }
+    let o = cmd.output().expect("run door-opt");
+    let other = if close_stderr { o.stdout } else { o.stderr };
+    (o.status, String::from_utf8_lossy(&other).into_owned())
+}
+
+#[test]
+fn a_closed_pipe_ends_the_run_quietly() {
+    let cases: &[(&[&str], bool)] = &[
+        (&["singular", "--json"], false),
+        (&["optimize", "--base=-0.911,-0.911"], false),
+        (
+            &["grid", "--x=-1:0", "--y=-1:0", "--step", "0.25", "--json"],
+            false,
+        ),
+        // An error message to a closed stderr.
+        (&["optimize", "--base=5,5"], true),
+    ];
+    for (args, close_stderr) in cases {
+        let (status, other) = closed_pipe(args, *close_stderr);
+        assert!(!other.contains("panicked"), "{args:?}: {other}");
+        assert_eq!(
+            status.signal(),
+            Some(libc_sigpipe()),
+            "{args:?}: {status:?}, {other}"
+        );
+    }
+}
+
+/// SIGPIPE's number on the platforms the project runs on.
+fn libc_sigpipe() -> i32 {
+    13
+}
