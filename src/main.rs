@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use clap::Parser;
 
 use cli::args::{Cli, Command};
-use cli::common::{check_output_dir, refuse_options};
+use cli::common::{check_output_tree, refuse_options};
 
 fn main() -> ExitCode {
     quiet_on_closed_pipe();
@@ -18,10 +18,10 @@ fn main() -> ExitCode {
         Command::Grid(a) => cli::grid::run(c, a),
         Command::Singular(a) => cli::singular::run(c, a),
         Command::Reproduce(a) => refuse_options(c, "reproduce", true, true, false)
-            .and_then(|()| check_output_dir(&a.out, "out"))
+            .and_then(|()| check_output_tree(&a.out, "out"))
             .and_then(|()| cli::reproduce::run(c, a)),
         Command::Plot(a) => refuse_options(c, "plot", true, true, true)
-            .and_then(|()| check_output_dir(&a.out, "out"))
+            .and_then(|()| check_output_tree(&a.out, "out"))
             .and_then(|()| cli::plot::run(a)),
     };
     match run {

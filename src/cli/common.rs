@@ -299,30 +299,69 @@ pub fn check_output_file(path: &Path, flag: &str) -> Result<(), Failure> {
             path.display()
         )));
     }
-    let parent = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    check_existing_dir(parent, path, flag)
+    let parent = parent_of(path);
+    check_existing_dir(parent, path, flag)?;
+    check_writable(parent, path, flag)
 }
 
 /// An output folder the user named: it may be created, but only inside a
-/// folder that exists.
+/// folder that exists; where it exists, it must be writable, else its
+/// parent must be.
 pub fn check_output_dir(path: &Path, flag: &str) -> Result<(), Failure> {
     if path.exists() {
         if path.is_dir() {
-            return Ok(());
+            return check_writable(path, path, flag);
         }
         return Err(usage(anyhow!(
             "--{flag} {}: exists and is not a folder",
             path.display()
         )));
     }
-    let parent = match path.parent() {
+    let parent = parent_of(path);
+    check_existing_dir(parent, path, flag)?;
+    check_writable(parent, path, flag)
+}
+
+/// `reproduce`'s and `plot`'s folder and its `figures/` inside, where the
+/// folder already exists (a new folder's `figures/` is new too).
+pub fn check_output_tree(dir: &Path, flag: &str) -> Result<(), Failure> {
+    check_output_dir(dir, flag)?;
+    if dir.is_dir() {
+        check_output_dir(&dir.join("figures"), flag)?;
+    }
+    Ok(())
+}
+
+fn parent_of(path: &Path) -> &Path {
+    match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
-    };
-    check_existing_dir(parent, path, flag)
+    }
+}
+
+/// Creates and removes a file in `dir`, as the output will be written
+/// (src/io.rs), so that a read-only or special folder is found before any
+/// computation rather than after it.
+fn check_writable(dir: &Path, path: &Path, flag: &str) -> Result<(), Failure> {
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.subsec_nanos());
+    let probe = dir.join(format!(".door-opt-probe-{}-{nanos}", std::process::id()));
+    let made = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe);
+    let result = made.and_then(|f| {
+        drop(f);
+        std::fs::remove_file(&probe)
+    });
+    result.map_err(|e| {
+        usage(anyhow!(
+            "--{flag} {}: cannot write in the folder {} (creating a file there fails: {e})",
+            path.display(),
+            dir.display()
+        ))
+    })
 }
 
 fn check_existing_dir(dir: &Path, path: &Path, flag: &str) -> Result<(), Failure> {

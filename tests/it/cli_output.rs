@@ -5,6 +5,8 @@
 use std::os::unix::process::ExitStatusExt;
 use std::process::{Command, Stdio};
 
+use crate::support::*;
+
 /// Runs `door-opt args` with stdout (or stderr) a pipe whose read end is
 /// closed before the binary starts; its exit status and what it wrote to
 /// the other one.
@@ -49,4 +51,86 @@ fn a_closed_pipe_ends_the_run_quietly() {
 /// SIGPIPE's number on the platforms the project runs on.
 fn libc_sigpipe() -> i32 {
     13
+}
+
+#[test]
+fn an_unwritable_output_path_is_refused_before_any_solve() {
+    // procfs and sysfs refuse new files even to root.
+    let cases: &[(&[&str], &str)] = &[
+        (
+            &["optimize", "--base=-0.911,-0.911", "--csv", "/proc/x.csv"],
+            "--csv /proc/x.csv",
+        ),
+        (
+            &[
+                "grid",
+                "--x=-1:0",
+                "--y=-1:0",
+                "--step",
+                "0.5",
+                "--vary",
+                "door.mass=15,32.1",
+                "--plot",
+                "/sys/dplot",
+            ],
+            "--plot /sys/dplot",
+        ),
+        (&["reproduce", "--out", "/proc/out"], "--out /proc/out"),
+        (&["plot", "--out", "/sys"], "--out /sys"),
+    ];
+    for (args, named) in cases {
+        let o = door_opt(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", text(&o));
+        let err = stderr(&o);
+        assert!(
+            err.contains(named) && err.contains("cannot write"),
+            "{args:?}: {err}"
+        );
+        assert!(
+            stdout(&o).is_empty(),
+            "{args:?} computed first: {}",
+            stdout(&o)
+        );
+    }
+    let left: Vec<_> = std::fs::read_dir("/proc")
+        .unwrap()
+        .flatten()
+        .filter(|e| e.file_name().to_string_lossy().starts_with(".door-opt"))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
+}
+
+#[test]
+fn the_writability_probe_leaves_nothing_behind() {
+    let dir = scratch("probe");
+    let csv = dir.join("h.csv");
+    run_ok(&[
+        "optimize",
+        "--base=-0.911,-0.911",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    let out = dir.join("out");
+    run_ok(&[
+        "grid",
+        "--x=-1:0",
+        "--y=-1:0",
+        "--step",
+        "0.5",
+        "--vary",
+        "door.mass=15,32.1",
+        "--plot",
+        out.to_str().unwrap(),
+    ]);
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["h.csv", "out"]);
+    assert!(std::fs::read_dir(&out)
+        .unwrap()
+        .flatten()
+        .all(|e| !e.file_name().to_string_lossy().starts_with('.')));
 }
