@@ -134,3 +134,46 @@ fn the_writability_probe_leaves_nothing_behind() {
         .flatten()
         .all(|e| !e.file_name().to_string_lossy().starts_with('.')));
 }
+
+/// The mode of every file under `dir`.
+fn modes(dir: &std::path::Path) -> Vec<(String, u32)> {
+    use std::os::unix::fs::PermissionsExt;
+    let mut out = Vec::new();
+    for e in std::fs::read_dir(dir).unwrap().flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            out.extend(modes(&p));
+        } else {
+            out.push((
+                p.display().to_string(),
+                p.metadata().unwrap().permissions().mode() & 0o777,
+            ));
+        }
+    }
+    out
+}
+
+#[test]
+fn output_files_get_the_mode_the_umask_gives() {
+    for (umask, want) in [("022", 0o644), ("027", 0o640), ("002", 0o664)] {
+        let dir = scratch(&format!("umask-{umask}"));
+        let csv = dir.join("h.csv");
+        let plot = dir.join("plot");
+        let script = format!(
+            "umask {umask} && \"$0\" optimize --base=-0.911,-0.911 --csv '{}' && \
+             \"$0\" grid --x=-1:0 --y=-1:0 --step 0.5 --vary door.mass=15,32.1 --plot '{}'",
+            csv.display(),
+            plot.display()
+        );
+        let o = Command::new("sh")
+            .args(["-c", &script, env!("CARGO_BIN_EXE_door-opt")])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", text(&o));
+        let got = modes(&dir);
+        assert!(got.len() >= 3, "{got:?}");
+        for (path, mode) in got {
+            assert_eq!(mode, want, "umask {umask}: {path} is {mode:o}");
+        }
+    }
+}
