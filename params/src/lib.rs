@@ -6,6 +6,7 @@
 //! checks every range. Every error names the file and the field.
 
 mod error;
+mod ranges;
 mod schema;
 mod table;
 mod validate;
@@ -13,6 +14,7 @@ mod validate;
 use std::path::Path;
 
 pub use error::ParamsError;
+pub use ranges::{num, range_of, Range, RANGES};
 pub use table::parse_table;
 /// The TOML crate the tables of [`parse_table`] and
 /// [`ParamsFile::to_table`] come from.
@@ -312,13 +314,17 @@ impl Mechanism {
         {
             parts.push(format!(
                 "closer (preload {} N m, stiffness {} N m/rad, damping {} N m s/rad)",
-                self.closer_preload, self.closer_stiffness, self.closer_damping
+                num(self.closer_preload),
+                num(self.closer_stiffness),
+                num(self.closer_damping)
             ));
         }
         if self.friction_viscous != 0.0 || self.friction_coulomb != 0.0 {
             parts.push(format!(
                 "hinge friction (viscous {} N m s/rad, dry {} N m over {} rad/s)",
-                self.friction_viscous, self.friction_coulomb, self.friction_smoothing
+                num(self.friction_viscous),
+                num(self.friction_coulomb),
+                num(self.friction_smoothing)
             ));
         }
         parts.join(", ")
@@ -419,10 +425,10 @@ impl std::fmt::Display for Set {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match &self.list {
             Some(l) => {
-                let v: Vec<String> = l.iter().map(|x| x.to_string()).collect();
+                let v: Vec<String> = l.iter().map(|x| num(*x)).collect();
                 write!(f, "{} = [{}]", self.key, v.join(", "))
             }
-            None => write!(f, "{} = {}", self.key, self.value),
+            None => write!(f, "{} = {}", self.key, num(self.value)),
         }
     }
 }

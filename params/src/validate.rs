@@ -1,7 +1,8 @@
-//! Range checks on a file serde has read: every number finite and
-//! positive, centres of mass on their links, the task well posed.
+//! Range checks on a file serde has read: every number in its plausible
+//! range (ranges.rs), centres of mass on their links, the task well posed.
 
 use crate::error::Fault;
+use crate::ranges::{num, range_of};
 use crate::schema::Raw;
 use crate::{ArmLimits, Mechanism, ParamsFile, Task, MAX_SEGMENTS, MECHANISM_KEYS};
 
@@ -38,18 +39,12 @@ pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
         d.friction_coulomb,
         d.friction_smoothing,
     ];
-    // The bodies need positive numbers; a closer or friction may be absent.
-    // The closer's spring rate may be negative (real closers' moment falls
-    // as the door opens), as long as it never pulls the door open (below).
-    for (i, ((sec, key), v)) in MECHANISM_KEYS.iter().zip(values).enumerate() {
-        let field = format!("{sec}.{key}");
-        if i < 12 || *key == "friction_smoothing" {
-            positive(&field, v)?;
-        } else if *key == "stiffness" {
-            finite(&field, v)?;
-        } else {
-            non_negative(&field, v)?;
-        }
+    // Every key within its plausible range (ranges.rs): the bodies may
+    // not be negative, a closer or friction may be absent, and the
+    // closer's spring rate may be negative (real closers' moment falls as
+    // the door opens), as long as it never pulls the door open (below).
+    for ((sec, key), v) in MECHANISM_KEYS.iter().zip(values) {
+        in_range(&format!("{sec}.{key}"), v)?;
     }
     let mechanism = Mechanism::from_values(values);
     for (field, com, len) in [
@@ -60,8 +55,11 @@ pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
         if com > len {
             return Err(Fault::value(
                 field,
-                com,
-                format!("the centre of mass lies outside its link (length {len})"),
+                num(com),
+                format!(
+                    "the centre of mass lies outside its link (length {})",
+                    num(len)
+                ),
             ));
         }
     }
@@ -71,22 +69,23 @@ pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
     if open < 0.0 {
         return Err(Fault::value(
             "door.closer.stiffness",
-            c.stiffness,
+            num(c.stiffness),
             format!(
-                "the closer's moment preload + stiffness·φ would be {open} N m at the final \
-                 angle: a closer may weaken as the door opens but never pull it open"
+                "the closer's moment preload + stiffness·φ would be {} N m at the final \
+                 angle: a closer may weaken as the door opens but never pull it open",
+                num(open)
             ),
         ));
     }
-    positive("task.duration", t.duration)?;
-    positive("task.final_angle", t.final_angle)?;
+    in_range("task.duration", t.duration)?;
     if t.final_angle >= std::f64::consts::PI {
         return Err(Fault::value(
             "task.final_angle",
-            t.final_angle,
+            num(t.final_angle),
             "must be below pi: the door cannot swing through the wall",
         ));
     }
+    in_range("task.final_angle", t.final_angle)?;
     if t.segments < 1 || t.segments as u64 > MAX_SEGMENTS as u64 {
         return Err(Fault::value(
             "task.segments",
@@ -132,19 +131,19 @@ fn arm_limits(a: &crate::schema::Arm, heading: Option<f64>) -> Result<ArmLimits,
     let mut l = ArmLimits::default();
     if let Some(tm) = a.torque_max {
         for (k, v) in tm.iter().enumerate() {
-            positive(&format!("arm.torque_max[{k}]"), *v)?;
+            in_range(&format!("arm.torque_max[{k}]"), *v)?;
         }
         l.torque_max = Some(tm);
     }
     if let Some(lo) = a.joint_min {
         for (k, v) in lo.iter().enumerate() {
-            finite(&format!("arm.joint_min[{k}]"), *v)?;
+            in_range(&format!("arm.joint_min[{k}]"), *v)?;
         }
         l.joint_min = lo;
     }
     if let Some(hi) = a.joint_max {
         for (k, v) in hi.iter().enumerate() {
-            finite(&format!("arm.joint_max[{k}]"), *v)?;
+            in_range(&format!("arm.joint_max[{k}]"), *v)?;
         }
         l.joint_max = hi;
     }
@@ -152,46 +151,24 @@ fn arm_limits(a: &crate::schema::Arm, heading: Option<f64>) -> Result<ArmLimits,
         if l.joint_min[k] >= l.joint_max[k] {
             return Err(Fault::value(
                 &format!("arm.joint_max[{k}]"),
-                l.joint_max[k],
-                format!("must be above arm.joint_min[{k}] = {}", l.joint_min[k]),
+                num(l.joint_max[k]),
+                format!("must be above arm.joint_min[{k}] = {}", num(l.joint_min[k])),
             ));
         }
     }
     if let Some(h) = heading {
-        l.base_heading = finite("task.base_heading", h)?;
+        l.base_heading = in_range("task.base_heading", h)?;
     }
     Ok(l)
 }
 
-fn positive(field: &str, v: f64) -> Result<f64, Fault> {
-    if !v.is_finite() {
-        return Err(Fault::value(field, v, "must be a finite number"));
+/// `v` if it lies in `field`'s plausible range, else the fault naming both.
+fn in_range(field: &str, v: f64) -> Result<f64, Fault> {
+    let range = range_of(field).expect("every checked key has a range");
+    match range.problem(v) {
+        None => Ok(v),
+        Some(p) => Err(Fault::value(field, num(v), p)),
     }
-    if v <= 0.0 {
-        return Err(Fault::value(field, v, "must be positive"));
-    }
-    Ok(v)
-}
-
-fn finite(field: &str, v: f64) -> Result<f64, Fault> {
-    if !v.is_finite() {
-        return Err(Fault::value(field, v, "must be a finite number"));
-    }
-    Ok(v)
-}
-
-fn non_negative(field: &str, v: f64) -> Result<f64, Fault> {
-    if !v.is_finite() {
-        return Err(Fault::value(field, v, "must be a finite number"));
-    }
-    if v < 0.0 {
-        return Err(Fault::value(
-            field,
-            v,
-            "must be zero or positive (a closer pushes the door shut, friction resists motion)",
-        ));
-    }
-    Ok(v)
 }
 
 fn is_identifier(s: &str) -> bool {
@@ -225,7 +202,12 @@ mod tests {
         let cases: &[(&str, &str, &str)] = &[
             ("l1 = 0.5 ", "", "missing key `arm.l1`"),
             ("m2 = 1.55", "m2 = 1.55\nm3 = 1.0", "unknown key `arm.m3`"),
-            ("l2 = 0.5 ", "l2 = 0.0 ", "`arm.l2` = 0: must be positive"),
+            ("l3 = 0.5 ", "l3 = 0.0 ", "`door.l3` = 0: must be positive"),
+            (
+                "l2 = 0.5 ",
+                "l2 = -0.5 ",
+                "`arm.l2` = -0.5: must be positive or zero",
+            ),
             (
                 "mass = 32.1",
                 "mass = -1.0",
@@ -284,7 +266,7 @@ mod tests {
         );
         assert!(!m.door_is_free());
         let bad = PAPER.replacen("[task]", "[door.closer]\npreload = -1.0\n\n[task]", 1);
-        assert!(err(&bad).contains("`door.closer.preload` = -1: must be zero or positive"));
+        assert!(err(&bad).contains("`door.closer.preload` = -1: must be positive or zero"));
         let bad = PAPER.replacen("[task]", "[door.closer]\nspring = 1.0\n\n[task]", 1);
         assert!(
             err(&bad).contains("unknown key `door.closer.spring`"),

@@ -213,7 +213,11 @@ pub fn parse_range(s: &str, what: &str) -> Result<(f64, f64), String> {
     let num = |t: &str| finite(t, s, what);
     let (lo, hi) = (num(parts[0])?, num(parts[1])?);
     if lo > hi {
-        return Err(format!("--{what} {s:?}: MIN {lo} is greater than MAX {hi}"));
+        return Err(format!(
+            "--{what} {s:?}: MIN {} is greater than MAX {}",
+            door::text::num(lo),
+            door::text::num(hi)
+        ));
     }
     Ok((lo, hi))
 }

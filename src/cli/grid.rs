@@ -107,8 +107,9 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
             if let Some(f) = fmax {
                 let _ = writeln!(
                     out,
-                    "force limit: |F| <= F_max = {f} N (the smallest feasible F_max for these \
+                    "force limit: |F| <= F_max = {} N (the smallest feasible F_max for these \
                      splines is {:.4} N)",
+                    num(f),
                     opt.min_fmax().unwrap_or(f64::NAN)
                 );
             }

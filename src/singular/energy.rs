@@ -77,10 +77,16 @@ fn work_exact(
         .map(|ch| 0.5 * dt * dt * tau.dot(&ch.solve(tau)))
 }
 
-/// The VI-B table for the given hand masses.
+/// The VI-B table for the given hand masses; empty for an arm it does not
+/// apply to (a zero-length link, or a mass matrix that is not positive
+/// definite, as with massless links), whose rows would be 0/0.
 pub fn energy_table(d: &dyn Mechanics, masses: &[f64], set: &EnergySetting) -> Vec<EnergyRow> {
     let l = d.arm_lengths();
     let (l1, l2) = (l[0], l[1]);
+    let definite = |th| mass(d, th).cholesky().is_some();
+    if l1 <= 0.0 || l2 <= 0.0 || !definite([0.0, 0.0]) || !definite(set.regular_theta) {
+        return Vec::new();
+    }
     let c = Vector2::new(l2, -(l1 + l2));
     let tau = c * (set.torque_norm / c.norm());
     let dt2 = 0.5 * set.dt * set.dt;

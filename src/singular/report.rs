@@ -120,8 +120,13 @@ pub fn to_text(r: &SingularReport) -> String {
         "\nVI-B work in dt = {} s, |tau| = {} N m along c (35); regular arm at theta = ({:.4}, {:.4}):\n",
         e.dt, e.torque_norm, e.regular_theta[0], e.regular_theta[1]
     );
-    s += "| m3 [kg] | W_J regular (32) | W_J1 (33) | W_J stretched (32) | (34) | W_J2 (36) | W_J2/W_J1 |\n";
-    s += "|---|---|---|---|---|---|---|\n";
+    if r.energy.is_empty() {
+        s += "  not defined for this arm: it needs two links of positive length and a positive \
+              definite mass matrix\n";
+    } else {
+        s += "| m3 [kg] | W_J regular (32) | W_J1 (33) | W_J stretched (32) | (34) | W_J2 (36) | W_J2/W_J1 |\n";
+        s += "|---|---|---|---|---|---|---|\n";
+    }
     for row in &r.energy {
         s += &format!(
             "| {} | {:.4e} | {:.4e} | {:.4e} | {:.4e} | {:.4e} | {:.4} |\n",

@@ -2,7 +2,7 @@
 //! scalar params key, and the scenarios of several (their Cartesian
 //! product, the last key varying fastest).
 
-use door_params::Set;
+use door_params::{num, Set};
 
 /// The most values one key may take.
 pub const MAX_VALUES: usize = 1000;
@@ -44,10 +44,14 @@ impl Vary {
             };
             let (lo, hi, step) = (number(lo)?, number(hi)?, number(step)?);
             if lo > hi {
-                return Err(err(format!("MIN {lo} is greater than MAX {hi}")));
+                return Err(err(format!(
+                    "MIN {} is greater than MAX {}",
+                    num(lo),
+                    num(hi)
+                )));
             }
             if step <= 0.0 {
-                return Err(err(format!("STEP must be positive, got {step}")));
+                return Err(err(format!("STEP must be positive, got {}", num(step))));
             }
             let count = ((hi - lo) / step + 1e-9).floor() + 1.0;
             if count.is_nan() || count > MAX_VALUES as f64 {

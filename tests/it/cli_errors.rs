@@ -57,8 +57,9 @@ fn bad_params_files_are_refused_naming_the_field() {
             vec!["arm.m1", "wrong type"],
         ),
         (
-            "zero-length",
-            edit("l2 = 0.5 ", "l2 = 0.0 "),
+            // A zero-length link is admitted (N-link arms); a negative one not.
+            "negative-length",
+            edit("l2 = 0.5 ", "l2 = -0.5 "),
             vec!["arm.l2", "positive"],
         ),
         (
@@ -238,7 +239,7 @@ fn set_puts_a_value_over_the_params_file_or_says_what_is_wrong() {
     );
     for (arg, says) in [
         ("door.closr.preload=3", "unknown key `door.closr`"),
-        ("door.closer.preload=-3", "must be zero or positive"),
+        ("door.closer.preload=-3", "must be positive or zero"),
         ("task.segments=2.5", "`task.segments` has the wrong type"),
         ("arm.l1", "expected section.key=value"),
         ("arm.l1=nan", "not a finite number"),
@@ -311,4 +312,154 @@ fn arm_limit_options_are_checked_and_recorded() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["status"], "out_of_range");
     assert!(v["reason"].as_str().unwrap().contains("θ2"), "{v}");
+}
+
+#[test]
+fn params_ranges_doc_matches_the_code() {
+    let doc =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/params.md")).unwrap();
+    let table = doc
+        .split("<!-- ranges -->")
+        .nth(1)
+        .and_then(|t| t.split("<!-- /ranges -->").next())
+        .expect("docs/params.md has the ranges table");
+    let rows: Vec<String> = table
+        .lines()
+        .filter(|l| l.starts_with("| `"))
+        .map(str::to_owned)
+        .collect();
+    let want: Vec<String> = door::params::RANGES
+        .iter()
+        .map(|r| format!("| `{}` | {} |", r.key, r.text()))
+        .collect();
+    assert_eq!(
+        rows, want,
+        "docs/params.md's table is not params/src/ranges.rs"
+    );
+}
+
+/// Whether `s` holds a run of more than 17 digits (a number printed in full).
+fn has_long_number(s: &str) -> bool {
+    let mut run = 0;
+    s.chars().any(|c| {
+        run = if c.is_ascii_digit() { run + 1 } else { 0 };
+        run > 17
+    })
+}
+
+#[test]
+fn values_outside_their_plausible_range_are_refused_naming_field_and_range() {
+    let cases: &[(&[&str], &[&str])] = &[
+        (
+            &["--set", "door.closer.preload=1e300"],
+            &["`door.closer.preload` = 1e300", "[0, 500] N m"],
+        ),
+        (
+            &["--set", "door.mass=1e300"],
+            &["`door.mass` = 1e300", "[1e-6, 100000] kg"],
+        ),
+        (
+            &["--set", "door.mass=1e-300"],
+            &["`door.mass` = 1e-300", "plausible range"],
+        ),
+        (
+            &["--set", "arm.joint_max=180,3"],
+            &["`arm.joint_max[0]` = 180", "rad"],
+        ),
+        (
+            &["--set", "task.duration=1e-300"],
+            &["`task.duration`", "[0.01, 10000] s"],
+        ),
+        (
+            &["--vary", "door.mass=15,1e300"],
+            &["`door.mass` = 1e300", "--vary"],
+        ),
+        (
+            &["--tau-max", "1e300,1e300"],
+            &["--tau-max", "1e300", "[0.001, 100000] N m"],
+        ),
+        (
+            &["--tau-max", "1e-300,1"],
+            &["--tau-max", "1e-300", "[0.001, 100000] N m"],
+        ),
+        (&["--fmax", "1e300"], &["--fmax 1e300", "at most 1000000"]),
+        (&["--heading", "1e300"], &["--heading", "[-1000, 1000] rad"]),
+    ];
+    for (extra, says) in cases {
+        let (global, local): (Vec<&str>, Vec<&str>) = if extra[0] == "--set" {
+            (extra.to_vec(), vec![])
+        } else {
+            (vec![], extra.to_vec())
+        };
+        let mut args = global;
+        args.extend(["optimize", "--base=-0.911,-0.911"]);
+        args.extend(local);
+        let o = door_opt(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        let e = stderr(&o);
+        for s in *says {
+            assert!(e.contains(s), "{args:?}: wants {s:?} in {e}");
+        }
+        assert!(!has_long_number(&e), "{args:?}: {e}");
+        assert!(o.stdout.is_empty(), "{args:?} solved first");
+    }
+}
+
+#[test]
+fn the_ranges_admit_the_papers_cases_and_a_massless_zero_length_link() {
+    use crate::support::{params_path, run_ok, text};
+    // The light door (3.87 g), a 10 t door (Sec. VI-B's largest mass) and
+    // the largest one the range admits.
+    let light = params_path("light-door.toml");
+    run_ok(&[
+        "--params",
+        light.to_str().unwrap(),
+        "optimize",
+        "--base=-0.826,-0.894",
+    ]);
+    run_ok(&["--set", "door.mass=10000", "singular"]);
+    run_ok(&["--set", "door.mass=100000", "singular"]);
+    // A massless, zero-length first link: a valid model, on which no base
+    // of a two-link arm works; no NaN or infinity in any output.
+    let link = [
+        "--set", "arm.l1=0", "--set", "arm.c1=0", "--set", "arm.m1=0", "--set", "arm.i1=0",
+    ];
+    for cmd in [
+        vec!["singular"],
+        vec!["singular", "--json"],
+        vec!["grid", "--x=-1:0", "--y=-1:0", "--step", "0.1"],
+        vec!["grid", "--x=-1:0", "--y=-1:0", "--step", "0.1", "--json"],
+    ] {
+        let mut args = link.to_vec();
+        args.extend(cmd.iter().copied());
+        let o = door_opt(&args);
+        assert!(
+            matches!(o.status.code(), Some(0 | 1)),
+            "{args:?}: {}",
+            text(&o)
+        );
+        let t = text(&o);
+        let words: Vec<&str> = t.split(|c: char| !c.is_ascii_alphanumeric()).collect();
+        for bad in ["NaN", "nan", "inf", "Infinity"] {
+            assert!(!words.contains(&bad), "{args:?}: {bad} in {t}");
+        }
+        assert!(!t.contains("panicked"), "{t}");
+    }
+    let s = run_ok(&[&link[..], &["singular"]].concat());
+    assert!(
+        s.contains("VI-B") && s.contains("not defined for this arm"),
+        "{s}"
+    );
+    // Massless links of positive length: the door alone costs torque.
+    let massless = [
+        "--set", "arm.m1=0", "--set", "arm.i1=0", "--set", "arm.m2=0", "--set", "arm.i2=0",
+    ];
+    let v = crate::support::door_opt_json(
+        &[
+            &massless[..],
+            &["optimize", "--base=-0.911,-0.911", "--json"],
+        ]
+        .concat(),
+    );
+    assert!(v["cost"].as_f64().unwrap() > 0.0, "{v}");
 }
