@@ -42,6 +42,8 @@ fn arm_json(o: &Options) -> Value {
         "joint_max": a.joint_max.map(fin),
         "base_heading": (!o.heading_any).then_some(a.base_heading),
         "heading_any": o.heading_any,
+        // Without joint ranges J does not depend on the heading.
+        "heading_matters": a.has_joint_ranges(),
     })
 }
 

@@ -178,13 +178,33 @@ impl Setup {
             }
         };
         let heading = if !a.has_joint_ranges() {
-            String::new()
+            if self.options.heading_any || a.base_heading != 0.0 {
+                "; base heading: no effect without joint ranges (J does not depend on the \
+                 heading; it only places theta1's range)"
+                    .to_owned()
+            } else {
+                String::new()
+            }
         } else if self.options.heading_any {
             "; base heading: any that fits".to_owned()
         } else {
             format!("; base heading {} rad", num(a.base_heading))
         };
         format!("arm: {torque}; {}, {}{heading}", range(0), range(1))
+    }
+
+    /// On stderr, where the heading looks like degrees (beyond ±2π).
+    pub fn warn_if_degrees(&self) {
+        let h = self.options.arm.base_heading;
+        if !self.options.heading_any && h.abs() > std::f64::consts::TAU {
+            eprintln!(
+                "warning: base heading {} rad is more than a turn: the heading is in radians \
+                 (if {} is in degrees, it is {} rad)",
+                num(h),
+                num(h),
+                num((h.to_radians() * 1e4).round() / 1e4)
+            );
+        }
     }
 
     /// The evaluator's name.

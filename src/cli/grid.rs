@@ -46,6 +46,7 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
     }
     let mut setup = Setup::new(c)?;
     setup.apply(&a.solve)?;
+    setup.warn_if_degrees();
     let fmax = setup.options.fmax;
     let file = &setup.source.file;
     door::with_evaluator!(&setup.evaluator, d => {

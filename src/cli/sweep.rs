@@ -43,6 +43,7 @@ fn load(c: &Common, v: &VaryArgs, solve: &SolveArgs) -> Result<Sweep, Failure> {
         .map_err(|e| usage(anyhow!(e)))?;
     let mut nominal = Setup::new(c)?;
     nominal.apply(solve)?;
+    nominal.warn_if_degrees();
     let sets = parse_sets(c)?;
     let (file, loaded) = load_scenarios(c.params.as_deref(), &sets, &varies, v.vary_scale_inertia)
         .map_err(|e| usage(anyhow!(e)))?;

@@ -333,3 +333,47 @@ fn messages_name_the_actual_problem() {
     let help = stdout(&door_opt(&["singular", "--help"]));
     assert!(help.contains("--json") && help.contains("JSON"), "{help}");
 }
+
+#[test]
+fn a_heading_says_what_it_does_and_one_in_degrees_is_flagged() {
+    use crate::support::door_opt_json;
+    let base = "--base=-0.911,-0.911";
+    // Without joint ranges the heading changes nothing, and says so.
+    let o = door_opt(&["optimize", base, "--heading", "90"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (out, err) = (stdout(&o), stderr(&o));
+    assert!(
+        out.contains("base heading: no effect without joint ranges"),
+        "{out}"
+    );
+    assert!(
+        err.contains("warning") && err.contains("radians") && err.contains("1.5708 rad"),
+        "{err}"
+    );
+    let v = door_opt_json(&["optimize", base, "--heading", "90", "--json"]);
+    let v0 = door_opt_json(&["optimize", base, "--json"]);
+    assert_eq!(v["arm"]["heading_matters"], false, "{v}");
+    assert_eq!(v["cost"], v0["cost"]);
+    // A heading in radians draws no warning; with joint ranges it matters.
+    let ranges = ["--set", "arm.joint_min=-3,0", "--set", "arm.joint_max=3,3"];
+    let o = door_opt(&[&ranges[..], &["optimize", base, "--heading", "1", "--json"]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("warning"), "{}", stderr(&o));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["arm"]["heading_matters"], true, "{v}");
+    let o = door_opt(
+        &[
+            &ranges[..],
+            &[
+                "grid",
+                "--x=-1:0",
+                "--y=-1:0",
+                "--step",
+                "0.5",
+                "--heading=-400",
+            ],
+        ]
+        .concat(),
+    );
+    assert!(stderr(&o).contains("more than a turn"), "{}", stderr(&o));
+}
