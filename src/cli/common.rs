@@ -145,17 +145,22 @@ impl Setup {
     /// The door model and how it is held, one line.
     pub fn describe_door(&self) -> String {
         let m = &self.source.file.mechanism;
-        let stop = if self.options.door_stop {
-            "door stop 0 <= phi <= phi_T"
-        } else {
-            "no door stop"
-        };
+        let stop = self.describe_stop();
         let starts = match self.options.starts {
             Some(n) => format!("{n} start(s) per solve"),
             None if m.door_is_free() => "1 start per solve".to_owned(),
             None => format!("{} starts per solve", door::base::AUTO_STARTS_WITH_CLOSER),
         };
         format!("door: {}; {stop}; {starts}", m.door_model())
+    }
+
+    /// Whether the door stop holds, in words.
+    pub fn describe_stop(&self) -> &'static str {
+        if self.options.door_stop {
+            "door stop 0 <= phi <= phi_T"
+        } else {
+            "no door stop"
+        }
     }
 
     /// The arm's limits, one line.

@@ -144,7 +144,7 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
                     );
                 }
                 None => {
-                    let _ = writeln!(out, "best grid point: none (no point could be solved)");
+                    let _ = writeln!(out, "best grid point: none ({})", no_best_reason(&summary));
                 }
             }
             if let Some((c, b)) = summary.lowest_rest {
@@ -156,11 +156,15 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
                 );
             }
             if let Some(r) = &refined {
+                let what = if r.on_boundary { "refined point" } else { "refined optimum" };
                 let _ = writeln!(
                     out,
-                    "refined optimum: ({:.7}, {:.7}) m, J = {:.6} N^2 m^2 s ({} iterations, stop: {})",
+                    "{what}: ({:.7}, {:.7}) m, J = {:.6} N^2 m^2 s ({} iterations, stop: {})",
                     r.x, r.y, r.cost, r.iterations, r.stop
                 );
+                if let Some(why) = &r.boundary {
+                    let _ = writeln!(out, "  on the boundary: {why}");
+                }
             } else if a.refine {
                 let _ = writeln!(out, "refined optimum: none");
             }
@@ -204,6 +208,31 @@ fn exit_status(summary: &GridSummary, spec: &GridSpec) -> CmdResult {
     Err(runtime(anyhow!(
         "no grid point could be solved: every point is unreachable, singular, unresolved or failed"
     )))
+}
+
+/// Why a grid has no best point, from its counts: "none of the 121 solved
+/// bases is feasible" where every reachable base was solved against the
+/// limits, else the statuses there are.
+fn no_best_reason(summary: &GridSummary) -> String {
+    let (total, infeasible) = (summary.total(), summary.count("infeasible"));
+    let others: Vec<String> = PointStatus::LABELS
+        .iter()
+        .filter(|l| **l != "infeasible" && summary.count(l) > 0)
+        .map(|l| format!("{} {l}", summary.count(l)))
+        .collect();
+    if infeasible > 0 {
+        let rest = match others.is_empty() {
+            true => String::new(),
+            false => format!("; the other bases: {}", others.join(", ")),
+        };
+        format!(
+            "none of the {infeasible} solved bases is feasible: no motion meets the limits{rest}"
+        )
+    } else if summary.count("unreachable") == total {
+        "no base of the grid can reach the knob's whole path".to_owned()
+    } else {
+        format!("no base is ok: {}", others.join(", "))
+    }
 }
 
 pub fn progress_bar(n: u64) -> ProgressBar {

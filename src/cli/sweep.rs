@@ -128,6 +128,35 @@ fn door_of(s: &Setup) -> Door {
     }
 }
 
+/// The door line of a sweep: its scenarios' doors, not the base file's.
+fn door_line(sw: &Sweep) -> String {
+    let lines: std::collections::BTreeSet<String> =
+        sw.setups.iter().map(Setup::describe_door).collect();
+    if lines.len() == 1 {
+        let only = lines.into_iter().next().unwrap_or_default();
+        return format!("{only} (every scenario)");
+    }
+    let n = sw.setups.len();
+    let free = sw
+        .setups
+        .iter()
+        .filter(|s| s.source.file.mechanism.door_is_free())
+        .count();
+    let starts = match sw.nominal.options.starts {
+        Some(k) => format!("{k} start(s) per solve"),
+        None => format!(
+            "1 start per solve for a free door, {} with a closer or friction",
+            door::base::AUTO_STARTS_WITH_CLOSER
+        ),
+    };
+    format!(
+        "door: per scenario ({free} of {n} free, {} with a closer or friction; each scenario's \
+         values below); {}; {starts}",
+        n - free,
+        sw.nominal.describe_stop()
+    )
+}
+
 /// `grid --vary …`.
 pub fn grid(c: &Common, a: &GridArgs, spec: GridSpec, n: usize) -> CmdResult {
     let robust = a
@@ -244,10 +273,19 @@ impl Outcome<'_> {
         t += &format!(
             "{}\n{}\n{}\n{}\n",
             s.describe(),
-            s.describe_door(),
+            door_line(self.sw),
             s.describe_arm(),
             self.sweep_line()
         );
+        let continued = self.grids.iter().filter(|g| g.continued).count();
+        if continued > 0 {
+            t += &format!(
+                "continued: {continued} of {} scenarios start from their parent scenario's \
+                 motions (a door with a closer or friction then runs the parent's, the left \
+                 neighbour's, the cubic and 3 structured starts, plus --starts N if given)\n",
+                self.grids.len()
+            );
+        }
         t += &format!(
             "grid x {}:{} y {}:{} step {}: {} points per scenario, {} solves in {:.3} s\n",
             num(self.spec.x.0),
@@ -277,6 +315,9 @@ impl Outcome<'_> {
             t += &format!("  [{k}] {}: {best} ({})", sc.label(), counts.join(", "));
             if let Some(r) = &self.refined[k] {
                 t += &format!("; refined ({:.6}, {:.6}) m, J = {:.6}", r.x, r.y, r.cost);
+                if r.on_boundary {
+                    t += " (on the boundary of the reachable set)";
+                }
             }
             t += "\n";
         }
@@ -365,7 +406,8 @@ impl Outcome<'_> {
                     "evaluator": setup.evaluator_name(),
                     "best": g.grid.best().map(|b| json!({"x": b.x, "y": b.y, "cost": b.cost})),
                     "refined": refd.as_ref().map(|r| json!({"x": r.x, "y": r.y, "cost": r.cost,
-                        "iterations": r.iterations, "stop": r.stop})),
+                        "iterations": r.iterations, "stop": r.stop, "on_boundary": r.on_boundary,
+                        "boundary": r.boundary})),
                     "counts": counts_json(&g.grid),
                     "singular_location": g.singular_location,
                     "continued": g.continued,
@@ -534,7 +576,7 @@ pub fn optimize(c: &Common, a: &OptimizeArgs, base: Base) -> CmdResult {
         } else {
             let s = &sw.nominal;
             println!("base ({}, {}) m", num(base[0]), num(base[1]));
-            println!("{}\n{}\n{}", s.describe(), s.describe_door(), s.describe_arm());
+            println!("{}\n{}\n{}", s.describe(), door_line(&sw), s.describe_arm());
             let keys: Vec<String> = sw.varies.iter().map(|v| v.key.clone()).collect();
             println!("sweep over {}: {} scenarios in {elapsed:.3} s", keys.join(", "), results.len());
             for (k, (sc, r)) in sw.scenarios.iter().zip(&results).enumerate() {

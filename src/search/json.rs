@@ -25,7 +25,8 @@ pub fn grid_json(
         "best": summary.best.as_ref().map(|b| json!({"x": b.x, "y": b.y, "cost": b.cost})),
         "refined": refined.map(|r| json!({
             "x": r.x, "y": r.y, "cost": r.cost, "iterations": r.iterations,
-            "stop": r.stop, "grad_norm": r.grad_norm})),
+            "stop": r.stop, "grad_norm": r.grad_norm, "on_boundary": r.on_boundary,
+            "boundary": r.boundary})),
         "lowest_rest_cost": summary.lowest_rest.map(|(c, b)| json!({"x": b[0], "y": b[1], "rest_cost": c})),
         "least_torque": summary.least_torque.map(|(s, b)| json!({"x": b[0], "y": b[1], "scale": s})),
         "counts": counts,

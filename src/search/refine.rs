@@ -60,7 +60,7 @@ impl std::fmt::Display for RefineStop {
             RefineStop::StepTolerance => "step below tolerance",
             RefineStop::GradientTolerance => "gradient below tolerance",
             RefineStop::MaxIterations => "iteration limit reached",
-            RefineStop::NoProgress => "no further progress (against the reach limit?)",
+            RefineStop::NoProgress => "no further progress",
             RefineStop::BadStart => "the start is not a solved base",
         })
     }
@@ -78,6 +78,13 @@ pub struct Refined {
     /// Motion solves made (each a full quasi-Newton run).
     pub solves: usize,
     pub stop: RefineStop,
+    /// Whether it stopped against the reach limit with J still falling
+    /// towards it: the best reachable base is on the boundary of the
+    /// reachable set (where the arm reaches its limit), not an interior
+    /// optimum.
+    pub on_boundary: bool,
+    /// Why it counts as on the boundary, in words.
+    pub boundary: Option<String>,
     /// The solve at the refined point.
     #[serde(skip)]
     pub result: BaseResult,
@@ -180,14 +187,59 @@ pub fn refine<D: Dynamics>(
         Stop::LineSearch | Stop::Cost => RefineStop::NoProgress,
     };
     let result = placement.current;
+    let grad = [run.grad[0], run.grad[1]];
+    let boundary = (stop != RefineStop::GradientTolerance)
+        .then(|| against_reach_limit(opt, result.base(), grad, run.value))
+        .flatten();
     Ok(Refined {
         x: result.x,
         y: result.y,
         cost: run.value,
-        grad_norm: run.grad[0].hypot(run.grad[1]),
+        grad_norm: grad[0].hypot(grad[1]),
         iterations: run.iterations as usize,
         solves: placement.solves,
         stop,
+        on_boundary: boundary.is_some(),
+        boundary,
         result,
     })
+}
+
+/// V counts as still falling where |∇V| over 1 cm is more than this
+/// fraction of V (the paper's refined optimum: 4e-6).
+const FALLING: f64 = 1e-3;
+/// The reach limit counts as reached within this distance [m].
+const NEAR_LIMIT: f64 = 1e-3;
+
+/// Why the refinement stopped against the reach limit, if it did: V still
+/// falls there and the limit is within [`NEAR_LIMIT`]. Either the descent
+/// leads out of the reachable set, or the torque spike at the limit left
+/// the gradient too steep to follow; either way the point is no interior
+/// optimum.
+fn against_reach_limit<D: Dynamics>(
+    opt: &BaseSolver<'_, D>,
+    b: [f64; 2],
+    grad: [f64; 2],
+    cost: f64,
+) -> Option<String> {
+    let g = grad[0].hypot(grad[1]);
+    // Written so that a NaN gradient counts as not falling.
+    if g * 0.01 <= FALLING * cost.abs() || g.is_nan() {
+        return None;
+    }
+    let reach = opt.reachability();
+    let Reach::Usable { min_margin, .. } = reach.check(&b) else {
+        return None;
+    };
+    let dist = min_margin * reach.reach_max();
+    if dist > NEAR_LIMIT {
+        return None;
+    }
+    Some(format!(
+        "stopped {} m from the reach limit with J still falling (|dJ/db| = {} N^2 m s): the \
+         best reachable base found is on the boundary of the reachable set, where the arm \
+         reaches its limit, not an interior optimum",
+        crate::text::num((dist * 1e9).round() / 1e9),
+        crate::text::num((g * 1e4).round() / 1e4)
+    ))
 }

@@ -377,3 +377,107 @@ fn a_heading_says_what_it_does_and_one_in_degrees_is_flagged() {
     );
     assert!(stderr(&o).contains("more than a turn"), "{}", stderr(&o));
 }
+
+#[test]
+fn sweep_headers_describe_the_scenarios_not_the_base_file() {
+    let grid = ["grid", "--x=-1:0", "--y=-1:0", "--step", "0.5"];
+    let o = crate::support::run_ok(&[&grid[..], &["--vary", "door.closer.preload=0,5"]].concat());
+    let door = o.lines().find(|l| l.starts_with("door:")).unwrap();
+    assert!(
+        door.contains("1 of 2 free, 1 with a closer") && !door.contains("free door (no closer"),
+        "{o}"
+    );
+    assert!(door.contains("8 with a closer"), "{door}");
+    assert!(o.contains("continued: 1 of 2 scenarios"), "{o}");
+    let o = crate::support::run_ok(&[&grid[..], &["--vary", "door.closer.preload=5,9"]].concat());
+    let door = o.lines().find(|l| l.starts_with("door:")).unwrap();
+    assert!(
+        door.contains("0 of 2 free") && !door.contains("1 start per solve;"),
+        "{door}"
+    );
+    let o = door_opt(&[
+        "optimize",
+        "--base=-0.9,-0.9",
+        "--vary",
+        "door.closer.preload=0,5",
+    ]);
+    let out = stdout(&o);
+    let door = out.lines().find(|l| l.starts_with("door:")).unwrap();
+    assert!(door.contains("1 with a closer"), "{out}");
+    // All free: the one door, said to hold for every scenario.
+    let o = crate::support::run_ok(&[&grid[..], &["--vary", "door.mass=15,32.1"]].concat());
+    assert!(o.contains("free door (no closer, no friction)") && o.contains("(every scenario)"));
+}
+
+#[test]
+fn a_grid_without_a_best_point_says_what_happened() {
+    let closer = crate::support::params_path("door-closer.toml");
+    let args = [
+        "--params",
+        closer.to_str().unwrap(),
+        "grid",
+        "--x=-1:0",
+        "--y=-1:0",
+        "--step",
+        "0.25",
+        "--tau-max",
+        "1.8,3.5",
+    ];
+    let o = door_opt(&args);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let v: Value =
+        serde_json::from_slice(&door_opt(&[&args[..], &["--json"]].concat()).stdout).unwrap();
+    let infeasible = v["counts"]["infeasible"].as_u64().unwrap();
+    assert!(infeasible > 0 && v["best"].is_null(), "{v}");
+    let out = stdout(&o);
+    assert!(
+        out.contains(&format!(
+            "none of the {infeasible} solved bases is feasible"
+        )),
+        "{out}"
+    );
+    assert!(!out.contains("could be solved"), "{out}");
+}
+
+#[test]
+fn a_refinement_stopped_at_the_reach_limit_says_it_is_on_the_boundary() {
+    // From (-0.6, -0.95) the refinement runs into the outer reach limit
+    // near S with J still falling.
+    let edge = [
+        "grid",
+        "--x=-0.6:-0.3",
+        "--y=-1:-0.9",
+        "--step",
+        "0.05",
+        "--refine",
+    ];
+    let v: Value =
+        serde_json::from_str(&crate::support::run_ok(&[&edge[..], &["--json"]].concat())).unwrap();
+    let r = &v["refined"];
+    assert_eq!(r["on_boundary"], true, "{r}");
+    assert!(
+        r["boundary"].as_str().unwrap().contains("reach limit"),
+        "{r}"
+    );
+    let text = crate::support::run_ok(&edge);
+    assert!(
+        text.contains("refined point:")
+            && text.contains("on the boundary")
+            && !text.contains("refined optimum"),
+        "{text}"
+    );
+    // The paper's refined optimum is inside.
+    let fine = [
+        "grid",
+        "--x=-0.925:-0.875",
+        "--y=-0.925:-0.875",
+        "--step",
+        "0.025",
+        "--refine",
+    ];
+    let v: Value =
+        serde_json::from_str(&crate::support::run_ok(&[&fine[..], &["--json"]].concat())).unwrap();
+    assert_eq!(v["refined"]["on_boundary"], false, "{v}");
+    assert!(v["refined"]["boundary"].is_null());
+    assert!(crate::support::run_ok(&fine).contains("refined optimum:"));
+}
