@@ -370,11 +370,13 @@ impl Set {
             ));
         };
         let key = key.trim().to_owned();
+        let wants = expects(&key);
         let number = |v: &str| match v.trim().parse::<f64>() {
             Ok(x) if x.is_finite() => Ok(x),
             _ => Err(format!(
-                "--set {text:?}: {:?} is not a finite number",
-                v.trim()
+                "--set {text:?}: {:?} is not a finite number; {}",
+                v.trim(),
+                wants
             )),
         };
         if value.contains(',') {
@@ -430,6 +432,34 @@ impl std::fmt::Display for Set {
             }
             None => write!(f, "{} = {}", self.key, num(self.value)),
         }
+    }
+}
+
+/// What `key` takes, for a `--set` whose value is not a number.
+fn expects(key: &str) -> String {
+    match key {
+        "name" => "`name` takes a string (the generated module's name), which --set cannot \
+                   put: --set takes numbers; edit the file"
+            .to_owned(),
+        "codegen.runtime" => "`codegen.runtime` takes a list of key names, which --set cannot \
+                              put: --set takes numbers; edit the file"
+            .to_owned(),
+        "task.segments" => format!("`task.segments` takes a whole number from 1 to {MAX_SEGMENTS}"),
+        "arm.torque_max" | "arm.joint_min" | "arm.joint_max" => {
+            let r = range_of(key)
+                .map(|r| format!(" in {}", r.text()))
+                .unwrap_or_default();
+            let e = match key {
+                "arm.torque_max" => "1.8,3.5",
+                "arm.joint_min" => "-3.14,0",
+                _ => "3.14,3.14",
+            };
+            format!("`{key}` takes 2 numbers{r}, one per joint, e.g. {key}={e}")
+        }
+        _ => match range_of(key) {
+            Some(r) => format!("`{key}` takes a number in {}", r.text()),
+            None => "--set takes a number (or numbers separated by commas)".to_owned(),
+        },
     }
 }
 

@@ -141,6 +141,16 @@ fn fault(path: &str, message: &str) -> Fault {
         // serde_path_to_error's path already ends at the unknown key.
         return Fault::Unknown(path.to_owned());
     }
+    // serde's "invalid length 3, expected fewer elements in array": the
+    // only fixed-length arrays are the per-joint pairs.
+    if let Some(rest) = message.strip_prefix("invalid length ") {
+        let n = rest.split(',').next().unwrap_or_default();
+        return Fault::Value {
+            field: path.to_owned(),
+            value: format!("{n} value{}", if n == "1" { "" } else { "s" }),
+            problem: "takes 2 values, one per joint".to_owned(),
+        };
+    }
     if let Some(rest) = message.strip_prefix("invalid type: ") {
         let expected = rest.rsplit(", expected ").next().unwrap_or_default();
         return Fault::Type {
@@ -158,6 +168,7 @@ fn plain(expected: &str) -> &str {
         "i64" => "an integer",
         "a string" => "a string",
         "a sequence" => "an array of strings",
+        "an array of length 2" => "2 numbers, one per joint",
         e if e.starts_with("struct ") => "a table",
         e => e,
     }

@@ -258,23 +258,25 @@ pub fn peaks(h: &[Instant]) -> Peaks {
     }
 }
 
-/// CSV text: t, φ, φ̇, φ̈, τ1, τ2, F1, F2; an empty field where no finite
+/// CSV text: t, φ, φ̇, φ̈, τ1, τ2, F1, F2, θ1, θ2 (θ as unwrapped by
+/// [`super::solved`], continuous in t); an empty field where no finite
 /// value exists.
-pub fn to_csv(h: &[Instant]) -> String {
-    let mut out = String::from("t,phi,phi_d,phi_dd,tau1,tau2,F1,F2\n");
+pub fn to_csv(h: &[Instant], theta: &[Option<[f64; 2]>]) -> String {
+    let mut out = String::from("t,phi,phi_d,phi_dd,tau1,tau2,F1,F2,theta1,theta2\n");
     let pair = |v: Option<[f64; 2]>| match v {
         Some([a, b]) => format!("{a:.12e},{b:.12e}"),
         None => ",".to_owned(),
     };
-    for i in h {
+    for (k, i) in h.iter().enumerate() {
         out.push_str(&format!(
-            "{:.12e},{:.12e},{:.12e},{:.12e},{},{}\n",
+            "{:.12e},{:.12e},{:.12e},{:.12e},{},{},{}\n",
             i.t,
             i.phi[0],
             i.phi[1],
             i.phi[2],
             pair(i.tau),
-            pair(i.force)
+            pair(i.force),
+            pair(theta.get(k).copied().flatten())
         ));
     }
     out

@@ -41,17 +41,34 @@ impl SolvedMotion {
             None => history(d, &traj, r.base(), t, samples),
         };
         let peaks = Instants::new(d, &traj, r.base(), t, fmax).refined_peaks(&history);
-        let theta = history
+        let mut theta: Vec<Option<Joints>> = history
             .iter()
             .map(|i| {
                 let th = sample_at(d, &traj, r.base(), t, i.t).theta;
                 th.iter().all(|v| v.is_finite()).then_some(th)
             })
             .collect();
+        unwrap_angles(&mut theta);
         Ok(SolvedMotion {
             history,
             theta,
             peaks,
         })
+    }
+}
+
+/// Makes each joint's angle continuous along the samples: θ1 comes from an
+/// atan2 and jumps by 2π where the arm points along −x; each sample is
+/// moved by the multiple of 2π nearest the last finite one.
+pub fn unwrap_angles(theta: &mut [Option<Joints>]) {
+    let tau = std::f64::consts::TAU;
+    let mut last: Option<Joints> = None;
+    for th in theta.iter_mut().flatten() {
+        if let Some(prev) = last {
+            for k in 0..2 {
+                th[k] -= tau * ((th[k] - prev[k]) / tau).round();
+            }
+        }
+        last = Some(*th);
     }
 }

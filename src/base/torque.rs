@@ -52,7 +52,8 @@ pub struct TorqueInfo {
     /// Where that least-torque motion peaks: joint (1 or 2), t [s].
     pub scale_joint: u8,
     pub scale_t: f64,
-    /// The reported motion's own max_t max_i |τ_i|/m_i, where.
+    /// The reported motion's own max_t max_i |τ_i|/m_i, where (joint 1 or
+    /// 2: joints are numbered as τ1, τ2, not indexed).
     pub peak: Option<f64>,
     pub peak_joint: Option<u8>,
     pub peak_t: Option<f64>,

@@ -37,13 +37,24 @@ pub fn runtime(e: impl Into<anyhow::Error>) -> Failure {
     }
 }
 
-/// The `--set` options, checked.
+/// The `--set` options, checked; a key given twice is refused (the last
+/// would win silently).
 pub fn parse_sets(c: &Common) -> Result<Vec<door::params::Set>, Failure> {
-    c.sets
+    let sets = c
+        .sets
         .iter()
         .map(|t| door::params::Set::parse(t))
         .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| usage(anyhow!(e)))
+        .map_err(|e| usage(anyhow!(e)))?;
+    for (i, s) in sets.iter().enumerate() {
+        if let Some(first) = sets[..i].iter().find(|f| f.key == s.key) {
+            return Err(usage(anyhow!(
+                "--set {}: the key is set twice ({first} and {s}); give it once",
+                s.key
+            )));
+        }
+    }
+    Ok(sets)
 }
 
 /// The model, evaluator and optimiser options a command runs with.

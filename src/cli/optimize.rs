@@ -47,7 +47,7 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
         let motion = SolvedMotion::of(&opt, &r, a.samples);
         let csv = match (&a.csv, &motion) {
             (Some(path), Ok(m)) => {
-                door::io::write_atomic(path, to_csv(&m.history).as_bytes())
+                door::io::write_atomic(path, to_csv(&m.history, &m.theta).as_bytes())
                     .with_context(|| format!("writing {}", path.display()))
                     .map_err(runtime)?;
                 Some(path.display().to_string())

@@ -45,6 +45,12 @@ fn load(c: &Common, v: &VaryArgs, solve: &SolveArgs) -> Result<Sweep, Failure> {
     nominal.apply(solve)?;
     nominal.warn_if_degrees();
     let sets = parse_sets(c)?;
+    if let Some(v) = varies.iter().find(|v| sets.iter().any(|s| s.key == v.key)) {
+        return Err(usage(anyhow!(
+            "--vary {0} and --set {0}: the sweep sets {0} in every scenario; drop the --set",
+            v.key
+        )));
+    }
     let (file, loaded) = load_scenarios(c.params.as_deref(), &sets, &varies, v.vary_scale_inertia)
         .map_err(|e| usage(anyhow!(e)))?;
     let nominal_at = nominal_index(&file, &loaded);
@@ -170,6 +176,12 @@ pub fn grid(c: &Common, a: &GridArgs, spec: GridSpec, n: usize) -> CmdResult {
     }
     let sw = load(c, &a.vary, &a.solve)?;
     let count = sw.scenarios.len();
+    if robust.is_some() && count < 2 {
+        return Err(usage(anyhow!(
+            "--robust needs at least 2 scenarios (the --vary options give {count}): over one \
+             door the robust base is that door's own best; drop --robust, or vary more values"
+        )));
+    }
     let total = n.saturating_mul(count);
     with_models!(&sw.setups, models => {
         let solvers = solvers(&models, &sw.setups);

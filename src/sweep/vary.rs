@@ -76,6 +76,14 @@ impl Vary {
                 .map(number)
                 .collect::<Result<Vec<_>, _>>()?
         };
+        for (i, v) in values.iter().enumerate() {
+            if values[..i].contains(v) {
+                return Err(err(format!(
+                    "{} is given twice: each value is one scenario",
+                    num(*v)
+                )));
+            }
+        }
         Ok(Vary {
             key: key.to_owned(),
             values,

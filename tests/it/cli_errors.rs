@@ -463,3 +463,78 @@ fn the_ranges_admit_the_papers_cases_and_a_massless_zero_length_link() {
     );
     assert!(v["cost"].as_f64().unwrap() > 0.0, "{v}");
 }
+
+#[test]
+fn repeated_or_pointless_sweep_and_set_options_are_refused() {
+    let grid = ["grid", "--x=-1:0", "--y=-1:0", "--step", "0.5"];
+    let cases: &[(&[&str], &[&str])] = &[
+        (
+            &[
+                "--set",
+                "door.mass=10",
+                "--set",
+                "door.mass=20",
+                "optimize",
+                "--base=-0.9,-0.9",
+            ],
+            &["--set door.mass", "set twice"],
+        ),
+        (
+            &[&grid[..], &["--vary", "door.mass=10,10"]].concat(),
+            &["door.mass", "10 is given twice"],
+        ),
+        (
+            &[
+                "optimize",
+                "--base=-0.9,-0.9",
+                "--vary",
+                "door.mass=10,20,10",
+            ],
+            &["given twice"],
+        ),
+        (
+            &[
+                &["--set", "door.mass=5"][..],
+                &grid[..],
+                &["--vary", "door.mass=10,20"],
+            ]
+            .concat(),
+            &["--vary door.mass and --set door.mass"],
+        ),
+        (
+            &[&grid[..], &["--vary", "door.mass=10", "--robust", "regret"]].concat(),
+            &["--robust needs at least 2 scenarios", "give 1"],
+        ),
+        (
+            &["--set", "name=foo", "optimize", "--base=-0.9,-0.9"],
+            &["`name` takes a string"],
+        ),
+        (
+            &["--set", "door.mass=heavy", "optimize", "--base=-0.9,-0.9"],
+            &["`door.mass` takes a number in [1e-6, 100000] kg"],
+        ),
+        (
+            &[
+                "--set",
+                "arm.joint_min=1,2,3",
+                "optimize",
+                "--base=-0.9,-0.9",
+            ],
+            &["`arm.joint_min` = 3 values: takes 2 values, one per joint"],
+        ),
+        (
+            &["--set", "arm.joint_max=1", "optimize", "--base=-0.9,-0.9"],
+            &["`arm.joint_max`", "2 numbers, one per joint"],
+        ),
+    ];
+    for (args, says) in cases {
+        let o = door_opt(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        let e = stderr(&o);
+        for s in *says {
+            assert!(e.contains(s), "{args:?}: wants {s:?} in {e}");
+        }
+        assert!(!e.contains("expected fewer elements"), "{e}");
+        assert!(o.stdout.is_empty(), "{args:?} solved first");
+    }
+}

@@ -145,7 +145,7 @@ fn optimize_reports_what_an_engineer_needs() {
     assert!(v["stop"].is_object());
     let text = std::fs::read_to_string(&csv).unwrap();
     let lines: Vec<&str> = text.lines().collect();
-    assert_eq!(lines[0], "t,phi,phi_d,phi_dd,tau1,tau2,F1,F2");
+    assert_eq!(lines[0], "t,phi,phi_d,phi_dd,tau1,tau2,F1,F2,theta1,theta2");
     assert_eq!(lines.len(), 202);
     let t: Vec<f64> = lines[1..]
         .iter()

@@ -177,3 +177,39 @@ fn output_files_get_the_mode_the_umask_gives() {
         }
     }
 }
+
+#[test]
+fn the_csv_has_continuous_joint_angles() {
+    // From (-0.3, 0.3) the arm points along -x mid-motion, where atan2's
+    // theta1 would jump from pi to -pi.
+    let dir = scratch("theta");
+    let csv = dir.join("h.csv");
+    run_ok(&[
+        "optimize",
+        "--base=-0.3,0.3",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (c1, c2) = (col("theta1"), col("theta2"));
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|f| f.parse().unwrap()).collect())
+        .collect();
+    let th1: Vec<f64> = rows.iter().map(|r| r[c1]).collect();
+    let (lo, hi) = th1
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), v| (a.min(*v), b.max(*v)));
+    assert!(
+        lo < std::f64::consts::PI && hi > std::f64::consts::PI,
+        "{lo} {hi}"
+    );
+    for k in 1..rows.len() {
+        for c in [c1, c2] {
+            let jump = (rows[k][c] - rows[k - 1][c]).abs();
+            assert!(jump < 0.1, "column {c} jumps by {jump} at row {k}");
+        }
+    }
+}
