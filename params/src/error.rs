@@ -14,6 +14,8 @@ pub enum ParamsError {
         path: PathBuf,
         reason: std::io::Error,
     },
+    #[error("{path}: not a door-opt JSON record: {message}")]
+    Record { path: PathBuf, message: String },
     #[error("{path}: not valid TOML: {message}")]
     Toml { path: PathBuf, message: String },
     #[error("{path}: missing key `{field}`")]
@@ -39,7 +41,9 @@ impl ParamsError {
     /// The "section.key" the error is about, if it is about one.
     pub fn field(&self) -> Option<&str> {
         match self {
-            ParamsError::Read { .. } | ParamsError::Toml { .. } => None,
+            ParamsError::Read { .. } | ParamsError::Record { .. } | ParamsError::Toml { .. } => {
+                None
+            }
             ParamsError::Missing { field, .. }
             | ParamsError::Unknown { field, .. }
             | ParamsError::Type { field, .. }

@@ -7,6 +7,7 @@
 
 mod error;
 mod ranges;
+mod record;
 mod schema;
 mod table;
 mod validate;
@@ -15,6 +16,7 @@ use std::path::Path;
 
 pub use error::ParamsError;
 pub use ranges::{num, range_of, Range, RANGES};
+pub use record::{sha256, RESOLVED_KEY};
 pub use table::parse_table;
 /// The TOML crate the tables of [`parse_table`] and
 /// [`ParamsFile::to_table`] come from.
@@ -124,6 +126,9 @@ pub struct Source {
     pub file: ParamsFile,
     /// The path, or "built-in params/paper.toml".
     pub origin: String,
+    /// The SHA-256 of the bytes read (the file, or the built-in text), in
+    /// hex; `None` for a table a front end built.
+    pub sha256: Option<String>,
 }
 
 /// The paper's params file, built in.
@@ -151,24 +156,23 @@ impl Source {
 
     /// Loads `path` (or the built-in paper model) with `sets` over it.
     pub fn load_with(path: Option<&Path>, sets: &[Set]) -> Result<Self, ParamsError> {
-        let mut src = Self::load(path)?;
         if sets.is_empty() {
-            return Ok(src);
+            return Self::load(path);
         }
-        let (text, label) = match path {
-            Some(p) => (
-                std::fs::read_to_string(p).map_err(|reason| ParamsError::Read {
-                    path: p.to_owned(),
-                    reason,
-                })?,
-                p.to_owned(),
-            ),
-            None => (
-                PAPER_TOML.to_owned(),
-                Path::new("params/paper.toml").to_owned(),
-            ),
+        let mut src = match path {
+            None => Source {
+                file: parse_with(PAPER_TOML, Path::new("params/paper.toml"), sets)?,
+                ..Self::paper()
+            },
+            Some(p) => {
+                let (input, sha) = record::read(p)?;
+                Source {
+                    file: parse_input(input, p, sets)?,
+                    origin: p.display().to_string(),
+                    sha256: Some(sha),
+                }
+            }
         };
-        src.file = parse_with(&text, &label, sets)?;
         let list: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
         src.origin = format!("{} with {}", src.origin, list.join(", "));
         Ok(src)
@@ -189,17 +193,23 @@ impl Source {
         Source {
             file,
             origin: format!("built-in {name}"),
+            sha256: Some(sha256(text.as_bytes())),
         }
     }
 
-    /// Loads `path`, or the built-in paper model when `None`.
+    /// Loads `path` (a params file, or a run's JSON record), or the
+    /// built-in paper model when `None`.
     pub fn load(path: Option<&Path>) -> Result<Self, ParamsError> {
         match path {
             None => Ok(Self::paper()),
-            Some(p) => Ok(Source {
-                file: load(p)?,
-                origin: p.display().to_string(),
-            }),
+            Some(p) => {
+                let (input, sha) = record::read(p)?;
+                Ok(Source {
+                    file: parse_input(input, p, &[])?,
+                    origin: p.display().to_string(),
+                    sha256: Some(sha),
+                })
+            }
         }
     }
 
@@ -338,11 +348,8 @@ impl Mechanism {
 
 /// Loads and validates a params file.
 pub fn load(path: &Path) -> Result<ParamsFile, ParamsError> {
-    let text = std::fs::read_to_string(path).map_err(|reason| ParamsError::Read {
-        path: path.to_owned(),
-        reason,
-    })?;
-    parse(&text, path)
+    let (input, _) = record::read(path)?;
+    parse_input(input, path, &[])
 }
 
 /// Parses and validates params text; `path` only labels errors.
@@ -460,6 +467,19 @@ fn expects(key: &str) -> String {
             Some(r) => format!("`{key}` takes a number in {}", r.text()),
             None => "--set takes a number (or numbers separated by commas)".to_owned(),
         },
+    }
+}
+
+/// A params path's contents with `sets` put over them, validated.
+fn parse_input(input: record::Input, path: &Path, sets: &[Set]) -> Result<ParamsFile, ParamsError> {
+    match input {
+        record::Input::Toml(text) => parse_with(&text, path, sets),
+        record::Input::Table(table) => {
+            let values: Vec<(String, toml::Value)> =
+                sets.iter().map(|s| (s.key.clone(), s.toml())).collect();
+            let raw = schema::read_table_with(table, &values).map_err(|e| e.at(path))?;
+            validate::validate(raw).map_err(|e| e.at(path))
+        }
     }
 }
 

@@ -86,9 +86,17 @@ pub(crate) struct Codegen {
 /// Parses the text with `sets` ("section.key", value) put over it, as if
 /// the file said so; serde's messages become faults naming the field.
 pub(crate) fn read_with(text: &str, sets: &[(String, toml::Value)]) -> Result<Raw, Fault> {
-    let mut table: toml::Table = text
+    let table: toml::Table = text
         .parse()
         .map_err(|e: toml::de::Error| Fault::Toml(e.message().to_owned()))?;
+    read_table_with(table, sets)
+}
+
+/// [`read_with`] on an already parsed table.
+pub(crate) fn read_table_with(
+    mut table: toml::Table,
+    sets: &[(String, toml::Value)],
+) -> Result<Raw, Fault> {
     for (key, value) in sets {
         let mut parts: Vec<&str> = key.split('.').collect();
         let last = parts.pop().unwrap_or_default();

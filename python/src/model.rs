@@ -101,6 +101,7 @@ impl Model {
         let source = Source {
             file,
             origin: label.to_owned(),
+            sha256: None,
         };
         Model::new(source, evaluator)
     }

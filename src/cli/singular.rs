@@ -10,10 +10,19 @@ pub fn run(c: &Common, a: &SingularArgs) -> CmdResult {
     let f = &setup.source.file;
     let r = door::with_evaluator!(&setup.evaluator, d => singular_report(d, &f.mechanism, &f.task));
     if a.json {
-        println!(
-            "{}",
-            serde_json::to_string(&r).unwrap_or_else(|_| "null".into())
+        // The report, with what `--params` needs to re-run it.
+        let mut v = serde_json::to_value(&r).unwrap_or(serde_json::Value::Null);
+        door::base::merge_json(
+            &mut v,
+            serde_json::json!({
+                "version": env!("CARGO_PKG_VERSION"),
+                "params": setup.source.origin,
+                "params_sha256": setup.source.sha256,
+                door::params::RESOLVED_KEY: door::base::resolved_table(&setup.options, &setup.source),
+                "evaluator": setup.evaluator_name(),
+            }),
         );
+        println!("{v}");
     } else {
         println!("{}", setup.describe());
         print!("{}", to_text(&r));

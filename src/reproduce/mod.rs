@@ -492,6 +492,7 @@ fn run<D: Dynamics, L: Dynamics>(
     }
 
     let summary = Summary {
+        version: env!("CARGO_PKG_VERSION").to_owned(),
         params: src.origin.clone(),
         evaluator: paper_d.name(),
         rows,

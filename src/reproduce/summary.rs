@@ -79,6 +79,9 @@ impl Row {
 /// The whole summary.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Summary {
+    /// door-opt's version: the paper's models are built in, so it and
+    /// `params` name everything the run used.
+    pub version: String,
     pub params: String,
     pub evaluator: String,
     pub rows: Vec<Row>,

@@ -213,3 +213,104 @@ fn the_csv_has_continuous_joint_angles() {
         }
     }
 }
+
+#[test]
+fn a_run_records_version_params_hash_and_table_and_reruns_from_its_json() {
+    // The hash is SHA-256 (the FIPS 180-2 test vector), of the file's bytes.
+    assert_eq!(
+        door::params::sha256(b"abc"),
+        "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+    );
+    let closer = params_path("door-closer.toml");
+    let first = [
+        "--params",
+        closer.to_str().unwrap(),
+        "--set",
+        "door.closer.preload=9",
+        "--set",
+        "door.mass=20",
+        "optimize",
+        "--base=-0.45,-0.05",
+        "--tau-max",
+        "40,40",
+        "--json",
+    ];
+    let v = door_opt_json(&first);
+    assert_eq!(v["version"], env!("CARGO_PKG_VERSION"));
+    let bytes = std::fs::read(&closer).unwrap();
+    assert_eq!(v["params_sha256"], door::params::sha256(&bytes));
+    let table = &v[door::params::RESOLVED_KEY];
+    assert_eq!(table["door"]["closer"]["preload"], 9.0, "{table}");
+    assert_eq!(table["door"]["mass"], 20.0);
+    assert_eq!(table["arm"]["torque_max"], serde_json::json!([40.0, 40.0]));
+    assert!(v["cost"].is_number(), "{v}");
+    // The JSON alone, as --params, gives the same run.
+    let dir = scratch("record");
+    let record = dir.join("run.json");
+    std::fs::write(&record, serde_json::to_string(&v).unwrap()).unwrap();
+    let again = door_opt_json(&[
+        "--params",
+        record.to_str().unwrap(),
+        "optimize",
+        "--base=-0.45,-0.05",
+        "--json",
+    ]);
+    assert_eq!(again["cost"], v["cost"]);
+    assert_eq!(again[door::params::RESOLVED_KEY], *table);
+    assert_eq!(again["evaluator"], v["evaluator"]);
+    // grid's streamed JSON and singular's are records too.
+    let g = run_ok(&[
+        "--set",
+        "door.mass=20",
+        "grid",
+        "--x=-1:0",
+        "--y=-1:0",
+        "--step",
+        "0.5",
+        "--json",
+    ]);
+    let grid_record = dir.join("grid.json");
+    std::fs::write(&grid_record, &g).unwrap();
+    let from_grid = door_opt_json(&[
+        "--params",
+        grid_record.to_str().unwrap(),
+        "grid",
+        "--x=-1:0",
+        "--y=-1:0",
+        "--step",
+        "0.5",
+        "--json",
+    ]);
+    let g: serde_json::Value = serde_json::from_str(&g).unwrap();
+    assert_eq!(from_grid["best"], g["best"]);
+    let s = door_opt_json(&["--set", "door.mass=20", "singular", "--json"]);
+    assert_eq!(s[door::params::RESOLVED_KEY]["door"]["mass"], 20.0);
+    // A sweep records each scenario's table.
+    let sw = door_opt_json(&[
+        "grid",
+        "--x=-1:0",
+        "--y=-1:0",
+        "--step",
+        "0.5",
+        "--vary",
+        "door.closer.preload=3,6",
+        "--json",
+    ]);
+    let preloads: Vec<&serde_json::Value> = sw["scenarios"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| &s[door::params::RESOLVED_KEY]["door"]["closer"]["preload"])
+        .collect();
+    assert_eq!(preloads, [3.0, 6.0]);
+    // JSON that is no record is refused naming the file.
+    let not = dir.join("not.json");
+    std::fs::write(&not, "{\"cost\": 1}").unwrap();
+    let o = door_opt(&["--params", not.to_str().unwrap(), "singular"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("not a door-opt JSON record"),
+        "{}",
+        stderr(&o)
+    );
+}
