@@ -35,7 +35,7 @@ use crate::solve::{solve, Bounds, Coordinates, Setup, SolveReport, SolverOptions
 
 pub use check::{Verdict, CHECK_REL, DENSE_REL, MAX_ROUNDS};
 use history::sample_at;
-pub use run_json::{merge_json, resolved_table};
+pub use run_json::merge_json;
 pub use solved::SolvedMotion;
 pub use starts::{AUTO_STARTS_WITH_CLOSER, MAX_STARTS, WARPS};
 pub use status::{CostGap, PointStatus};

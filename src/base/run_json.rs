@@ -16,7 +16,7 @@ impl Options {
             "version": env!("CARGO_PKG_VERSION"),
             "params": source.origin,
             "params_sha256": source.sha256,
-            door_params::RESOLVED_KEY: resolved_table(self, source),
+            door_params::RESOLVED_KEY: self.resolved_table(source),
             "evaluator": evaluator,
             "spline": self.kind.name(),
             "segments": source.file.task.segments,
@@ -27,15 +27,15 @@ impl Options {
             "arm": arm_json(self),
         })
     }
-}
 
-/// The params table as the run used it: the file with --set and --vary
-/// over it, and the command line's arm limits and heading in place of the
-/// file's, so that `door-opt --params` on the JSON re-runs it.
-pub fn resolved_table(o: &Options, source: &Source) -> Value {
-    let mut file = source.file.clone();
-    file.limits = o.arm;
-    serde_json::to_value(file.to_table()).unwrap_or(Value::Null)
+    /// The params table as the run used it: the file with --set and --vary
+    /// over it, and the command line's arm limits and heading in place of
+    /// the file's, so that `door-opt --params` on the JSON re-runs it.
+    pub fn resolved_table(&self, source: &Source) -> Value {
+        let mut file = source.file.clone();
+        file.limits = self.arm;
+        serde_json::to_value(file.to_table()).unwrap_or(Value::Null)
+    }
 }
 
 /// Adds the fields of `extra` (an object) to `v` (an object).

@@ -18,7 +18,7 @@ pub fn run(c: &Common, a: &SingularArgs) -> CmdResult {
                 "version": env!("CARGO_PKG_VERSION"),
                 "params": setup.source.origin,
                 "params_sha256": setup.source.sha256,
-                door::params::RESOLVED_KEY: door::base::resolved_table(&setup.options, &setup.source),
+                door::params::RESOLVED_KEY: setup.options.resolved_table(&setup.source),
                 "evaluator": setup.evaluator_name(),
             }),
         );

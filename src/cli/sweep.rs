@@ -7,7 +7,7 @@ use std::time::Instant;
 use anyhow::{anyhow, Context};
 use serde_json::{json, Value};
 
-use door::base::{resolved_table, BaseResult, BaseSolver, PointStatus};
+use door::base::{BaseResult, BaseSolver, PointStatus};
 use door::dynamics::evaluator::Evaluator;
 use door::dynamics::{Base, Dynamics};
 use door::figures::{Door, FigureSet};
@@ -415,7 +415,7 @@ impl Outcome<'_> {
                 let mut v = json!({
                     "values": values_json(sc),
                     "params": setup.source.origin,
-                    door::params::RESOLVED_KEY: resolved_table(&setup.options, &setup.source),
+                    door::params::RESOLVED_KEY: setup.options.resolved_table(&setup.source),
                     "evaluator": setup.evaluator_name(),
                     "best": g.grid.best().map(|b| json!({"x": b.x, "y": b.y, "cost": b.cost})),
                     "refined": refd.as_ref().map(|r| json!({"x": r.x, "y": r.y, "cost": r.cost,
@@ -579,7 +579,7 @@ pub fn optimize(c: &Common, a: &OptimizeArgs, base: Base) -> CmdResult {
                         let mut p = r.point_json();
                         p["values"] = values_json(sc);
                         p["evaluator"] = json!(s.evaluator_name());
-                        p[door::params::RESOLVED_KEY] = resolved_table(&s.options, &s.source);
+                        p[door::params::RESOLVED_KEY] = s.options.resolved_table(&s.source);
                         p["phi"] = json!(r.report.as_ref().map(|rep| &rep.phi));
                         p
                     })
