@@ -4,7 +4,10 @@
 use crate::error::Fault;
 use crate::ranges::{num, range_of};
 use crate::schema::Raw;
-use crate::{ArmLimits, Mechanism, ParamsFile, Task, MAX_SEGMENTS, MECHANISM_KEYS};
+use crate::{
+    ArmLimits, Elbow, Geometry, Mechanism, ParamsFile, Task, ELBOW_POSITIVE, MAX_SEGMENTS,
+    MECHANISM_KEYS, N_PARAMS,
+};
 
 /// Checks every field of `raw`; the first problem found is the error.
 pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
@@ -19,7 +22,7 @@ pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
     }
     let (a, d) = (&raw.arm, &raw.door);
     let c = &d.closer;
-    let values = [
+    let file_values: [f64; N_PARAMS - 1] = [
         a.l1,
         a.l2,
         a.m1,
@@ -43,10 +46,14 @@ pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
     // not be negative, a closer or friction may be absent, and the
     // closer's spring rate may be negative (real closers' moment falls as
     // the door opens), as long as it never pulls the door open (below).
-    for ((sec, key), v) in MECHANISM_KEYS.iter().zip(values) {
+    for ((sec, key), v) in MECHANISM_KEYS.iter().zip(file_values) {
         in_range(&format!("{sec}.{key}"), v)?;
     }
-    let mechanism = Mechanism::from_values(values);
+    // The elbow branch, the last key, is the file's string `arm.elbow`
+    // (below): the paper's until then.
+    let mut values = [ELBOW_POSITIVE; N_PARAMS];
+    values[..N_PARAMS - 1].copy_from_slice(&file_values);
+    let mut mechanism = Mechanism::from_values(values);
     for (field, com, len) in [
         ("arm.c1", mechanism.c1, mechanism.l1),
         ("arm.c2", mechanism.c2, mechanism.l2),
@@ -95,6 +102,25 @@ pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
     }
 
     let limits = arm_limits(&raw.arm, t.base_heading)?;
+    let geometry = geometry(&raw, &mechanism)?;
+    let elbow = match raw.arm.elbow.as_deref() {
+        None | Some("positive") => Elbow::Positive,
+        Some("negative") => Elbow::Negative,
+        Some("best") => Elbow::Best,
+        Some(other) => {
+            return Err(Fault::value(
+                "arm.elbow",
+                format!("{other:?}"),
+                "must be \"positive\" (θ2 ≥ 0, the paper's), \"negative\" or \"best\"",
+            ))
+        }
+    };
+    // "best" solves both, starting from the paper's.
+    mechanism.elbow = if elbow == Elbow::Negative {
+        crate::ELBOW_NEGATIVE
+    } else {
+        ELBOW_POSITIVE
+    };
 
     let mut runtime: Vec<String> = Vec::new();
     for s in raw.codegen.map(|c| c.runtime).unwrap_or_default() {
@@ -123,7 +149,77 @@ pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
         },
         runtime,
         limits,
+        geometry,
+        elbow,
     })
+}
+
+/// The solid shapes, where the file gives any of their keys; checked so
+/// that every base is not a collision by construction.
+fn geometry(raw: &Raw, m: &Mechanism) -> Result<Option<Geometry>, Fault> {
+    let (a, d) = (&raw.arm, &raw.door);
+    let base_radius = raw.robot.as_ref().and_then(|r| r.base_radius);
+    let wall = raw.room.as_ref().and_then(|r| r.wall);
+    let given = [
+        base_radius,
+        a.link_radius,
+        a.hand_length,
+        d.width,
+        d.thickness,
+    ];
+    if given.iter().all(Option::is_none) && wall.is_none() {
+        return Ok(None);
+    }
+    let length = |field: &str, v: Option<f64>| -> Result<f64, Fault> {
+        match v {
+            None => Ok(0.0),
+            Some(v) => in_range(field, v),
+        }
+    };
+    let g = Geometry {
+        base_radius: length("robot.base_radius", base_radius)?,
+        link_radius: length("arm.link_radius", a.link_radius)?,
+        hand_length: length("arm.hand_length", a.hand_length)?,
+        door_width: match d.width {
+            None => m.l3,
+            w => length("door.width", w)?,
+        },
+        door_thickness: length("door.thickness", d.thickness)?,
+        wall: wall.unwrap_or(false),
+    };
+    if g.door_width < m.l3 {
+        return Err(Fault::value(
+            "door.width",
+            g.door_width,
+            format!(
+                "must be at least door.l3 = {}: the knob is on the leaf",
+                m.l3
+            ),
+        ));
+    }
+    if g.hand_length > m.l2 {
+        return Err(Fault::value(
+            "arm.hand_length",
+            g.hand_length,
+            format!(
+                "must be at most arm.l2 = {}: the hand is part of link 2",
+                m.l2
+            ),
+        ));
+    }
+    let touch = g.link_radius + 0.5 * g.door_thickness;
+    if touch > 0.0 && g.hand_length <= touch {
+        return Err(Fault::value(
+            "arm.hand_length",
+            g.hand_length,
+            format!(
+                "must exceed arm.link_radius + door.thickness/2 = {touch} m: the knob is on the \
+                 leaf's centre line, so a shorter hand would put link 2 on the leaf whatever \
+                 the motion"
+            ),
+        ));
+    }
+    Ok(Some(g))
 }
 
 /// The optional actuator and joint limits and the heading, checked.

@@ -5,6 +5,7 @@
 mod support;
 
 mod arm_limits;
+mod clearance;
 mod cli_errors;
 mod cli_grid;
 mod cli_newcomer;
@@ -14,6 +15,7 @@ mod cost_check;
 mod degenerate_vi_a;
 mod door_closer;
 mod door_stop;
+mod elbow_mirror;
 
 mod energy_vi_b;
 mod figures_draw;
