@@ -123,6 +123,9 @@ impl Setup {
     pub fn apply(&mut self, a: &SolveArgs) -> CmdResult {
         self.options.fmax = check_fmax(a.fmax.as_deref())?;
         self.options.door_stop = !a.no_door_stop;
+        if let Some(why) = self.options.conflict() {
+            return Err(usage(anyhow!("--no-door-stop: {why}")));
+        }
         if let Some(t) = &a.tau_max {
             self.options.arm.torque_max = Some(parse_torque_max(t)?);
         }
