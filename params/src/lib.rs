@@ -17,7 +17,7 @@ use std::path::Path;
 pub use error::ParamsError;
 pub use ranges::{num, range_of, Range, RANGES};
 pub use record::{sha256, RESOLVED_KEY};
-pub use table::parse_table;
+pub use table::{parse_table, parse_table_with};
 /// The TOML crate the tables of [`parse_table`] and
 /// [`ParamsFile::to_table`] come from.
 pub use toml;
@@ -562,7 +562,9 @@ fn parse_input(input: record::Input, path: &Path, sets: &[Set]) -> Result<Params
         record::Input::Table(table) => {
             let values: Vec<(String, toml::Value)> =
                 sets.iter().map(|s| (s.key.clone(), s.toml())).collect();
-            let raw = schema::read_table_with(table, &values).map_err(|e| e.at(path))?;
+            let mut table = table;
+            schema::put_sets(&mut table, &values).map_err(|e| e.at(path))?;
+            let raw = schema::read_table(table).map_err(|e| e.at(path))?;
             validate::validate(raw).map_err(|e| e.at(path))
         }
     }

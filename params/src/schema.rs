@@ -114,21 +114,23 @@ pub(crate) struct Codegen {
 /// Parses the text with `sets` ("section.key", value) put over it, as if
 /// the file said so; serde's messages become faults naming the field.
 pub(crate) fn read_with(text: &str, sets: &[(String, toml::Value)]) -> Result<Raw, Fault> {
-    let table: toml::Table = text
+    let mut table: toml::Table = text
         .parse()
         .map_err(|e: toml::de::Error| Fault::Toml(e.message().to_owned()))?;
-    read_table_with(table, sets)
+    put_sets(&mut table, sets)?;
+    read_table(table)
 }
 
-/// [`read_with`] on an already parsed table.
-pub(crate) fn read_table_with(
-    mut table: toml::Table,
+/// Puts `sets` ("section.key", value) over a parsed table, as if the file
+/// said so.
+pub(crate) fn put_sets(
+    table: &mut toml::Table,
     sets: &[(String, toml::Value)],
-) -> Result<Raw, Fault> {
+) -> Result<(), Fault> {
     for (key, value) in sets {
         let mut parts: Vec<&str> = key.split('.').collect();
         let last = parts.pop().unwrap_or_default();
-        let mut t = &mut table;
+        let mut t = &mut *table;
         for p in parts {
             let entry = t
                 .entry(p.to_owned())
@@ -140,7 +142,7 @@ pub(crate) fn read_table_with(
         }
         t.insert(last.to_owned(), value.clone());
     }
-    read_table(table)
+    Ok(())
 }
 
 /// Reads an already parsed table (a file's, or one a front end built).

@@ -157,9 +157,36 @@ fn optimize_reports_what_an_engineer_needs() {
     assert_eq!(t[0], 0.0);
     assert_eq!(*t.last().unwrap(), 2.0);
     for l in &lines[1..] {
-        for field in l.split(',') {
-            let x: f64 = field.parse().expect("every field is a number");
-            assert!(x.is_finite());
+        let f: Vec<f64> = l
+            .split(',')
+            .map(|field| field.parse().expect("every field is a number"))
+            .collect();
+        assert!(f.iter().all(|x| x.is_finite()));
+        // The joints put the hand on the knob (l1 = l2 = l3 = 0.5), on the
+        // branch θ2 ≥ 0.
+        let (phi, th1, th2) = (f[1], f[8], f[9]);
+        let hand = [
+            -0.911 + 0.5 * th1.cos() + 0.5 * (th1 + th2).cos(),
+            -0.911 + 0.5 * th1.sin() + 0.5 * (th1 + th2).sin(),
+        ];
+        let knob = [-0.5 * phi.cos(), -0.5 * phi.sin()];
+        assert!((hand[0] - knob[0]).hypot(hand[1] - knob[1]) < 1e-10, "{l}");
+        assert!(th2 >= 0.0);
+    }
+    // θ̇ is the derivative of θ: central differences over the 0.01 s grid.
+    let rows: Vec<Vec<f64>> = lines[1..]
+        .iter()
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    for k in 50..150 {
+        for j in 0..2 {
+            let fd = (rows[k + 1][8 + j] - rows[k - 1][8 + j]) / (rows[k + 1][0] - rows[k - 1][0]);
+            let d = rows[k][10 + j];
+            assert!(
+                (fd - d).abs() <= 1e-3 * (1.0 + d.abs()),
+                "θ̇{}: {fd} vs {d}",
+                j + 1
+            );
         }
     }
     let _ = std::fs::remove_dir_all(&dir);
