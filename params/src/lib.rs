@@ -6,6 +6,8 @@
 //! checks every range. Every error names the file and the field.
 
 mod error;
+mod ranges;
+mod record;
 mod schema;
 mod table;
 mod validate;
@@ -13,6 +15,8 @@ mod validate;
 use std::path::Path;
 
 pub use error::ParamsError;
+pub use ranges::{num, range_of, Range, RANGES};
+pub use record::{sha256, RESOLVED_KEY};
 pub use table::{parse_table, parse_table_with};
 /// The TOML crate the tables of [`parse_table`] and
 /// [`ParamsFile::to_table`] come from.
@@ -196,6 +200,9 @@ pub struct Source {
     pub file: ParamsFile,
     /// The path, or "built-in params/paper.toml".
     pub origin: String,
+    /// The SHA-256 of the bytes read (the file, or the built-in text), in
+    /// hex; `None` for a table a front end built.
+    pub sha256: Option<String>,
 }
 
 /// The paper's params file, built in.
@@ -226,24 +233,23 @@ impl Source {
 
     /// Loads `path` (or the built-in paper model) with `sets` over it.
     pub fn load_with(path: Option<&Path>, sets: &[Set]) -> Result<Self, ParamsError> {
-        let mut src = Self::load(path)?;
         if sets.is_empty() {
-            return Ok(src);
+            return Self::load(path);
         }
-        let (text, label) = match path {
-            Some(p) => (
-                std::fs::read_to_string(p).map_err(|reason| ParamsError::Read {
-                    path: p.to_owned(),
-                    reason,
-                })?,
-                p.to_owned(),
-            ),
-            None => (
-                PAPER_TOML.to_owned(),
-                Path::new("params/paper.toml").to_owned(),
-            ),
+        let mut src = match path {
+            None => Source {
+                file: parse_with(PAPER_TOML, Path::new("params/paper.toml"), sets)?,
+                ..Self::paper()
+            },
+            Some(p) => {
+                let (input, sha) = record::read(p)?;
+                Source {
+                    file: parse_input(input, p, sets)?,
+                    origin: p.display().to_string(),
+                    sha256: Some(sha),
+                }
+            }
         };
-        src.file = parse_with(&text, &label, sets)?;
         let list: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
         src.origin = format!("{} with {}", src.origin, list.join(", "));
         Ok(src)
@@ -264,17 +270,23 @@ impl Source {
         Source {
             file,
             origin: format!("built-in {name}"),
+            sha256: Some(sha256(text.as_bytes())),
         }
     }
 
-    /// Loads `path`, or the built-in paper model when `None`.
+    /// Loads `path` (a params file, or a run's JSON record), or the
+    /// built-in paper model when `None`.
     pub fn load(path: Option<&Path>) -> Result<Self, ParamsError> {
         match path {
             None => Ok(Self::paper()),
-            Some(p) => Ok(Source {
-                file: load(p)?,
-                origin: p.display().to_string(),
-            }),
+            Some(p) => {
+                let (input, sha) = record::read(p)?;
+                Ok(Source {
+                    file: parse_input(input, p, &[])?,
+                    origin: p.display().to_string(),
+                    sha256: Some(sha),
+                })
+            }
         }
     }
 
@@ -400,13 +412,17 @@ impl Mechanism {
         {
             parts.push(format!(
                 "closer (preload {} N m, stiffness {} N m/rad, damping {} N m s/rad)",
-                self.closer_preload, self.closer_stiffness, self.closer_damping
+                num(self.closer_preload),
+                num(self.closer_stiffness),
+                num(self.closer_damping)
             ));
         }
         if self.friction_viscous != 0.0 || self.friction_coulomb != 0.0 {
             parts.push(format!(
                 "hinge friction (viscous {} N m s/rad, dry {} N m over {} rad/s)",
-                self.friction_viscous, self.friction_coulomb, self.friction_smoothing
+                num(self.friction_viscous),
+                num(self.friction_coulomb),
+                num(self.friction_smoothing)
             ));
         }
         parts.join(", ")
@@ -420,11 +436,8 @@ impl Mechanism {
 
 /// Loads and validates a params file.
 pub fn load(path: &Path) -> Result<ParamsFile, ParamsError> {
-    let text = std::fs::read_to_string(path).map_err(|reason| ParamsError::Read {
-        path: path.to_owned(),
-        reason,
-    })?;
-    parse(&text, path)
+    let (input, _) = record::read(path)?;
+    parse_input(input, path, &[])
 }
 
 /// Parses and validates params text; `path` only labels errors.
@@ -452,11 +465,13 @@ impl Set {
             ));
         };
         let key = key.trim().to_owned();
+        let wants = expects(&key);
         let number = |v: &str| match v.trim().parse::<f64>() {
             Ok(x) if x.is_finite() => Ok(x),
             _ => Err(format!(
-                "--set {text:?}: {:?} is not a finite number",
-                v.trim()
+                "--set {text:?}: {:?} is not a finite number; {}",
+                v.trim(),
+                wants
             )),
         };
         if value.contains(',') {
@@ -507,10 +522,53 @@ impl std::fmt::Display for Set {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match &self.list {
             Some(l) => {
-                let v: Vec<String> = l.iter().map(|x| x.to_string()).collect();
+                let v: Vec<String> = l.iter().map(|x| num(*x)).collect();
                 write!(f, "{} = [{}]", self.key, v.join(", "))
             }
-            None => write!(f, "{} = {}", self.key, self.value),
+            None => write!(f, "{} = {}", self.key, num(self.value)),
+        }
+    }
+}
+
+/// What `key` takes, for a `--set` whose value is not a number.
+fn expects(key: &str) -> String {
+    match key {
+        "name" => "`name` takes a string (the generated module's name), which --set cannot \
+                   put: --set takes numbers; edit the file"
+            .to_owned(),
+        "codegen.runtime" => "`codegen.runtime` takes a list of key names, which --set cannot \
+                              put: --set takes numbers; edit the file"
+            .to_owned(),
+        "task.segments" => format!("`task.segments` takes a whole number from 1 to {MAX_SEGMENTS}"),
+        "arm.torque_max" | "arm.joint_min" | "arm.joint_max" => {
+            let r = range_of(key)
+                .map(|r| format!(" in {}", r.text()))
+                .unwrap_or_default();
+            let e = match key {
+                "arm.torque_max" => "1.8,3.5",
+                "arm.joint_min" => "-3.14,0",
+                _ => "3.14,3.14",
+            };
+            format!("`{key}` takes 2 numbers{r}, one per joint, e.g. {key}={e}")
+        }
+        _ => match range_of(key) {
+            Some(r) => format!("`{key}` takes a number in {}", r.text()),
+            None => "--set takes a number (or numbers separated by commas)".to_owned(),
+        },
+    }
+}
+
+/// A params path's contents with `sets` put over them, validated.
+fn parse_input(input: record::Input, path: &Path, sets: &[Set]) -> Result<ParamsFile, ParamsError> {
+    match input {
+        record::Input::Toml(text) => parse_with(&text, path, sets),
+        record::Input::Table(table) => {
+            let values: Vec<(String, toml::Value)> =
+                sets.iter().map(|s| (s.key.clone(), s.toml())).collect();
+            let mut table = table;
+            schema::put_sets(&mut table, &values).map_err(|e| e.at(path))?;
+            let raw = schema::read_table(table).map_err(|e| e.at(path))?;
+            validate::validate(raw).map_err(|e| e.at(path))
         }
     }
 }

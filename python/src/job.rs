@@ -572,6 +572,7 @@ pub fn finish<D: Dynamics>(
                     scenario: &l.scenarios[s],
                     origin: &l.setups[s].source.origin,
                     evaluator: l.setups[s].evaluator_name(),
+                    resolved: l.setups[s].options.resolved_table(&l.setups[s].source),
                     summary: &r.summary,
                     refined: refined[s].as_ref(),
                     singular_location: solvers[s].reachability().singular_location(),

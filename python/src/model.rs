@@ -41,11 +41,16 @@ pub struct ModelSpec {
     /// `with_set` values, in order: (key, value, list).
     sets: Vec<(String, f64, Option<Vec<f64>>)>,
     evaluator: String,
+    /// The SHA-256 of the params file's bytes, as every output records it
+    /// (None for a dict).
+    #[serde(default)]
+    sha256: Option<String>,
 }
 
 impl ModelSpec {
     fn new(file: &ParamsFile, label: &str, origin: &str, evaluator: &str) -> ModelSpec {
         ModelSpec {
+            sha256: None,
             base: serde_json::to_value(file.to_table()).expect("a table is JSON"),
             label: label.to_owned(),
             origin: origin.to_owned(),
@@ -85,7 +90,11 @@ impl ModelSpec {
                 format!("{} with {}", self.origin, list.join(", "))
             }
         };
-        Ok(Source { file, origin })
+        Ok(Source {
+            file,
+            origin,
+            sha256: self.sha256.clone(),
+        })
     }
 
     /// The evaluator this model asks for, for `m`.
@@ -139,8 +148,15 @@ impl Model {
         Model::from_spec(ModelSpec::new(file, label, origin, evaluator))
     }
 
+    /// A loaded file's model, its hash kept for the record.
+    fn loaded(src: &Source, label: &str, evaluator: &str) -> PyResult<Model> {
+        let mut spec = ModelSpec::new(&src.file, label, &src.origin, evaluator);
+        spec.sha256 = src.sha256.clone();
+        Model::from_spec(spec)
+    }
+
     fn builtin(src: Source, label: &str, evaluator: &str) -> PyResult<Model> {
-        Model::new(&src.file, label, &src.origin, evaluator)
+        Model::loaded(&src, label, evaluator)
     }
 
     /// The evaluator's name, as the CLI reports it.
@@ -189,12 +205,7 @@ impl Model {
     #[pyo3(signature = (path, evaluator = "generated"))]
     fn from_toml(path: std::path::PathBuf, evaluator: &str) -> PyResult<Model> {
         let source = Source::load(Some(&path)).map_err(|e| params_error(&e))?;
-        Model::new(
-            &source.file,
-            &path.display().to_string(),
-            &source.origin,
-            evaluator,
-        )
+        Model::loaded(&source, &path.display().to_string(), evaluator)
     }
 
     /// A mapping shaped like a params file ({"arm": {...}, "door": {...},

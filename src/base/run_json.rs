@@ -8,11 +8,15 @@ use serde_json::{json, Value};
 use super::Options;
 
 impl Options {
-    /// `params`, `evaluator`, `spline`, `segments`, `fmax`, `door`,
-    /// `door_stop`, `starts`, `arm`, `elbow` and `geometry`.
+    /// `version`, `params`, `params_sha256`, `params_resolved`,
+    /// `evaluator`, `spline`, `segments`, `fmax`, `door`, `door_stop`,
+    /// `starts`, `arm`, `elbow` and `geometry`.
     pub fn run_json(&self, source: &Source, evaluator: &str) -> Value {
         json!({
+            "version": env!("CARGO_PKG_VERSION"),
             "params": source.origin,
+            "params_sha256": source.sha256,
+            door_params::RESOLVED_KEY: self.resolved_table(source),
             "evaluator": evaluator,
             "spline": self.kind.name(),
             "segments": source.file.task.segments,
@@ -24,6 +28,15 @@ impl Options {
             "elbow": self.elbow,
             "geometry": self.geometry.map(|g| geometry_json(&g)),
         })
+    }
+
+    /// The params table as the run used it: the file with --set and --vary
+    /// over it, and the command line's arm limits and heading in place of
+    /// the file's, so that `door-opt --params` on the JSON re-runs it.
+    pub fn resolved_table(&self, source: &Source) -> Value {
+        let mut file = source.file.clone();
+        file.limits = self.arm;
+        serde_json::to_value(file.to_table()).unwrap_or(Value::Null)
     }
 }
 
@@ -56,6 +69,8 @@ fn arm_json(o: &Options) -> Value {
         "joint_max": a.joint_max.map(fin),
         "base_heading": (!o.heading_any).then_some(a.base_heading),
         "heading_any": o.heading_any,
+        // Without joint ranges J does not depend on the heading.
+        "heading_matters": a.has_joint_ranges(),
     })
 }
 

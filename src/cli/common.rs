@@ -37,13 +37,24 @@ pub fn runtime(e: impl Into<anyhow::Error>) -> Failure {
     }
 }
 
-/// The `--set` options, checked.
+/// The `--set` options, checked; a key given twice is refused (the last
+/// would win silently).
 pub fn parse_sets(c: &Common) -> Result<Vec<door::params::Set>, Failure> {
-    c.sets
+    let sets = c
+        .sets
         .iter()
         .map(|t| door::params::Set::parse(t))
         .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| usage(anyhow!(e)))
+        .map_err(|e| usage(anyhow!(e)))?;
+    for (i, s) in sets.iter().enumerate() {
+        if let Some(first) = sets[..i].iter().find(|f| f.key == s.key) {
+            return Err(usage(anyhow!(
+                "--set {}: the key is set twice ({first} and {s}); give it once",
+                s.key
+            )));
+        }
+    }
+    Ok(sets)
 }
 
 /// The model, evaluator and optimiser options a command runs with.
@@ -116,36 +127,20 @@ impl Setup {
             return Err(usage(anyhow!("--no-door-stop: {why}")));
         }
         if let Some(t) = &a.tau_max {
-            let parts: Vec<&str> = t.split(',').collect();
-            let vals: Vec<Option<f64>> = parts
-                .iter()
-                .map(|p| {
-                    p.trim()
-                        .parse::<f64>()
-                        .ok()
-                        .filter(|v| v.is_finite() && *v > 0.0)
-                })
-                .collect();
-            match vals.as_slice() {
-                [Some(a), Some(b)] => self.options.arm.torque_max = Some([*a, *b]),
-                _ => {
-                    return Err(usage(anyhow!(
-                    "--tau-max {t:?}: need two positive numbers A,B [N m], e.g. --tau-max 1.8,3.5"
-                )))
-                }
-            }
+            self.options.arm.torque_max = Some(parse_torque_max(t)?);
         }
         match a.heading.as_deref().map(str::trim) {
             None => {}
             Some("any") => self.options.heading_any = true,
-            Some(h) => match h.parse::<f64>() {
-                Ok(v) if v.is_finite() => self.options.arm.base_heading = v,
-                _ => {
-                    return Err(usage(anyhow!(
-                        "--heading {h:?}: need an angle in rad or `any`"
-                    )))
+            Some(h) => {
+                let v = parse_number(h, "heading")
+                    .map_err(|e| usage(anyhow!("{e}; need an angle in rad or `any`")))?;
+                let range = door::params::range_of("task.base_heading").expect("a params key");
+                if let Some(p) = range.problem(v) {
+                    return Err(usage(anyhow!("--heading {h:?}: {p} (task.base_heading)")));
                 }
-            },
+                self.options.arm.base_heading = v;
+            }
         }
         self.options.starts = match a.starts.as_deref() {
             None => None,
@@ -165,11 +160,7 @@ impl Setup {
     /// The door model and how it is held, one line.
     pub fn describe_door(&self) -> String {
         let m = &self.source.file.mechanism;
-        let stop = if self.options.door_stop {
-            "door stop 0 <= phi <= phi_T"
-        } else {
-            "no door stop"
-        };
+        let stop = self.describe_stop();
         let starts = match self.options.starts {
             Some(n) => format!("{n} start(s) per solve"),
             None if m.door_is_free() => "1 start per solve".to_owned(),
@@ -178,11 +169,20 @@ impl Setup {
         format!("door: {}; {stop}; {starts}", m.door_model())
     }
 
+    /// Whether the door stop holds, in words.
+    pub fn describe_stop(&self) -> &'static str {
+        if self.options.door_stop {
+            "door stop 0 <= phi <= phi_T"
+        } else {
+            "no door stop"
+        }
+    }
+
     /// The arm's limits, one line.
     pub fn describe_arm(&self) -> String {
         let a = &self.options.arm;
         let torque = match a.torque_max {
-            Some([t1, t2]) => format!("|tau1| <= {t1} N m, |tau2| <= {t2} N m"),
+            Some([t1, t2]) => format!("|tau1| <= {} N m, |tau2| <= {} N m", num(t1), num(t2)),
             None => "no torque limits".to_owned(),
         };
         let range = |k: usize| {
@@ -190,19 +190,25 @@ impl Setup {
                 format!(
                     "theta{} in [{}, {}] rad",
                     k + 1,
-                    a.joint_min[k],
-                    a.joint_max[k]
+                    num(a.joint_min[k]),
+                    num(a.joint_max[k])
                 )
             } else {
                 format!("theta{} unlimited", k + 1)
             }
         };
         let heading = if !a.has_joint_ranges() {
-            String::new()
+            if self.options.heading_any || a.base_heading != 0.0 {
+                "; base heading: no effect without joint ranges (J does not depend on the \
+                 heading; it only places theta1's range)"
+                    .to_owned()
+            } else {
+                String::new()
+            }
         } else if self.options.heading_any {
             "; base heading: any that fits".to_owned()
         } else {
-            format!("; base heading {} rad", a.base_heading)
+            format!("; base heading {} rad", num(a.base_heading))
         };
         let mut line = format!("arm: {torque}; {}, {}{heading}", range(0), range(1));
         let o = &self.options;
@@ -224,6 +230,20 @@ impl Setup {
             None => {}
         }
         line
+    }
+
+    /// On stderr, where the heading looks like degrees (beyond ±2π).
+    pub fn warn_if_degrees(&self) {
+        let h = self.options.arm.base_heading;
+        if !self.options.heading_any && h.abs() > std::f64::consts::TAU {
+            eprintln!(
+                "warning: base heading {} rad is more than a turn: the heading is in radians \
+                 (if {} is in degrees, it is {} rad)",
+                num(h),
+                num(h),
+                num((h.to_radians() * 1e4).round() / 1e4)
+            );
+        }
     }
 
     /// The evaluator's name.
@@ -251,6 +271,31 @@ impl Setup {
     pub fn run_json(&self) -> serde_json::Value {
         self.options.run_json(&self.source, &self.evaluator_name())
     }
+}
+
+/// `--tau-max A,B`: two torques in arm.torque_max's plausible range.
+fn parse_torque_max(t: &str) -> Result<[f64; 2], Failure> {
+    let range = door::params::range_of("arm.torque_max").expect("a params key");
+    let bad = |why: String| {
+        usage(anyhow!(
+            "--tau-max {t:?}: {why}; need two positive numbers A,B in {} (e.g. --tau-max 1.8,3.5; \
+             leave the option out for no limit)",
+            range.text()
+        ))
+    };
+    let parts: Vec<&str> = t.split(',').collect();
+    let [a, b] = parts.as_slice() else {
+        return Err(bad(format!("{} value(s)", parts.len())));
+    };
+    let mut out = [0.0; 2];
+    for (k, p) in [a, b].iter().enumerate() {
+        let v = parse_number(p, "tau-max").map_err(|e| bad(e.to_string()))?;
+        if let Some(why) = range.problem(v) {
+            return Err(bad(format!("tau{} = {} N m {why}", k + 1, num(v))));
+        }
+        out[k] = v;
+    }
+    Ok(out)
 }
 
 /// The evaluator the options ask for (generated by default).
@@ -297,15 +342,22 @@ pub fn refuse_options(
     Ok(())
 }
 
-/// A force limit from the command line: positive and finite.
+/// The largest force limit taken [N]: far above any arm's hand force, so
+/// that a typo (1e300) is refused instead of printed in full.
+pub const MAX_FMAX: f64 = 1e6;
+
+/// A force limit from the command line: positive and at most [`MAX_FMAX`].
 pub fn check_fmax(fmax: Option<&str>) -> Result<Option<f64>, Failure> {
     let Some(text) = fmax else {
         return Ok(None);
     };
-    let why = "the force limit must be a positive number of newtons";
+    let why = format!(
+        "the force limit must be a positive number of newtons, at most {}",
+        num(MAX_FMAX)
+    );
     match parse_number(text, "fmax") {
-        Ok(f) if f > 0.0 => Ok(Some(f)),
-        Ok(f) => Err(usage(anyhow!("--fmax {f}: {why}"))),
+        Ok(f) if f > 0.0 && f <= MAX_FMAX => Ok(Some(f)),
+        Ok(f) => Err(usage(anyhow!("--fmax {}: {why}", num(f)))),
         Err(e) => Err(usage(anyhow!("{e}; {why}"))),
     }
 }
@@ -322,30 +374,69 @@ pub fn check_output_file(path: &Path, flag: &str) -> Result<(), Failure> {
             path.display()
         )));
     }
-    let parent = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    check_existing_dir(parent, path, flag)
+    let parent = parent_of(path);
+    check_existing_dir(parent, path, flag)?;
+    check_writable(parent, path, flag)
 }
 
 /// An output folder the user named: it may be created, but only inside a
-/// folder that exists.
+/// folder that exists; where it exists, it must be writable, else its
+/// parent must be.
 pub fn check_output_dir(path: &Path, flag: &str) -> Result<(), Failure> {
     if path.exists() {
         if path.is_dir() {
-            return Ok(());
+            return check_writable(path, path, flag);
         }
         return Err(usage(anyhow!(
             "--{flag} {}: exists and is not a folder",
             path.display()
         )));
     }
-    let parent = match path.parent() {
+    let parent = parent_of(path);
+    check_existing_dir(parent, path, flag)?;
+    check_writable(parent, path, flag)
+}
+
+/// `reproduce`'s and `plot`'s folder and its `figures/` inside, where the
+/// folder already exists (a new folder's `figures/` is new too).
+pub fn check_output_tree(dir: &Path, flag: &str) -> Result<(), Failure> {
+    check_output_dir(dir, flag)?;
+    if dir.is_dir() {
+        check_output_dir(&dir.join("figures"), flag)?;
+    }
+    Ok(())
+}
+
+fn parent_of(path: &Path) -> &Path {
+    match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
-    };
-    check_existing_dir(parent, path, flag)
+    }
+}
+
+/// Creates and removes a file in `dir`, as the output will be written
+/// (src/io.rs), so that a read-only or special folder is found before any
+/// computation rather than after it.
+fn check_writable(dir: &Path, path: &Path, flag: &str) -> Result<(), Failure> {
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.subsec_nanos());
+    let probe = dir.join(format!(".door-opt-probe-{}-{nanos}", std::process::id()));
+    let made = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe);
+    let result = made.and_then(|f| {
+        drop(f);
+        std::fs::remove_file(&probe)
+    });
+    result.map_err(|e| {
+        usage(anyhow!(
+            "--{flag} {}: cannot write in the folder {} (creating a file there fails: {e})",
+            path.display(),
+            dir.display()
+        ))
+    })
 }
 
 fn check_existing_dir(dir: &Path, path: &Path, flag: &str) -> Result<(), Failure> {

@@ -46,6 +46,7 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
     }
     let mut setup = Setup::new(c)?;
     setup.apply(&a.solve)?;
+    setup.warn_if_degrees();
     let fmax = setup.options.fmax;
     let file = &setup.source.file;
     door::with_evaluator!(&setup.evaluator, d => {
@@ -111,8 +112,9 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
             if let Some(f) = fmax {
                 let _ = writeln!(
                     out,
-                    "force limit: |F| <= F_max = {f} N (the smallest feasible F_max for these \
+                    "force limit: |F| <= F_max = {} N (the smallest feasible F_max for these \
                      splines is {:.4} N)",
+                    num(f),
                     opt.min_fmax().unwrap_or(f64::NAN)
                 );
             }
@@ -146,7 +148,7 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
                     );
                 }
                 None => {
-                    let _ = writeln!(out, "best grid point: none (no point could be solved)");
+                    let _ = writeln!(out, "best grid point: none ({})", no_best_reason(&summary));
                 }
             }
             if let Some((c, b)) = summary.lowest_rest {
@@ -158,11 +160,15 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
                 );
             }
             if let Some(r) = &refined {
+                let what = if r.on_boundary { "refined point" } else { "refined optimum" };
                 let _ = writeln!(
                     out,
-                    "refined optimum: ({:.7}, {:.7}) m, J = {:.6} N^2 m^2 s ({} iterations, stop: {})",
+                    "{what}: ({:.7}, {:.7}) m, J = {:.6} N^2 m^2 s ({} iterations, stop: {})",
                     r.x, r.y, r.cost, r.iterations, r.stop
                 );
+                if let Some(why) = &r.boundary {
+                    let _ = writeln!(out, "  on the boundary: {why}");
+                }
             } else if a.refine {
                 let _ = writeln!(out, "refined optimum: none");
             }
@@ -206,6 +212,31 @@ fn exit_status(summary: &GridSummary, spec: &GridSpec) -> CmdResult {
     Err(runtime(anyhow!(
         "no grid point could be solved: every point is unreachable, singular, unresolved or failed"
     )))
+}
+
+/// Why a grid has no best point, from its counts: "none of the 121 solved
+/// bases is feasible" where every reachable base was solved against the
+/// limits, else the statuses there are.
+fn no_best_reason(summary: &GridSummary) -> String {
+    let (total, infeasible) = (summary.total(), summary.count("infeasible"));
+    let others: Vec<String> = PointStatus::LABELS
+        .iter()
+        .filter(|l| **l != "infeasible" && summary.count(l) > 0)
+        .map(|l| format!("{} {l}", summary.count(l)))
+        .collect();
+    if infeasible > 0 {
+        let rest = match others.is_empty() {
+            true => String::new(),
+            false => format!("; the other bases: {}", others.join(", ")),
+        };
+        format!(
+            "none of the {infeasible} solved bases is feasible: no motion meets the limits{rest}"
+        )
+    } else if summary.count("unreachable") == total {
+        "no base of the grid can reach the knob's whole path".to_owned()
+    } else {
+        format!("no base is ok: {}", others.join(", "))
+    }
 }
 
 pub fn progress_bar(n: u64) -> ProgressBar {

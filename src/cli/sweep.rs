@@ -42,7 +42,14 @@ fn load(c: &Common, v: &VaryArgs, solve: &SolveArgs) -> Result<Sweep, Failure> {
         .map_err(|e| usage(anyhow!(e)))?;
     let mut nominal = Setup::new(c)?;
     nominal.apply(solve)?;
+    nominal.warn_if_degrees();
     let sets = parse_sets(c)?;
+    if let Some(v) = varies.iter().find(|v| sets.iter().any(|s| s.key == v.key)) {
+        return Err(usage(anyhow!(
+            "--vary {0} and --set {0}: the sweep sets {0} in every scenario; drop the --set",
+            v.key
+        )));
+    }
     let (file, loaded) = load_scenarios(c.params.as_deref(), &sets, &varies, v.vary_scale_inertia)
         .map_err(|e| usage(anyhow!(e)))?;
     let nominal_at = nominal_index(&file, &loaded);
@@ -90,6 +97,35 @@ fn door_of(s: &Setup) -> Door {
     }
 }
 
+/// The door line of a sweep: its scenarios' doors, not the base file's.
+fn door_line(sw: &Sweep) -> String {
+    let lines: std::collections::BTreeSet<String> =
+        sw.setups.iter().map(Setup::describe_door).collect();
+    if lines.len() == 1 {
+        let only = lines.into_iter().next().unwrap_or_default();
+        return format!("{only} (every scenario)");
+    }
+    let n = sw.setups.len();
+    let free = sw
+        .setups
+        .iter()
+        .filter(|s| s.source.file.mechanism.door_is_free())
+        .count();
+    let starts = match sw.nominal.options.starts {
+        Some(k) => format!("{k} start(s) per solve"),
+        None => format!(
+            "1 start per solve for a free door, {} with a closer or friction",
+            door::base::AUTO_STARTS_WITH_CLOSER
+        ),
+    };
+    format!(
+        "door: per scenario ({free} of {n} free, {} with a closer or friction; each scenario's \
+         values below); {}; {starts}",
+        n - free,
+        sw.nominal.describe_stop()
+    )
+}
+
 /// `grid --vary …`.
 pub fn grid(c: &Common, a: &GridArgs, spec: GridSpec, n: usize) -> CmdResult {
     let robust = a
@@ -103,6 +139,12 @@ pub fn grid(c: &Common, a: &GridArgs, spec: GridSpec, n: usize) -> CmdResult {
     }
     let sw = load(c, &a.vary, &a.solve)?;
     let count = sw.scenarios.len();
+    if robust.is_some() && count < 2 {
+        return Err(usage(anyhow!(
+            "--robust needs at least 2 scenarios (the --vary options give {count}): over one \
+             door the robust base is that door's own best; drop --robust, or vary more values"
+        )));
+    }
     let total = n.saturating_mul(count);
     door::with_evaluators!(sw.setups.iter().map(|s| &s.evaluator), models => {
         let solvers = solvers(&models, &sw.setups);
@@ -199,10 +241,19 @@ impl Outcome<'_> {
         t += &format!(
             "{}\n{}\n{}\n{}\n",
             s.describe(),
-            s.describe_door(),
+            door_line(self.sw),
             s.describe_arm(),
             self.sweep_line()
         );
+        let continued = self.grids.iter().filter(|g| g.continued).count();
+        if continued > 0 {
+            t += &format!(
+                "continued: {continued} of {} scenarios start from their parent scenario's \
+                 motions (a door with a closer or friction then runs the parent's, the left \
+                 neighbour's, the cubic and 3 structured starts, plus --starts N if given)\n",
+                self.grids.len()
+            );
+        }
         t += &format!(
             "grid x {}:{} y {}:{} step {}: {} points per scenario, {} solves in {:.3} s\n",
             num(self.spec.x.0),
@@ -232,6 +283,9 @@ impl Outcome<'_> {
             t += &format!("  [{k}] {}: {best} ({})", sc.label(), counts.join(", "));
             if let Some(r) = &self.refined[k] {
                 t += &format!("; refined ({:.6}, {:.6}) m, J = {:.6}", r.x, r.y, r.cost);
+                if r.on_boundary {
+                    t += " (on the boundary of the reachable set)";
+                }
             }
             t += "\n";
         }
@@ -329,6 +383,7 @@ impl Outcome<'_> {
                         scenario: &self.sw.scenarios[k],
                         origin: &setup.source.origin,
                         evaluator: setup.evaluator_name(),
+                        resolved: setup.options.resolved_table(&setup.source),
                         summary: &summaries[k],
                         refined: self.refined[k].as_ref(),
                         singular_location: g.singular_location,
@@ -450,6 +505,7 @@ pub fn optimize(c: &Common, a: &OptimizeArgs, base: Base) -> CmdResult {
                         let mut p = r.point_json();
                         p["values"] = values_json(sc);
                         p["evaluator"] = json!(s.evaluator_name());
+                        p[door::params::RESOLVED_KEY] = s.options.resolved_table(&s.source);
                         p["phi"] = json!(r.report.as_ref().map(|rep| &rep.phi));
                         p
                     })
@@ -460,7 +516,7 @@ pub fn optimize(c: &Common, a: &OptimizeArgs, base: Base) -> CmdResult {
         } else {
             let s = &sw.nominal;
             println!("base ({}, {}) m", num(base[0]), num(base[1]));
-            println!("{}\n{}\n{}", s.describe(), s.describe_door(), s.describe_arm());
+            println!("{}\n{}\n{}", s.describe(), door_line(&sw), s.describe_arm());
             let keys: Vec<String> = sw.varies.iter().map(|v| v.key.clone()).collect();
             println!("sweep over {}: {} scenarios in {elapsed:.3} s", keys.join(", "), results.len());
             for (k, (sc, r)) in sw.scenarios.iter().zip(&results).enumerate() {

@@ -16,6 +16,8 @@ pub struct ScenarioJson<'a> {
     /// Where its params came from, and its evaluator's name.
     pub origin: &'a str,
     pub evaluator: String,
+    /// Its resolved params table ([`Options::resolved_table`](crate::base::Options::resolved_table)).
+    pub resolved: Value,
     pub summary: &'a GridSummary,
     pub refined: Option<&'a Refined>,
     pub singular_location: Option<Base>,
@@ -74,10 +76,12 @@ impl SweepJson<'_> {
                 let mut v = json!({
                     "values": values_json(s.scenario),
                     "params": s.origin,
+                    door_params::RESOLVED_KEY: s.resolved,
                     "evaluator": s.evaluator,
                     "best": s.summary.best.map(|b| json!({"x": b.x, "y": b.y, "cost": b.cost})),
                     "refined": s.refined.map(|r| json!({"x": r.x, "y": r.y, "cost": r.cost,
-                        "iterations": r.iterations, "stop": r.stop})),
+                        "iterations": r.iterations, "stop": r.stop, "on_boundary": r.on_boundary,
+                        "boundary": r.boundary})),
                     "counts": counts_json(s.summary),
                     "singular_location": s.singular_location,
                     "continued": s.continued,
