@@ -35,7 +35,7 @@ Robust = Literal["worst", "regret", "mean"]
 VaryValues = Union[Sequence[Number], npt.NDArray[Any], Number, str]
 Evaluator = Literal["generated", "generic", "handwritten"]
 Spline = Literal["quintic", "cubic"]
-Status = Literal["ok", "unreachable", "out_of_range", "singular", "infeasible", "unresolved", "failed"]
+Status = Literal["ok", "unreachable", "out_of_range", "collides", "singular", "infeasible", "unresolved", "failed"]
 
 class Model:
     """A mechanism, task and evaluator, from a params file.
@@ -212,6 +212,10 @@ class GridResult:
     def y(self) -> FloatArray: ...
     @property
     def cost(self) -> FloatArray: ...
+    @property
+    def clearance(self) -> FloatArray:
+        """With geometry: the least clearance over the swing [m] at each base, (ny, nx), negative where the robot collides; NaN where not checked."""
+        ...
     @property
     def status(self) -> npt.NDArray[np.str_]: ...
     @property

@@ -456,8 +456,51 @@ pub struct Set {
     pub list: Option<Vec<f64>>,
 }
 
+/// Keys whose value is a word, each word with the number that stands for
+/// it in a `--set` or a sweep's scenario (a sweep's values are numbers).
+pub const WORD_KEYS: &[(&str, &[(&str, f64)])] = &[
+    (
+        "arm.elbow",
+        &[("positive", 1.0), ("negative", -1.0), ("best", 0.0)],
+    ),
+    ("room.wall", &[("false", 0.0), ("true", 1.0)]),
+];
+
+/// The words of `key`, if it takes words.
+fn words_of(key: &str) -> Option<&'static [(&'static str, f64)]> {
+    WORD_KEYS.iter().find(|(k, _)| *k == key).map(|(_, w)| *w)
+}
+
+/// The number standing for `word` at `key`; Err names the words.
+pub fn word_number(key: &str, word: &str) -> Option<Result<f64, String>> {
+    let words = words_of(key)?;
+    Some(
+        words
+            .iter()
+            .find(|(w, _)| *w == word.trim())
+            .map(|(_, v)| *v)
+            .ok_or_else(|| {
+                let all: Vec<&str> = words.iter().map(|(w, _)| *w).collect();
+                format!(
+                    "`{key}` takes one of {}, not {:?}",
+                    all.join(", "),
+                    word.trim()
+                )
+            }),
+    )
+}
+
+/// The word that `value` stands for at `key`, if it takes words.
+pub fn word_of(key: &str, value: f64) -> Option<&'static str> {
+    words_of(key)?
+        .iter()
+        .find(|(_, v)| *v == value)
+        .map(|(w, _)| *w)
+}
+
 impl Set {
-    /// Parses "section.key=value" (a finite number).
+    /// Parses "section.key=value" (a finite number, or one of a word key's
+    /// words, see [`WORD_KEYS`]).
     pub fn parse(text: &str) -> Result<Set, String> {
         let Some((key, value)) = text.split_once('=') else {
             return Err(format!(
@@ -465,6 +508,13 @@ impl Set {
             ));
         };
         let key = key.trim().to_owned();
+        if let Some(n) = word_number(&key, value) {
+            return Ok(Set {
+                value: n.map_err(|why| format!("--set {text:?}: {why}"))?,
+                key,
+                list: None,
+            });
+        }
         let wants = expects(&key);
         let number = |v: &str| match v.trim().parse::<f64>() {
             Ok(x) if x.is_finite() => Ok(x),
@@ -510,10 +560,13 @@ impl Set {
                 toml::Value::Float(v)
             }
         };
-        match &self.list {
+        match (&self.list, word_of(&self.key, self.value)) {
+            (None, Some("true")) => toml::Value::Boolean(true),
+            (None, Some("false")) => toml::Value::Boolean(false),
+            (None, Some(w)) => toml::Value::String(w.to_owned()),
             // Arrays of numbers are float arrays.
-            Some(l) => toml::Value::Array(l.iter().map(|v| toml::Value::Float(*v)).collect()),
-            None => one(self.value),
+            (Some(l), _) => toml::Value::Array(l.iter().map(|v| toml::Value::Float(*v)).collect()),
+            (None, None) => one(self.value),
         }
     }
 }
@@ -525,7 +578,10 @@ impl std::fmt::Display for Set {
                 let v: Vec<String> = l.iter().map(|x| num(*x)).collect();
                 write!(f, "{} = [{}]", self.key, v.join(", "))
             }
-            None => write!(f, "{} = {}", self.key, num(self.value)),
+            None => match word_of(&self.key, self.value) {
+                Some(w) => write!(f, "{} = {w}", self.key),
+                None => write!(f, "{} = {}", self.key, num(self.value)),
+            },
         }
     }
 }

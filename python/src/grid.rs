@@ -53,6 +53,16 @@ impl Solved {
             .collect()
     }
 
+    fn clearances(&self) -> Vec<f64> {
+        self.rows
+            .iter()
+            .flat_map(|r| {
+                let n = r.status.len();
+                (0..n).map(move |k| r.clearance.get(k).copied().flatten().unwrap_or(f64::NAN))
+            })
+            .collect()
+    }
+
     fn statuses<'py>(&self, py: Python<'py>, nested: bool) -> PyResult<Bound<'py, PyAny>> {
         let nx = self.x.len().max(1);
         let grid = |r: &Rows| -> Vec<Vec<String>> {
@@ -105,6 +115,17 @@ impl GridResult {
     fn cost<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let s = &self.solved;
         let a = Array2::from_shape_vec((s.y.len(), s.x.len()), s.costs()).map_err(value_error)?;
+        Ok(a.into_pyarray(py).into_any())
+    }
+
+    /// With geometry: the least clearance over the swing [m] at each base,
+    /// (ny, nx), negative where the robot collides (by how deep); NaN
+    /// where the base was not checked (unreachable, or no geometry).
+    #[getter]
+    fn clearance<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let s = &self.solved;
+        let a =
+            Array2::from_shape_vec((s.y.len(), s.x.len()), s.clearances()).map_err(value_error)?;
         Ok(a.into_pyarray(py).into_any())
     }
 

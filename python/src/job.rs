@@ -312,6 +312,10 @@ pub struct Rows {
     /// J where the point is "ok".
     pub cost: Vec<Option<f64>>,
     pub status: Vec<String>,
+    /// With geometry: the least clearance over the swing [m] (negative:
+    /// how deep a colliding base overlaps).
+    #[serde(default)]
+    pub clearance: Vec<Option<f64>>,
     pub summary: GridSummary,
     pub continued: bool,
     pub elapsed_s: f64,
@@ -323,6 +327,11 @@ impl Rows {
         self.points.push(p.point_json());
         self.cost.push(p.cost.filter(|_| p.status.is_ok()));
         self.status.push(p.status.label().to_owned());
+        let depth = match &p.status {
+            door::base::PointStatus::Collides { depth, .. } => Some(-depth),
+            _ => None,
+        };
+        self.clearance.push(p.clearance.map(|c| c.value).or(depth));
         self.summary.add(index, p)
     }
 
@@ -331,6 +340,7 @@ impl Rows {
         self.points.extend(later.points);
         self.cost.extend(later.cost);
         self.status.extend(later.status);
+        self.clearance.extend(later.clearance);
         self.summary.merge(&later.summary);
         self.continued = later.continued;
         self.elapsed_s += later.elapsed_s;

@@ -219,7 +219,11 @@ impl Outcome<'_> {
             .varies
             .iter()
             .map(|v| {
-                let vals: Vec<String> = v.values.iter().map(|x| num(*x)).collect();
+                let vals: Vec<String> = v
+                    .values
+                    .iter()
+                    .map(|x| door::sweep::vary::value_text(&v.key, *x))
+                    .collect();
                 format!("{} in {{{}}}", v.key, vals.join(", "))
             })
             .collect();

@@ -30,9 +30,14 @@ impl Vary {
         if key.is_empty() {
             return Err(err("the key is empty".into()));
         }
-        let number = |t: &str| match t.trim().parse::<f64>() {
-            Ok(v) if v.is_finite() => Ok(v),
-            _ => Err(err(format!("{:?} is not a finite number", t.trim()))),
+        let number = |t: &str| {
+            if let Some(n) = door_params::word_number(key, t) {
+                return n.map_err(err);
+            }
+            match t.trim().parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                _ => Err(err(format!("{:?} is not a finite number", t.trim()))),
+            }
         };
         let values = if spec.contains(':') {
             let parts: Vec<&str> = spec.split(':').collect();
@@ -105,12 +110,18 @@ pub struct Scenario {
     pub parent: Option<usize>,
 }
 
+/// A varied value as its key spells it: the word of a word key, else the
+/// number.
+pub fn value_text(key: &str, v: f64) -> String {
+    door_params::word_of(key, v).map_or_else(|| crate::text::num(v), str::to_owned)
+}
+
 impl Scenario {
     /// "door.mass = 15, door.closer.preload = 5".
     pub fn label(&self) -> String {
         self.values
             .iter()
-            .map(|(k, v)| format!("{k} = {}", crate::text::num(*v)))
+            .map(|(k, v)| format!("{k} = {}", value_text(k, *v)))
             .collect::<Vec<_>>()
             .join(", ")
     }

@@ -17,6 +17,7 @@ mod door_closer;
 mod door_stop;
 mod elbow_mirror;
 
+mod elbow_branches;
 mod energy_vi_b;
 mod figures_draw;
 mod figures_map;
