@@ -28,6 +28,24 @@ pub enum CellStatus {
     Collides,
 }
 
+impl CellStatus {
+    /// The cell of a point status label (`PointStatus::label`); a label it
+    /// does not know counts as failed, which a map shows as a problem
+    /// rather than a cost.
+    pub fn from_label(label: &str) -> CellStatus {
+        match label {
+            "ok" => CellStatus::Ok,
+            "unreachable" => CellStatus::Unreachable,
+            "singular" => CellStatus::Singular,
+            "infeasible" => CellStatus::Infeasible,
+            "unresolved" => CellStatus::Unresolved,
+            "out_of_range" => CellStatus::OutOfRange,
+            "collides" => CellStatus::Collides,
+            _ => CellStatus::Failed,
+        }
+    }
+}
+
 /// Optimal cost over a rectangular grid of base locations (Fig. 2, Fig. 3).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CostMap {
@@ -161,6 +179,20 @@ pub struct Mechanism {
     pub base_label: String,
     /// Poses in time order; the end-pose figure uses the first and last.
     pub frames: Vec<Frame>,
+    /// The robot's and the room's solid shapes, drawn to scale when given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub body: Option<BodyShapes>,
+}
+
+/// The solid shapes of a pose figure [m] (params `Geometry`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BodyShapes {
+    pub base_radius: f64,
+    pub link_radius: f64,
+    pub hand_length: f64,
+    pub door_width: f64,
+    pub door_thickness: f64,
+    pub wall: bool,
 }
 
 /// Everything `draw_all` draws, each entry under its file stem.

@@ -1,7 +1,7 @@
 //! The mechanism to scale (Fig. 6): base, both links and the door at t = 0
 //! and at t = T, the hinge and the knob's arc.
 
-use super::data::{Frame, Mechanism};
+use super::data::{BodyShapes, Frame, Mechanism};
 use super::render::{write_svg_png, Figure};
 use super::scale::PngScale;
 use super::style::*;
@@ -70,6 +70,13 @@ pub(crate) fn arc(m: &Mechanism) -> Vec<(f64, f64)> {
 /// Data box [x0, x1, y0, y1] around every drawn point, padded.
 pub(crate) fn extent(m: &Mechanism, pad: f64) -> [f64; 4] {
     let mut pts = vec![(0.0, 0.0), (m.base[0], m.base[1])];
+    if let Some(b) = &m.body {
+        let r = b.base_radius;
+        pts.extend([
+            (m.base[0] - r, m.base[1] - r),
+            (m.base[0] + r, m.base[1] + r),
+        ]);
+    }
     pts.extend(arc(m));
     for f in &m.frames {
         let p = pose(m, f);
@@ -141,6 +148,72 @@ where
             arm.stroke_width(2),
         )))?;
     }
+    Ok(())
+}
+
+/// The solid shapes of a pose (`body`), to scale at `px_per_m`: the base
+/// disc, the links as capsules (the hand, exempt from the checks,
+/// thinner), the leaf as a capsule of its thickness and width, the wall.
+pub(crate) fn draw_body<DB: DrawingBackend, X, Y>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<X, Y>>,
+    p: &Pose,
+    body: &BodyShapes,
+    px_per_m: f64,
+    arm: RGBColor,
+    xlim: (f64, f64),
+) -> Result<(), FigureError>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let px = |m: f64| ((m * px_per_m).round() as i32).max(1);
+    let capsule = |a: (f64, f64), b: (f64, f64), r: f64, c: RGBAColor| {
+        let w = 2 * px(r);
+        [
+            PathElement::new(vec![a, b], c.stroke_width(w as u32)).into_dyn(),
+            Circle::new(a, px(r), c.filled()).into_dyn(),
+            Circle::new(b, px(r), c.filled()).into_dyn(),
+        ]
+    };
+    if body.wall {
+        let (x0, x1) = xlim;
+        let wall = RGBColor(90, 90, 90).stroke_width(6);
+        for (a, b) in [(x0, -body.door_width), (0.0, x1)] {
+            if a < b {
+                chart.draw_series(std::iter::once(PathElement::new(
+                    vec![(a, 0.0), (b, 0.0)],
+                    wall,
+                )))?;
+            }
+        }
+    }
+    let dir = (
+        p.knob.0 / p.knob.0.hypot(p.knob.1),
+        p.knob.1 / p.knob.0.hypot(p.knob.1),
+    );
+    let edge = (dir.0 * body.door_width, dir.1 * body.door_width);
+    let leaf = RGBColor(125, 78, 36).mix(0.55);
+    chart.draw_series(capsule((0.0, 0.0), edge, 0.5 * body.door_thickness, leaf))?;
+    chart.draw_series(std::iter::once(Circle::new(
+        p.base,
+        px(body.base_radius),
+        RGBColor(20, 60, 170).mix(0.18).filled(),
+    )))?;
+    chart.draw_series(std::iter::once(Circle::new(
+        p.base,
+        px(body.base_radius),
+        RGBColor(20, 60, 170).stroke_width(2),
+    )))?;
+    let l2 = (p.hand.0 - p.elbow.0).hypot(p.hand.1 - p.elbow.1);
+    let keep = ((l2 - body.hand_length) / l2.max(1e-12)).clamp(0.0, 1.0);
+    let wrist = (
+        p.elbow.0 + keep * (p.hand.0 - p.elbow.0),
+        p.elbow.1 + keep * (p.hand.1 - p.elbow.1),
+    );
+    let link = arm.mix(0.45);
+    chart.draw_series(capsule(p.base, p.elbow, body.link_radius, link))?;
+    chart.draw_series(capsule(p.elbow, wrist, body.link_radius, link))?;
+    chart.draw_series(capsule(wrist, p.hand, 0.4 * body.link_radius, arm.mix(0.3)))?;
     Ok(())
 }
 

@@ -21,7 +21,8 @@ pub use cost_map::{
     MarkKind, Polyline,
 };
 pub use data::{
-    Boundary, CellStatus, CostMap, Door, FigureSet, Frame, HLine, Mechanism, Series, TimeHistory,
+    BodyShapes, Boundary, CellStatus, CostMap, Door, FigureSet, Frame, HLine, Mechanism, Series,
+    TimeHistory,
 };
 pub use history::draw_time_history;
 pub use mechanism::draw_mechanism;

@@ -2,7 +2,7 @@
 //! (`<stem>.svg`, `<stem>.png`) and an animated SVG (`<stem>_anim.svg`).
 
 use super::data::Mechanism;
-use super::mechanism::{arc, check, draw_fixed, draw_pose, extent, pose};
+use super::mechanism::{arc, check, draw_body, draw_fixed, draw_pose, extent, pose};
 use super::render::{check_stem, write_file, write_svg_png, Figure};
 use super::scale::PngScale;
 use super::style::*;
@@ -107,6 +107,10 @@ impl Figure for Strip<'_> {
                 BLACK.mix(0.3).stroke_width(1),
             )))?;
             chart.draw_series(DashedLineSeries::new(arc(m), 6, 4, grey.stroke_width(1)))?;
+            if let Some(b) = &m.body {
+                let k = bw as f64 / (x1 - x0);
+                draw_body(&mut chart, &pose(m, &f), b, k, PALETTE[0], (x0, x1))?;
+            }
             draw_pose(
                 &mut chart,
                 &pose(m, &f),

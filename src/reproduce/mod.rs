@@ -198,7 +198,7 @@ pub struct Reproduction {
     pub figures: FigureSet,
 }
 
-fn fmt_point(p: Base) -> String {
+pub(crate) fn fmt_point(p: Base) -> String {
     format!("({:.4}, {:.4})", p[0], p[1])
 }
 
@@ -665,6 +665,11 @@ fn body_figures(figures: &mut FigureSet, body: &[RealDoor], bare: &[RealDoor]) {
             .map(|cl| 100.0 * cl.value);
     }
     figures.maps.push(("real_doors_clearance_map".into(), c));
+    if let Some(m) = &d.motion {
+        figures
+            .motions
+            .push(("real_doors_body_motion".into(), m.clone()));
+    }
 }
 
 /// The real-doors figures: J*, the best base and the peak force against

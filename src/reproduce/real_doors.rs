@@ -10,6 +10,9 @@ use door_params::{Mechanism, Set, Source, DOOR_CLOSER_ROBOT_TOML, DOOR_CLOSER_TO
 use crate::base::history::{history, Instant, Instants, Peaks};
 use crate::base::{BaseResult, BaseSolver, Options};
 use crate::dynamics::Dynamics;
+use crate::figures::data::{BodyShapes, Mechanism as FigureMechanism};
+use crate::reproduce::figure_data::poses;
+use crate::reproduce::fmt_point;
 use crate::search::{
     refine, solve_grid, GridOptions, GridResult, GridSpec, RefineOptions, Refined,
 };
@@ -43,6 +46,9 @@ pub struct RealDoor {
     pub peaks: Option<Peaks>,
     #[serde(skip)]
     pub history: Option<Vec<Instant>>,
+    /// With the body, the shown size's motion drawn with its solid shapes.
+    #[serde(skip)]
+    pub motion: Option<FigureMechanism>,
 }
 
 /// The closer file with size k's preload.
@@ -105,6 +111,7 @@ pub fn real_doors<D: Dynamics>(
                 None if body => coarse.best().cloned(),
                 None => None,
             };
+            let mut motion = None;
             let (peaks, history) =
                 match at_best.as_ref().and_then(|b| Some((b, b.report.as_ref()?))) {
                     Some((b, rep)) => {
@@ -113,6 +120,15 @@ pub fn real_doors<D: Dynamics>(
                         let h = history(d, &traj, b.base(), t.duration, samples);
                         let p =
                             Instants::new(d, &traj, b.base(), t.duration, None).refined_peaks(&h);
+                        if let (Some(g), true) = (f.geometry, size == SHOWN_SIZE) {
+                            let title = format!(
+                                "Size {size} with the robot's body: the motion at {}",
+                                fmt_point(b.base())
+                            );
+                            let mut m = poses(d, &title, "base", &traj, b.base(), t.duration, 8);
+                            m.body = Some(body_shapes(&g));
+                            motion = Some(m);
+                        }
                         (Some(p), Some(h))
                     }
                     None => (None, None),
@@ -125,7 +141,20 @@ pub fn real_doors<D: Dynamics>(
                 at_best,
                 peaks,
                 history,
+                motion,
             }
         })
         .collect()
+}
+
+/// The shapes a pose figure draws, from the params' geometry.
+fn body_shapes(g: &door_params::Geometry) -> BodyShapes {
+    BodyShapes {
+        base_radius: g.base_radius,
+        link_radius: g.link_radius,
+        hand_length: g.hand_length,
+        door_width: g.door_width,
+        door_thickness: g.door_thickness,
+        wall: g.wall,
+    }
 }

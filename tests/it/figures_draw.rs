@@ -208,6 +208,7 @@ fn mechanism(title: &str, base: [f64; 2], label: &str, n: usize) -> Mechanism {
         base,
         base_label: label.into(),
         frames,
+        body: None,
     }
 }
 
@@ -456,4 +457,34 @@ mod unit {
         assert!(near[0].1.iter().flatten().all(|&(x, _)| x <= 3.0 + 1e-9));
         assert!(!near[0].1.is_empty());
     }
+}
+
+#[test]
+fn a_motion_with_a_body_draws_its_solid_shapes() {
+    use door::figures::{draw_motion, BodyShapes};
+    let bare = mechanism("motion", [-0.1, -0.9], "base", 8);
+    let body = Mechanism {
+        body: Some(BodyShapes {
+            base_radius: 0.25,
+            link_radius: 0.04,
+            hand_length: 0.1,
+            door_width: 0.5,
+            door_thickness: 0.04,
+            wall: true,
+        }),
+        ..bare.clone()
+    };
+    let svg = |m: &Mechanism, name: &str| {
+        let dir = out_dir(name);
+        draw_motion(m, &dir, "m").unwrap();
+        std::fs::read_to_string(dir.join("m.svg")).unwrap()
+    };
+    let (a, b) = (svg(&bare, "motion_bare"), svg(&body, "motion_body"));
+    // The footprint (filled, one per panel) and the leaf's colour appear
+    // only with the body.
+    let count = |s: &str, c: &str| s.matches(&format!("fill=\"#{c}\"")).count();
+    assert_eq!(count(&a, "143CAA"), 0);
+    assert_eq!(count(&b, "143CAA"), 8, "one footprint per panel");
+    assert!(count(&b, "7D4E24") >= 8, "the leaf in every panel");
+    assert!(b.len() > a.len());
 }
