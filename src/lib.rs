@@ -10,6 +10,20 @@
 //! limit) → [`base`] (one base end to end, its status and histories) →
 //! [`search`] (grids, coarse-to-fine, refinement) → [`reproduce`] and the
 //! CLI, drawn by [`figures`]. [`singular`] is Sec. VI.
+//!
+//! Layers, lowest first: a module uses only modules on lower layers
+//! (`tests/it/module_order.rs` checks it, and that no two files of one
+//! folder use each other).
+//! 1. `text`, `io`, `numerics`
+//! 2. `dynamics`, `figures`
+//! 3. `motion`, `singular`, `geometry`
+//! 4. `limits`
+//! 5. `cost`
+//! 6. `solve`
+//! 7. `base`
+//! 8. `search`
+//! 9. `sweep`
+//! 10. `reproduce`
 
 pub mod base;
 pub mod cost;

@@ -6,23 +6,19 @@
 //! points are printed (JSON) or counted (text) as they come, so memory
 //! stays bounded whatever the grid's size.
 
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::time::Instant;
 
 use anyhow::anyhow;
-use indicatif::{ProgressBar, ProgressStyle};
 
 use door::base::{merge_json as merge, BaseSolver, PointStatus};
-use door::dynamics::Dynamics;
 use door::search::{
     grid_json, refine, solve_rows, GridOptions, GridSpec, GridSummary, RefineOptions, LARGE_GRID,
 };
 
 use super::args::{parse_number, parse_range, Common, GridArgs};
 use super::common::{num, runtime, usage, CmdResult, Setup};
-
-/// Grids estimated to run longer than this need `--yes`.
-pub const LONG_RUN_S: f64 = 600.0;
+use super::progress::{estimate_seconds, progress_bar, LONG_RUN_S};
 
 pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
     let x = parse_range(&a.x, "x").map_err(|e| usage(anyhow!(e)))?;
@@ -237,40 +233,6 @@ fn no_best_reason(summary: &GridSummary) -> String {
     } else {
         format!("no base is ok: {}", others.join(", "))
     }
-}
-
-pub fn progress_bar(n: u64) -> ProgressBar {
-    if !std::io::stderr().is_terminal() {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new(n);
-    if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} base points, eta {eta}") {
-        bar.set_style(style);
-    }
-    bar
-}
-
-/// Seconds `solves` solves would take, from a few timed solves spread over
-/// the grid (no point list is built); 0 for up to 2000 solves.
-pub fn estimate_seconds<D: Dynamics>(
-    opt: &BaseSolver<'_, D>,
-    spec: &GridSpec,
-    solves: usize,
-) -> f64 {
-    if solves <= 2000 {
-        return 0.0;
-    }
-    let Ok((nx, ny)) = spec.shape() else {
-        return 0.0;
-    };
-    let (n, probes) = (nx * ny, 8);
-    let start = Instant::now();
-    for k in 0..probes {
-        let flat = k * (n - 1) / (probes - 1);
-        opt.solve_at(spec.point(flat % nx, flat / nx), None);
-    }
-    let per = start.elapsed().as_secs_f64() / probes as f64;
-    per * solves as f64 / rayon::current_num_threads() as f64
 }
 
 fn human(s: f64) -> String {

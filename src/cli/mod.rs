@@ -5,6 +5,7 @@ pub mod common;
 pub mod grid;
 pub mod optimize;
 pub mod plot;
+pub mod progress;
 pub mod reproduce;
 pub mod singular;
 pub mod sweep;

@@ -19,7 +19,7 @@ use door::sweep::{
 
 use super::args::{Common, GridArgs, OptimizeArgs, SolveArgs, VaryArgs};
 use super::common::{check_output_dir, num, parse_sets, runtime, usage, CmdResult, Failure, Setup};
-use super::grid::{estimate_seconds, progress_bar, LONG_RUN_S};
+use super::progress::{estimate_seconds, progress_bar, LONG_RUN_S};
 
 /// The nominal run, and every scenario with its own run.
 struct Sweep {

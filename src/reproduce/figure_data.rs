@@ -23,7 +23,7 @@ pub fn cost_map(
     for (k, p) in g.points.iter().enumerate() {
         let (i, j) = (k % nx, k / nx);
         cost[j][i] = p.cost.filter(|c| c.is_finite());
-        status[j][i] = cell_status(p.status.label());
+        status[j][i] = CellStatus::from_label(p.status.label());
     }
     Some(CostMap {
         title: title.to_owned(),
@@ -69,7 +69,7 @@ pub fn torque_map(
                     least = Some((sc, p.base()));
                 }
             }
-            None => status[j][i] = cell_status(p.status.label()),
+            None => status[j][i] = CellStatus::from_label(p.status.label()),
         }
     }
     let (optimum, label) = match g.best() {
@@ -100,21 +100,6 @@ pub fn torque_map(
         optimum_label: Some(label),
         other: None,
     })
-}
-
-/// The map's status of a point status label; a label it does not know
-/// counts as failed, which the map shows as a problem rather than a cost.
-pub fn cell_status(label: &str) -> CellStatus {
-    match label {
-        "ok" => CellStatus::Ok,
-        "unreachable" => CellStatus::Unreachable,
-        "singular" => CellStatus::Singular,
-        "infeasible" => CellStatus::Infeasible,
-        "unresolved" => CellStatus::Unresolved,
-        "out_of_range" => CellStatus::OutOfRange,
-        "collides" => CellStatus::Collides,
-        _ => CellStatus::Failed,
-    }
 }
 
 fn series(name: &str, axis: &str, unit: &str, values: Vec<f64>, t: Option<Vec<f64>>) -> Series {
@@ -300,5 +285,6 @@ pub fn poses<D: Dynamics>(
         base,
         base_label: base_label.to_owned(),
         frames,
+        body: None,
     }
 }

@@ -20,9 +20,10 @@ use crate::limits::constraint::{Barrier, PathConstraint, Probe};
 use crate::numerics::first_holding;
 
 use super::coords::Coordinates;
+use super::objective::{inverse_hessian, stop_reason, Motion, Penalty, Scratch, Terms};
 use super::precondition::preconditioner;
 use super::quasi_newton::{self, InitialHessian, Settings};
-use super::{inverse_hessian, stop_reason, Motion, Scratch, SolverOptions, StopReason};
+use super::report::{SolverOptions, StopReason};
 
 /// The path constraints of a limited solve, each held strictly, in their
 /// registration order.
@@ -40,14 +41,6 @@ impl Bounds<'_> {
         self.constraints.iter().all(|c| c.holds(probe, y))
     }
 }
-
-/// The barrier term of an evaluation: every constraint's barrier, and μ.
-#[derive(Clone, Copy)]
-pub struct Terms<'a, 'c> {
-    pub barriers: &'a [Box<dyn Barrier + 'c>],
-    pub mu: f64,
-}
-pub type Penalty<'a, 'c> = Option<Terms<'a, 'c>>;
 
 /// Barrier weights: from `MU_START`, times `MU_FACTOR` per stage, down to
 /// `MU_END` (relative to J/J₀ ≈ 1, so the barrier's bias on J is about

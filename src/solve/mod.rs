@@ -13,13 +13,12 @@
 
 pub mod barrier;
 pub mod coords;
+mod objective;
 pub mod precondition;
 pub mod quasi_newton;
+mod report;
 
 use std::cell::Cell;
-use std::fmt;
-
-use nalgebra::DMatrix;
 
 use crate::cost::Cost;
 use crate::dynamics::{Base, Kernel};
@@ -29,138 +28,10 @@ use crate::motion::{NodeMaps, SplineMap, Subspace};
 pub use barrier::Bounds;
 pub use coords::Coordinates;
 
-use barrier::Penalty;
-use quasi_newton::{InitialHessian, Objective, Settings, Stop};
+pub use report::{CostCheck, SolveReport, SolverOptions, StartSpread, StopReason};
 
-/// Stopping criteria.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SolverOptions {
-    /// Stop when ‖∇(J/J₀)‖ falls below this.
-    pub grad_tol: f64,
-    /// Stop when |ΔJ|/J between iterations falls below this, twice.
-    pub cost_tol: f64,
-    pub max_iters: u64,
-}
-
-impl Default for SolverOptions {
-    fn default() -> Self {
-        SolverOptions {
-            grad_tol: 1e-9,
-            cost_tol: 1e-14,
-            max_iters: 400,
-        }
-    }
-}
-
-/// Why a solve stopped.
-#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "snake_case", tag = "kind", content = "detail")]
-pub enum StopReason {
-    ConvergedGradient,
-    ConvergedCost,
-    MaxIterations,
-    /// The line search found no acceptable step (often: at a kink or at the
-    /// edge of the reachable window).
-    LineSearchFailure(String),
-    /// The starting motion already has no finite cost.
-    InfeasibleStart,
-    /// Anything else.
-    Failed(String),
-    /// Nothing to optimise (the cubic variant with n = 1).
-    NoFreeParameters,
-}
-
-impl StopReason {
-    /// A converged (or trivially optimal) solve.
-    pub fn converged(&self) -> bool {
-        matches!(
-            self,
-            StopReason::ConvergedGradient
-                | StopReason::ConvergedCost
-                | StopReason::NoFreeParameters
-        )
-    }
-}
-
-impl fmt::Display for StopReason {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            StopReason::ConvergedGradient => f.write_str("converged (gradient)"),
-            StopReason::ConvergedCost => f.write_str("converged (cost change)"),
-            StopReason::MaxIterations => f.write_str("iteration limit reached"),
-            StopReason::LineSearchFailure(m) => write!(f, "line search failed: {m}"),
-            StopReason::InfeasibleStart => f.write_str("the start has no finite cost"),
-            StopReason::Failed(m) => write!(f, "failed: {m}"),
-            StopReason::NoFreeParameters => f.write_str("nothing to optimise"),
-        }
-    }
-}
-
-/// The result of one solve. Every number is finite.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct SolveReport {
-    /// J at `phi` [N²m²s], None only when the start was infeasible.
-    pub cost: Option<f64>,
-    /// Φ of (17) in physical units.
-    pub phi: Vec<f64>,
-    /// The solver coordinates (for warm starts at a neighbouring base).
-    #[serde(skip)]
-    pub x: Vec<f64>,
-    pub iterations: u64,
-    /// Cost and gradient evaluations by the solver (one pass gives both).
-    pub cost_evals: u64,
-    pub grad_evals: u64,
-    /// Passes of the model over all nodes behind those calls; the start,
-    /// preconditioner and final checks add a few more.
-    pub evaluations: u64,
-    /// ‖∇(J/J₀)‖ in solver coordinates at the end.
-    pub grad_norm: Option<f64>,
-    pub stop: StopReason,
-    /// When this is the best of several starts: how they ended.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub starts: Option<StartSpread>,
-    /// J against the dense integral of this motion (filled by the caller
-    /// that checked it, `base`).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub check: Option<CostCheck>,
-    /// The rule's subintervals (a, b, GL nodes) where the caller graded
-    /// the quadrature beyond the base's own rule, which J is over.
-    #[serde(skip)]
-    pub rule: Option<Vec<(f64, f64, usize)>>,
-    /// The elbow branch of the model it was solved with (the caller sets
-    /// it where it chose one).
-    #[serde(skip)]
-    pub elbow: f64,
-}
-
-/// How a reported J compares with the dense integral of its own motion.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct CostCheck {
-    /// ∫ τ1² + τ2² dt of the motion by adaptive Gauss–Kronrod [N²m²s].
-    pub dense: f64,
-    /// The dense integral's error estimate [N²m²s].
-    pub dense_error: f64,
-    /// |J − dense| / dense.
-    pub gap: f64,
-    /// Rounds of grading the rule and solving again (0: the first passed).
-    pub regraded: usize,
-    /// Quadrature nodes of the rule behind J.
-    pub nodes: usize,
-}
-
-/// How the starts of a multi-start solve ended.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct StartSpread {
-    /// Starts that ran (structured, pseudo-random, a neighbour's).
-    pub count: usize,
-    /// Of those, how many ended usable (converged and verified).
-    pub usable: usize,
-    /// The lowest and the highest usable cost [N²m²s].
-    pub best: Option<f64>,
-    pub worst: Option<f64>,
-    /// Which start gave the best.
-    pub winner: String,
-}
+use objective::{eval_x, inverse_hessian, stop_reason, Motion, Penalty, Scratch, Terms};
+use quasi_newton::{InitialHessian, Settings};
 
 /// Everything a solve needs besides the model and the base.
 pub struct Setup<'a> {
@@ -177,103 +48,6 @@ pub struct Setup<'a> {
 /// How often a solve restarts the quasi-Newton model after a failed line
 /// search that followed progress.
 const MAX_RESTARTS: usize = 3;
-
-/// Scratch space of one evaluation.
-pub(crate) struct Scratch {
-    y: Vec<f64>,
-    s: Vec<f64>,
-    gy: Vec<f64>,
-}
-
-impl Scratch {
-    pub(crate) fn new(dim: usize, n_knots: usize) -> Self {
-        Scratch {
-            y: vec![0.0; dim],
-            s: vec![0.0; n_knots + 1],
-            gy: vec![0.0; dim],
-        }
-    }
-}
-
-/// J/J₀ (+ μB) and its gradient in solver coordinates, or None off the
-/// window or outside the barrier's domain.
-fn eval_x<K: Kernel>(
-    cost: &Cost<'_, K>,
-    coords: &Coordinates,
-    inv_scale: f64,
-    barrier: Penalty<'_, '_>,
-    x: &[f64],
-    sc: &mut Scratch,
-    gx: &mut [f64],
-) -> Option<f64> {
-    let Scratch { y, s, gy } = sc;
-    coords.to_y(x, y, s);
-    let mut extra = None;
-    if let Some(terms) = barrier {
-        // First: it is cheap, and outside its domain the model is not needed.
-        let mut gb = vec![0.0; y.len()];
-        let mut b = 0.0;
-        let mut gf = vec![0.0; y.len()];
-        for bar in terms.barriers {
-            b += bar.value_grad(cost, y, &mut gf)?;
-            gb.iter_mut().zip(&gf).for_each(|(g, v)| *g += v);
-        }
-        extra = Some((terms.mu * b, gb, terms.mu));
-    }
-    let j = cost.value_grad(y, gy)?;
-    coords.pull_back(y, s, gy, gx);
-    gx.iter_mut().for_each(|g| *g *= inv_scale);
-    let mut value = j * inv_scale;
-    if let Some((b, gb, mu)) = extra {
-        let mut gbx = vec![0.0; gx.len()];
-        coords.pull_back(y, s, &gb, &mut gbx);
-        for (g, v) in gx.iter_mut().zip(&gbx) {
-            *g += mu * v;
-        }
-        value += b;
-    }
-    Some(value)
-}
-
-/// The motion problem for the quasi-Newton loop.
-struct Motion<'a, 'b, 'c, K: Kernel> {
-    cost: &'a Cost<'a, K>,
-    coords: &'a Coordinates,
-    inv_scale: f64,
-    barrier: Penalty<'b, 'c>,
-    scratch: Scratch,
-    passes: &'a Cell<u64>,
-}
-
-impl<K: Kernel> Objective for Motion<'_, '_, '_, K> {
-    fn eval(&mut self, x: &[f64], g: &mut [f64]) -> Option<f64> {
-        self.passes.set(self.passes.get() + 1);
-        eval_x(
-            self.cost,
-            self.coords,
-            self.inv_scale,
-            self.barrier,
-            x,
-            &mut self.scratch,
-            g,
-        )
-    }
-}
-
-/// T Tᵀ as a matrix, from the row-major T of the preconditioner.
-fn inverse_hessian(t: &[f64], d: usize) -> DMatrix<f64> {
-    let tm = DMatrix::from_row_slice(d, d, t);
-    &tm * tm.transpose()
-}
-
-fn stop_reason(s: Stop) -> StopReason {
-    match s {
-        Stop::Gradient => StopReason::ConvergedGradient,
-        Stop::Cost | Stop::Step => StopReason::ConvergedCost,
-        Stop::MaxIterations => StopReason::MaxIterations,
-        Stop::LineSearch => StopReason::LineSearchFailure("backtracking found no decrease".into()),
-    }
-}
 
 /// Minimises J over the motion at one base, from `start` (solver
 /// coordinates of a previous report, e.g. a neighbour's) or from the
@@ -378,7 +152,7 @@ pub fn solve<K: Kernel>(
     };
     // Re-evaluate the reported point exactly (never trust a cached scaled
     // value): J without the barrier, the gradient of the last objective.
-    let final_barrier: Penalty<'_, '_> = barriers.as_deref().map(|b| barrier::Terms {
+    let final_barrier: Penalty<'_, '_> = barriers.as_deref().map(|b| Terms {
         barriers: b,
         mu: barrier::MU_END,
     });

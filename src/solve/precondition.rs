@@ -9,8 +9,8 @@ use nalgebra::DMatrix;
 use crate::cost::Cost;
 use crate::dynamics::Kernel;
 
-use super::barrier::Penalty;
 use super::coords::Coordinates;
+use super::objective::Penalty;
 
 /// T with Tᵀ H T ≈ I for the Gauss–Newton Hessian H of J/J₀ in x at x0
 /// (T = L⁻ᵀ, H = L Lᵀ). J is close to quadratic in the motion (τ is

@@ -3,7 +3,6 @@
 
 use crate::dynamics::Base;
 use crate::figures::{CellStatus, CostMap, Door, Series, TimeHistory};
-use crate::reproduce::figure_data::cell_status;
 use crate::search::GridResult;
 
 use super::robust::Robust;
@@ -141,7 +140,7 @@ pub fn robust_map<G: AsRef<GridResult>>(
             None => {
                 let first = grids[0].points[k].status.label();
                 if grids.iter().all(|g| g.points[k].status.label() == first) {
-                    cell_status(first)
+                    CellStatus::from_label(first)
                 } else {
                     CellStatus::Infeasible
                 }

@@ -10,7 +10,6 @@ use door::figures::{
     cost_map_layout, door_outline, draw_cost_map, draw_time_history, CellStatus, CostMap, Door,
     LabelKind, MarkKind, Series, TimeHistory,
 };
-use door::reproduce::figure_data::cell_status;
 use proptest::prelude::*;
 use std::f64::consts::PI;
 
@@ -310,10 +309,10 @@ fn every_status_has_its_own_legend_entry_and_look() {
     // Failed and unresolved cells carry a symbol, not a hatch alone.
     assert!(svg.contains("\n!\n") && svg.contains("\n?\n"));
 
-    assert_eq!(cell_status("unresolved"), CellStatus::Unresolved);
-    assert_eq!(cell_status("failed"), CellStatus::Failed);
-    assert_eq!(cell_status("ok"), CellStatus::Ok);
-    assert_eq!(cell_status("something new"), CellStatus::Failed);
+    assert_eq!(CellStatus::from_label("unresolved"), CellStatus::Unresolved);
+    assert_eq!(CellStatus::from_label("failed"), CellStatus::Failed);
+    assert_eq!(CellStatus::from_label("ok"), CellStatus::Ok);
+    assert_eq!(CellStatus::from_label("something new"), CellStatus::Failed);
     let json = serde_json::to_string(&CellStatus::Unresolved).unwrap();
     assert_eq!(json, "\"unresolved\"");
 }

@@ -35,6 +35,7 @@ mod golden;
 mod golden_docs;
 mod handwritten_baseline;
 mod kronrod;
+mod module_order;
 mod multi_start;
 mod optim_constraint;
 mod optim_gradient;
