@@ -149,13 +149,19 @@ fn short(v: f64) -> String {
     t.trim_end_matches('0').trim_end_matches('.').to_owned()
 }
 
-/// `v` for a message: as typed where that is short, else in e-notation, so
-/// that an absurd input never prints as 300 digits.
+/// `v` for a message: as typed where that is short, else in six
+/// significant digits (2π as 6.28319) or e-notation, so that an absurd
+/// input never prints as 300 digits.
 pub fn num(v: f64) -> String {
     let a = v.abs();
     if v != 0.0 && a.is_finite() && !(1e-4..1e7).contains(&a) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
+        return format!("{v:e}");
     }
+    let typed = format!("{v}");
+    if typed.len() <= 10 || !a.is_finite() {
+        return typed;
+    }
+    let decimals = (5 - a.log10().floor() as i32).max(0) as usize;
+    let t = format!("{v:.decimals$}");
+    t.trim_end_matches('0').trim_end_matches('.').to_owned()
 }
