@@ -43,6 +43,7 @@ mod optim_quadrature;
 mod optim_spline;
 mod params_sets;
 mod reach;
+mod readme;
 mod remarks_physics;
 mod robustness_props;
 mod search_grid;
