@@ -32,7 +32,9 @@ fn the_multi_start_solve_keeps_the_best_local_minimum() {
         let best = r.cost.unwrap();
         let starts = r.report.as_ref().unwrap().starts.clone().unwrap();
         assert_eq!(starts.count, AUTO_STARTS_WITH_CLOSER);
-        // Each candidate alone, solved in full: the kept end is the best.
+        // Each candidate alone, solved in full: the kept end is the best of
+        // them, to 1e-9 both ways (a pick that dropped or abandoned the best
+        // candidate, or kept a worse one, fails).
         let mut ends = Vec::new();
         for k in 0..AUTO_STARTS_WITH_CLOSER {
             let e = opt.solve_at_from(base, &opt.start_candidate(k));
@@ -43,8 +45,16 @@ fn the_multi_start_solve_keeps_the_best_local_minimum() {
         let lo = ends.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = ends.iter().copied().fold(0.0, f64::max);
         assert!(
-            best <= lo * (1.0 + 1e-9),
-            "{base:?}: kept {best}, a start alone gave {lo}"
+            (best - lo).abs() <= 1e-9 * lo,
+            "{base:?}: kept {best}, the best start alone gave {lo}"
+        );
+        // The kept motion is a minimum: solved again from itself, J does
+        // not fall.
+        let again = opt.solve_at_from(base, &r.report.as_ref().unwrap().x);
+        let ja = again.cost.unwrap();
+        assert!(
+            ja >= best * (1.0 - 1e-7),
+            "{base:?}: kept {best}, re-solved from it {ja}"
         );
         spread_seen = spread_seen.max(hi / lo);
         // Other random monotone starts than the candidates' (another seed,

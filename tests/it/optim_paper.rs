@@ -15,8 +15,6 @@ use door::motion::{RestEnds, SplineKind};
 use door::search::{coarse_to_fine, solve_grid, GridOptions, GridResult, GridSpec};
 use door::search::{refine, RefineOptions, RefineStop};
 
-const PAPER_J: f64 = 6.58;
-
 use crate::support::paper;
 
 fn coarse() -> GridSpec {
@@ -72,7 +70,15 @@ fn section_v_coarse_and_fine_grids() {
     let j = fb.cost.unwrap();
     println!("fine best ({}, {}) J = {j:.6} (paper 6.58)", fb.x, fb.y);
     assert!(near(fb.base(), [-0.911, -0.911]), "{fb:?}");
-    assert!((j - PAPER_J).abs() < 0.01 * PAPER_J, "J = {j}");
+    // The same J from the independent hand-written baseline (the golden
+    // test holds it to the paper's table).
+    let h = Handwritten::new(p.mechanism);
+    let oh = BaseSolver::new(&h, &p.mechanism, &p.task, Options::default());
+    let jh = oh.solve_at(fb.base(), None).cost.unwrap();
+    assert!(
+        (j - jh).abs() <= 1e-8 * j,
+        "generated J = {j}, hand-written {jh}"
+    );
     // Statuses on the coarse grid: the region beyond the reach is skipped.
     let count = |l: &str| c.points.iter().filter(|p| p.status.label() == l).count();
     assert!(count("unreachable") > 0 && count("ok") > 300);
