@@ -159,7 +159,8 @@ pub struct GridArgs {
     /// With --vary --json: every scenario's points too.
     #[arg(long)]
     pub points: bool,
-    /// With --vary: draw the sweep figure (and the robust map) into DIR.
+    /// Draw the maps of the grid (J; s with --tau-max; the clearance with a
+    /// body) into DIR; with --vary, the sweep figure and the robust map.
     #[arg(long, value_name = "DIR")]
     pub plot: Option<PathBuf>,
 }

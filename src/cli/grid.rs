@@ -13,11 +13,12 @@ use anyhow::anyhow;
 
 use door::base::{merge_json as merge, BaseSolver, PointStatus};
 use door::search::{
-    grid_json, refine, solve_rows, GridOptions, GridSpec, GridSummary, RefineOptions, LARGE_GRID,
+    grid_json, refine, solve_rows, GridOptions, GridResult, GridSpec, GridSummary, RefineOptions,
+    LARGE_GRID,
 };
 
 use super::args::{parse_number, parse_range, Common, GridArgs};
-use super::common::{num, runtime, usage, CmdResult, Setup};
+use super::common::{check_output_dir, num, runtime, usage, CmdResult, Failure, Setup};
 use super::progress::{estimate_seconds, progress_bar, LONG_RUN_S};
 
 pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
@@ -32,13 +33,15 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
     let needs_vary = [
         (a.robust.is_some(), "--robust"),
         (a.points, "--points"),
-        (a.plot.is_some(), "--plot"),
         (a.vary.vary_scale_inertia, "--vary-scale-inertia"),
     ];
     if let Some((_, flag)) = needs_vary.iter().find(|(on, _)| *on) {
         return Err(usage(anyhow!(
             "{flag} needs --vary KEY=VALUES (a sweep over a params key), e.g. --vary door.mass=15,32.1,45"
         )));
+    }
+    if let Some(dir) = &a.plot {
+        check_output_dir(dir, "plot")?;
     }
     let mut setup = Setup::new(c)?;
     setup.apply(&a.solve)?;
@@ -72,6 +75,7 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
         let stdout = std::io::stdout();
         let mut out = std::io::BufWriter::new(stdout.lock());
         let mut first = true;
+        let mut kept = Vec::new();
         if a.json {
             let _ = write!(out, "{{\"points\":[");
         }
@@ -79,6 +83,9 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
             for (i, p) in row.iter().enumerate() {
                 if summary.add(j * nx + i, p) {
                     best = Some(p.clone());
+                }
+                if a.plot.is_some() {
+                    kept.push(p.clone());
                 }
                 if a.json {
                     let sep = if first { "" } else { "," };
@@ -89,6 +96,10 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
         })
         .map_err(usage)?;
         bar.finish_and_clear();
+        if let Some(dir) = &a.plot {
+            let g = GridResult { spec, points: std::mem::take(&mut kept), best: summary.best.map(|b| b.index) };
+            plot_grid(&g, opt.reachability().singular_location(), &setup, dir)?;
+        }
         let refined = match (a.refine, &best) {
             (true, Some(b)) => refine(&opt, b, &RefineOptions::default()).ok(),
             _ => None,
@@ -243,4 +254,30 @@ fn human(s: f64) -> String {
     } else {
         format!("{s:.0} seconds")
     }
+}
+
+/// `grid --plot DIR`: every map of the run (J; s with torque limits; the
+/// clearance with a body), as `reproduce` draws its own.
+fn plot_grid(
+    g: &GridResult,
+    s: Option<door::dynamics::Base>,
+    setup: &Setup,
+    dir: &std::path::Path,
+) -> Result<(), Failure> {
+    let what = setup.source.origin.clone();
+    let maps = door::reproduce::figure_data::grid_maps(g, s, setup.figure_door(), &what);
+    if maps.is_empty() {
+        eprintln!("note: nothing to draw (no base of the grid is ok)");
+        return Ok(());
+    }
+    let set = door::figures::FigureSet {
+        maps,
+        ..Default::default()
+    };
+    let files = door::figures::draw_all(&set, dir)
+        .map_err(|e| runtime(anyhow!("drawing the grid's maps: {e}")))?;
+    for f in files {
+        eprintln!("wrote {}", f.display());
+    }
+    Ok(())
 }

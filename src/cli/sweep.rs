@@ -9,7 +9,7 @@ use serde_json::{json, Value};
 
 use door::base::{BaseResult, BaseSolver, PointStatus};
 use door::dynamics::{Base, Dynamics};
-use door::figures::{Door, FigureSet};
+use door::figures::FigureSet;
 use door::search::{refine, GridSpec, GridSummary, RefineOptions, Refined, LARGE_GRID};
 use door::sweep::figures::{robust_map, sweep_figure};
 use door::sweep::{
@@ -87,14 +87,6 @@ fn values_json(s: &Scenario) -> Value {
             .map(|(k, v)| (k.clone(), json!(v)))
             .collect(),
     )
-}
-
-fn door_of(s: &Setup) -> Door {
-    Door {
-        length: s.source.file.mechanism.l3,
-        final_angle: s.source.file.task.final_angle,
-        ..Default::default()
-    }
 }
 
 /// The door line of a sweep: its scenarios' doors, not the base file's.
@@ -424,7 +416,13 @@ impl Outcome<'_> {
                 r.kind.name(),
                 self.grids.len()
             );
-            if let Some(m) = robust_map(&title, r, self.grids, s, Some(door_of(&self.sw.nominal))) {
+            if let Some(m) = robust_map(
+                &title,
+                r,
+                self.grids,
+                s,
+                Some(self.sw.nominal.figure_door()),
+            ) {
                 set.maps.push(("robust_map".to_owned(), m));
             }
         }

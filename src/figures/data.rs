@@ -154,6 +154,12 @@ pub struct TimeHistory {
     /// Mark every sample (few samples, e.g. a sweep).
     #[serde(default)]
     pub markers: bool,
+    /// Axes whose values lie on a grid (a sweep's best base): their samples
+    /// are drawn as rings, not joined, which would read as a smooth drift,
+    /// each case's ring larger than the last, so that equal values of
+    /// several cases all show.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub points_only: Vec<String>,
 }
 
 /// The mechanism's pose at one instant.

@@ -256,10 +256,16 @@ impl<'a> HistoryFigure<'a> {
                 .zip(s.values.iter().copied())
                 .filter(|(t, v)| t.is_finite() && v.is_finite())
                 .collect();
-            if self.h.markers {
-                chart.draw_series(pts.iter().map(|&p| Circle::new(p, u(4), c.filled())))?;
-            }
-            let drawn = chart.draw_series(LineSeries::new(pts, c.stroke_width(u(2) as u32)))?;
+            let drawn = if self.h.points_only.iter().any(|a| a == p.axis) {
+                let r = u(4 + 3 * i as i32);
+                let ring = c.stroke_width(u(2) as u32);
+                chart.draw_series(pts.iter().map(|&p| Circle::new(p, r, ring)))?
+            } else {
+                if self.h.markers {
+                    chart.draw_series(pts.iter().map(|&p| Circle::new(p, u(4), c.filled())))?;
+                }
+                chart.draw_series(LineSeries::new(pts, c.stroke_width(u(2) as u32)))?
+            };
             // A series of a case is named in the figure's legend instead.
             if self.cases.is_empty() || s.case.is_none() {
                 drawn.label(&s.name).legend(move |(x, y)| {

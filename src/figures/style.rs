@@ -205,6 +205,10 @@ pub(crate) fn emptiest_corner(
         (LowerLeft, 0.0, 0.0),
         (UpperMiddle, 0.5 - bw / 2.0, 1.0 - bh),
         (LowerMiddle, 0.5 - bw / 2.0, 0.0),
+        // Where curves run along both the top and the bottom.
+        (MiddleRight, 1.0 - bw, 0.5 - bh / 2.0),
+        (MiddleLeft, 0.0, 0.5 - bh / 2.0),
+        (MiddleMiddle, 0.5 - bw / 2.0, 0.5 - bh / 2.0),
     ];
     let inside = |x0: f64, y0: f64| {
         pts.iter()

@@ -42,6 +42,58 @@ pub fn cost_map(
     })
 }
 
+/// The least clearance over the motion at every base of `g` [cm], on the
+/// bases the grid solved ok (None without geometry).
+pub fn clearance_map(title: &str, g: &GridResult, door: Door) -> Option<CostMap> {
+    let mut c = cost_map(
+        title,
+        g,
+        None,
+        Some(Door {
+            footprint: None,
+            ..door
+        }),
+    )?;
+    let (nx, _) = g.spec.shape().ok()?;
+    let mut any = false;
+    for (k, p) in g.points.iter().enumerate() {
+        let (i, j) = (k % nx, k / nx);
+        c.cost[j][i] = p
+            .clearance
+            .filter(|_| p.status.is_ok())
+            .map(|cl| 100.0 * cl.value);
+        any |= c.cost[j][i].is_some();
+    }
+    c.cost_label = "clearance".to_owned();
+    c.unit = "cm".to_owned();
+    any.then_some(c)
+}
+
+/// Every map of a user's grid (`grid --plot DIR`), as `reproduce` draws
+/// them: J, the torque scale s where the arm has torque limits, and the
+/// least clearance where the robot has a body.
+pub fn grid_maps(
+    g: &GridResult,
+    s: Option<Base>,
+    door: Door,
+    what: &str,
+) -> Vec<(String, CostMap)> {
+    let mut out = Vec::new();
+    if let Some(m) = cost_map(&format!("J over the base: {what}"), g, s, Some(door)) {
+        out.push(("grid_cost_map".to_owned(), m));
+    }
+    if let Some(m) = torque_map(&format!("Torque needed, s: {what}"), g, s, Some(door)) {
+        out.push(("grid_torque_scale_map".to_owned(), m));
+    }
+    if door.width.is_some() {
+        let title = format!("Least clearance over the motion: {what}");
+        if let Some(m) = clearance_map(&title, g, door) {
+            out.push(("grid_clearance_map".to_owned(), m));
+        }
+    }
+    out
+}
+
 /// The torque scale s over a grid solved with torque limits: the least
 /// uniform scale of the limits some motion meets at each base, coloured
 /// at every base that has one (within the limits or not), the contour
@@ -72,6 +124,7 @@ pub fn torque_map(
             None => status[j][i] = CellStatus::from_label(p.status.label()),
         }
     }
+    least?;
     let (optimum, label) = match g.best() {
         Some(b) => (
             b.base(),
@@ -149,6 +202,7 @@ fn by_case(title: &str, cases: &[Case<'_>], quantities: &[Quantity]) -> TimeHist
         hlines: Vec::new(),
         x_label: None,
         markers: false,
+        points_only: Vec::new(),
     }
 }
 
@@ -179,6 +233,7 @@ pub fn torques(title: &str, h: &[Instant]) -> TimeHistory {
         hlines: Vec::new(),
         x_label: None,
         markers: false,
+        points_only: Vec::new(),
     }
 }
 
@@ -255,6 +310,7 @@ pub fn real_doors_sweep(title: &str, doors: &[super::RealDoor]) -> Option<TimeHi
         hlines: Vec::new(),
         x_label: Some("closing moment of the closer [N·m]".to_owned()),
         markers: true,
+        points_only: Vec::new(),
     })
 }
 

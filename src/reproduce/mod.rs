@@ -643,27 +643,16 @@ fn body_figures(figures: &mut FigureSet, body: &[RealDoor], bare: &[RealDoor]) {
         .refined
         .as_ref()
         .map(|r| ([r.x, r.y], "optimum without the body".to_owned()));
-    let mut c = m.clone();
+    let label = m.optimum_label.clone();
     figures.maps.push(("real_doors_body_map".into(), m));
-    c.title = format!(
+    let title = format!(
         "Size {} closer with the robot's body: least clearance over the motion",
         d.size
     );
-    c.cost_label = "clearance".to_owned();
-    c.unit = "cm".to_owned();
-    c.door = Some(crate::figures::Door {
-        footprint: None,
-        ..door
-    });
-    c.other = None;
-    for (k, p) in d.coarse.points.iter().enumerate() {
-        let (nx, _) = d.coarse.spec.shape().unwrap_or((1, 1));
-        let (i, j) = (k % nx, k / nx);
-        c.cost[j][i] = p
-            .clearance
-            .filter(|_| p.status.is_ok())
-            .map(|cl| 100.0 * cl.value);
-    }
+    let Some(mut c) = figure_data::clearance_map(&title, &d.coarse, door) else {
+        return;
+    };
+    c.optimum_label = label;
     figures.maps.push(("real_doors_clearance_map".into(), c));
     if let Some(m) = &d.motion {
         figures

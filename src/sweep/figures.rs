@@ -113,6 +113,7 @@ pub fn sweep_figure(
         hlines: Vec::new(),
         x_label: Some(super::vary::key_label(&varies[0].key)),
         markers: true,
+        points_only: vec!["x_b".to_owned(), "y_b".to_owned()],
     })
 }
 

@@ -75,6 +75,18 @@ fn an_unwritable_output_path_is_refused_before_any_solve() {
             ],
             "--plot /sys/dplot",
         ),
+        (
+            &[
+                "grid",
+                "--x=-1:0",
+                "--y=-1:0",
+                "--step",
+                "0.5",
+                "--plot",
+                "/sys/gplot",
+            ],
+            "--plot /sys/gplot",
+        ),
         (&["reproduce", "--out", "/proc/out"], "--out /proc/out"),
         (&["plot", "--out", "/sys"], "--out /sys"),
     ];
@@ -312,5 +324,53 @@ fn a_run_records_version_params_hash_and_table_and_reruns_from_its_json() {
         stderr(&o).contains("not a door-opt JSON record"),
         "{}",
         stderr(&o)
+    );
+}
+
+#[test]
+fn a_plain_grid_draws_its_own_maps() {
+    // With torque limits: J where some base is within them, and s.
+    let dir = scratch("grid_plot_tau");
+    let o = door_opt(&[
+        "grid",
+        "--x=-1:-0.8",
+        "--y=-1:-0.8",
+        "--step",
+        "0.1",
+        "--tau-max",
+        "5,5",
+        "--plot",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    for stem in ["grid_cost_map", "grid_torque_scale_map"] {
+        for ext in ["svg", "png"] {
+            let f = dir.join(format!("{stem}.{ext}"));
+            assert!(f.is_file(), "{} missing: {}", f.display(), text(&o));
+        }
+    }
+    assert!(!dir.join("grid_clearance_map.svg").exists());
+    // With a body: J and the clearance, no s without torque limits.
+    let dir = scratch("grid_plot_body");
+    let params = params_path("door-closer-robot.toml");
+    let o = door_opt(&[
+        "--params",
+        params.to_str().unwrap(),
+        "grid",
+        "--x=-0.3:-0.1",
+        "--y=-0.9:-0.7",
+        "--step",
+        "0.1",
+        "--plot",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(dir.join("grid_cost_map.png").is_file(), "{}", text(&o));
+    assert!(dir.join("grid_clearance_map.png").is_file(), "{}", text(&o));
+    assert!(!dir.join("grid_torque_scale_map.png").exists());
+    let svg = std::fs::read_to_string(dir.join("grid_clearance_map.svg")).unwrap();
+    assert!(
+        svg.contains("clearance"),
+        "the clearance map names its quantity"
     );
 }

@@ -123,6 +123,7 @@ pub(crate) fn histories() -> Vec<(String, TimeHistory)> {
         hlines: vec![],
         x_label: None,
         markers: false,
+        points_only: Vec::new(),
     };
     let torque = TimeHistory {
         title: "Joint torques at the optimum".into(),
@@ -139,6 +140,7 @@ pub(crate) fn histories() -> Vec<(String, TimeHistory)> {
         hlines: vec![],
         x_label: None,
         markers: false,
+        points_only: Vec::new(),
     };
     let mut limited = series(
         "‖F‖, F_max = 20 N",
@@ -172,6 +174,7 @@ pub(crate) fn histories() -> Vec<(String, TimeHistory)> {
         }],
         x_label: None,
         markers: false,
+        points_only: Vec::new(),
     };
     vec![
         ("fig4_door_angle".into(), door),

@@ -352,6 +352,7 @@ fn a_case_keeps_one_colour_in_every_panel() {
         hlines: vec![],
         x_label: None,
         markers: false,
+        points_only: Vec::new(),
     };
     let dir = out_dir("cases_history");
     draw_time_history(&h, &dir, "cases").unwrap();
@@ -368,4 +369,28 @@ fn a_case_keeps_one_colour_in_every_panel() {
     assert_eq!(colours.len(), 2, "one colour per case: {colours:?}");
     // One legend, of the cases, under the title.
     assert_eq!(svg.matches("without limit").count(), 1);
+}
+
+#[test]
+fn a_boundary_is_in_the_legend_only_where_the_map_crosses_it() {
+    let mut m = coarse(|_| None);
+    let mut costs: Vec<f64> = m.cost.iter().flatten().flatten().copied().collect();
+    costs.sort_by(f64::total_cmp);
+    let (lo, mid, hi) = (costs[0], costs[costs.len() / 2], costs[costs.len() - 1]);
+    let label = "s = 1 (limits just met)";
+    for (value, name, crosses) in [
+        (mid, "boundary_crossed", true),
+        (0.5 * lo, "boundary_below", false),
+    ] {
+        m.boundary = Some(door::figures::Boundary {
+            value,
+            label: label.to_owned(),
+        });
+        let svg = svg_of(&m, name);
+        assert_eq!(
+            svg.contains(label),
+            crosses,
+            "{name}: boundary at {value}, costs {lo}..{hi}"
+        );
+    }
 }

@@ -235,8 +235,12 @@ impl MapLayout {
         }
         let boundary = match &map.boundary {
             Some(b) => {
-                legend.push((Swatch::Boundary, b.label.clone()));
-                isolines_px(map, scale, g, &[b.value])
+                // Named only where the map crosses it.
+                let lines = isolines_px(map, scale, g, &[b.value]);
+                if lines.iter().any(|l| !l.pieces.is_empty()) {
+                    legend.push((Swatch::Boundary, b.label.clone()));
+                }
+                lines
             }
             None => Vec::new(),
         };
