@@ -6,7 +6,7 @@
 use pyo3::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use door::base::{Options, MAX_STARTS};
+use door::base::{choices, Options};
 use door::dynamics::Base;
 use door::motion::SplineKind;
 use door::params::ParamsFile;
@@ -58,33 +58,42 @@ impl LimitArgs {
                 )))
             }
         };
+        // The rules are the CLI's (door::base::choices); the messages name
+        // the keyword.
         let fmax = match fmax.filter(|f| !f.is_none()) {
             None => None,
-            Some(f) => match number(f) {
-                Some(v) if v.is_finite() && v > 0.0 => Some(v),
-                _ => {
-                    return Err(value_error(format!(
-                        "fmax={}: the force limit must be a positive number of newtons",
-                        repr(f)
-                    )))
+            Some(f) => {
+                let v = number(f).unwrap_or(f64::NAN);
+                if let Some(why) = choices::fmax_problem(v) {
+                    return Err(value_error(format!("fmax={}: {why}", repr(f))));
                 }
-            },
+                Some(v)
+            }
         };
         let need_tau = "need two positive numbers (A, B) [N m], e.g. tau_max=(1.8, 3.5)";
         let tau_max = match tau_max.filter(|t| !t.is_none()) {
             None => None,
             Some(t) => {
-                let [a, b] = pair("tau_max", t, need_tau)?;
-                if !(a.is_finite() && a > 0.0 && b.is_finite() && b > 0.0) {
-                    return Err(value_error(format!("tau_max={}: {need_tau}", repr(t))));
+                let ab = pair("tau_max", t, need_tau)?;
+                if let Some(why) = choices::torque_max_problem(ab) {
+                    return Err(value_error(format!(
+                        "tau_max={}: {need_tau}; {why}, each in {}",
+                        repr(t),
+                        choices::torque_max_range()
+                    )));
                 }
-                Some([a, b])
+                Some(ab)
             }
         };
         let heading = match heading.filter(|h| !h.is_none()) {
             None => None,
             Some(h) => match (number(h), h.extract::<String>()) {
-                (Some(v), _) if v.is_finite() => Some(Heading::Angle(v)),
+                (Some(v), _) => match choices::heading_problem(v) {
+                    None => Some(Heading::Angle(v)),
+                    Some(why) => {
+                        return Err(value_error(format!("heading={}: {why}", repr(h))));
+                    }
+                },
                 (_, Ok(s)) if s.trim() == "any" => Some(Heading::Any),
                 _ => {
                     return Err(value_error(format!(
@@ -96,15 +105,13 @@ impl LimitArgs {
         };
         let starts = match starts.filter(|s| !s.is_none()) {
             None => None,
-            Some(s) => match whole(s) {
-                Some(n) if (1..=MAX_STARTS as i64).contains(&n) => Some(n as usize),
-                _ => {
-                    return Err(value_error(format!(
-                        "starts={}: need a whole number from 1 to {MAX_STARTS}",
-                        repr(s)
-                    )))
+            Some(s) => {
+                let n = whole(s).unwrap_or(0);
+                if let Some(why) = choices::starts_problem(n) {
+                    return Err(value_error(format!("starts={}: {why}", repr(s))));
                 }
-            },
+                Some(n as usize)
+            }
         };
         Ok(LimitArgs {
             spline,

@@ -10,6 +10,7 @@
 //! an active set of one: a solve that passes it is redone within it.
 
 mod check;
+pub mod choices;
 mod feasibility;
 pub mod history;
 mod json;
