@@ -23,7 +23,9 @@ use crate::dynamics::generated::GeneratedModel;
 use crate::dynamics::handwritten::Handwritten;
 use crate::dynamics::reach::Reachability;
 use crate::motion::{SplineKind, Trajectory};
-use crate::search::{fine_spec, refine, solve_grid, GridOptions, GridResult, GridSpec};
+use crate::search::{
+    coarse_to_fine, fine_around, refine, solve_grid, GridOptions, GridResult, GridSpec,
+};
 use crate::search::{RefineOptions, Refined};
 use crate::singular::{singular_report, SingularReport};
 
@@ -81,35 +83,8 @@ impl Search {
 
 fn search<D: Dynamics>(opt: &BaseSolver<'_, D>, with_refine: bool) -> Search {
     let go = GridOptions::default();
-    let coarse = solve_grid(opt, &COARSE, &go, None).expect("valid coarse grid");
-    let mut fine = coarse.best().map(|b| {
-        solve_grid(
-            opt,
-            &fine_spec(b.base(), FINE_HALF_WIDTH, FINE_STEP),
-            &go,
-            None,
-        )
-        .expect("valid fine grid")
-    });
-    // A fine optimum on the window's edge may not be the optimum: move the
-    // window onto it (a few times at most) until it lies inside.
-    for _ in 0..4 {
-        let Some(g) = &fine else { break };
-        let Some(b) = g.best() else { break };
-        let on_edge = [
-            b.x - g.spec.x.0,
-            g.spec.x.1 - b.x,
-            b.y - g.spec.y.0,
-            g.spec.y.1 - b.y,
-        ]
-        .iter()
-        .any(|d| *d < 0.5 * FINE_STEP);
-        if !on_edge {
-            break;
-        }
-        let next = fine_spec(b.base(), FINE_HALF_WIDTH, FINE_STEP);
-        fine = Some(solve_grid(opt, &next, &go, None).expect("valid fine grid"));
-    }
+    let (coarse, fine) = coarse_to_fine(opt, &COARSE, FINE_STEP, FINE_HALF_WIDTH, &go, None)
+        .expect("valid coarse and fine grids");
     let refined = match (with_refine, fine.as_ref().and_then(|f| f.best())) {
         (true, Some(b)) => refine(opt, b, &RefineOptions::default()).ok(),
         _ => None,
@@ -147,9 +122,7 @@ fn search_limited<D: Dynamics>(opt: &BaseSolver<'_, D>, fmax: f64) -> ForceLimit
     let go = GridOptions::default();
     let coarse = solve_grid(opt, &COARSE, &go, None).expect("valid coarse grid");
     let around = |g: Option<&GridResult>, half: f64, step: f64| {
-        g.and_then(|g| g.best()).map(|b| {
-            solve_grid(opt, &fine_spec(b.base(), half, step), &go, None).expect("valid grid")
-        })
+        g.and_then(|g| fine_around(opt, g, half, step, &go, None).expect("valid grid"))
     };
     let medium = around(Some(&coarse), COARSE.step / 2.0, FMAX_MEDIUM_STEP);
     let fine = around(medium.as_ref(), FMAX_FINE_HALF_WIDTH, FINE_STEP);

@@ -18,9 +18,44 @@ pub fn fine_spec(center: Base, half_width: f64, step: f64) -> GridSpec {
     }
 }
 
+/// Moves of the fine window onto its own optimum at most (see
+/// [`coarse_to_fine`]).
+pub const FOLLOW_MOVES: usize = 4;
+
+/// The fine grid of step `step` over ± `half_width` around `g`'s best
+/// point; None when `g` has no `ok` point.
+pub fn fine_around<D: Dynamics>(
+    opt: &BaseSolver<'_, D>,
+    g: &GridResult,
+    half_width: f64,
+    step: f64,
+    gopts: &GridOptions,
+    progress: Option<Progress<'_>>,
+) -> Result<Option<GridResult>, GridError> {
+    g.best()
+        .map(|b| solve_grid(opt, &fine_spec(b.base(), half_width, step), gopts, progress))
+        .transpose()
+}
+
+/// Whether `g`'s best point lies within half a step of its window's edge,
+/// where the optimum may lie outside the window.
+pub fn best_on_edge(g: &GridResult) -> bool {
+    let Some(b) = g.best() else { return false };
+    [
+        b.x - g.spec.x.0,
+        g.spec.x.1 - b.x,
+        b.y - g.spec.y.0,
+        g.spec.y.1 - b.y,
+    ]
+    .iter()
+    .any(|d| *d < 0.5 * g.spec.step)
+}
+
 /// The paper's search: a coarse grid, then a fine grid of step `fine_step`
 /// over ± `half_width` (e.g. one coarse step) around the coarse optimum.
-/// The fine grid is None when no coarse point is `ok`.
+/// A fine optimum on the window's edge may not be the optimum, so the
+/// window moves onto it (up to [`FOLLOW_MOVES`] times) until it lies
+/// inside. The fine grid is None when no coarse point is `ok`.
 pub fn coarse_to_fine<D: Dynamics>(
     opt: &BaseSolver<'_, D>,
     coarse: &GridSpec,
@@ -30,14 +65,14 @@ pub fn coarse_to_fine<D: Dynamics>(
     progress: Option<Progress<'_>>,
 ) -> Result<(GridResult, Option<GridResult>), GridError> {
     let c = solve_grid(opt, coarse, gopts, progress)?;
-    let fine = match c.best() {
-        Some(b) => Some(solve_grid(
-            opt,
-            &fine_spec(b.base(), half_width, fine_step),
-            gopts,
-            progress,
-        )?),
-        None => None,
-    };
+    let mut fine = fine_around(opt, &c, half_width, fine_step, gopts, progress)?;
+    for _ in 0..FOLLOW_MOVES {
+        match &fine {
+            Some(g) if best_on_edge(g) => {
+                fine = fine_around(opt, g, half_width, fine_step, gopts, progress)?;
+            }
+            _ => break,
+        }
+    }
     Ok((c, fine))
 }

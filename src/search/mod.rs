@@ -7,7 +7,7 @@ pub mod grid;
 pub mod json;
 pub mod refine;
 
-pub use coarse_to_fine::{coarse_to_fine, fine_spec};
+pub use coarse_to_fine::{best_on_edge, coarse_to_fine, fine_around, fine_spec, FOLLOW_MOVES};
 pub use grid::{
     solve_grid, solve_grid_continued, solve_row_range, solve_rows, solve_rows_watched, GridBest,
     GridError, GridOptions, GridResult, GridSpec, GridSummary, Watch, LARGE_GRID,
