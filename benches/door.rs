@@ -132,7 +132,7 @@ fn at_optimum<D: Dynamics>(d: &D, p: &ParamsFile) -> AtOptimum {
     };
     let mut y = vec![0.0; free.dim()];
     let mut s = vec![0.0; coords.n_knots + 1];
-    coords.to_y(&rep.x, &mut y, &mut s);
+    coords.to_y(&rep.coords, &mut y, &mut s);
     AtOptimum {
         maps,
         y,

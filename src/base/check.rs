@@ -450,7 +450,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
                 maps: &maps,
                 ..*setup
             };
-            let x = rep.x.clone();
+            let x = rep.coords.clone();
             let before = rep;
             rep = self.solve_from(base, &regraded, feas, cold, Some(&x), solver);
             // The counts are of all the rounds.

@@ -19,7 +19,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         if !std::ptr::eq(me, self) {
             return me.base_partials(base, report);
         }
-        if report.x.len() != self.free.dim() {
+        if report.coords.len() != self.free.dim() {
             return None;
         }
         // The rule J was solved over: the report's graded one, if any.
@@ -39,7 +39,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         };
         let mut y = vec![0.0; self.free.dim()];
         let mut s = vec![0.0; coords.n_knots + 1];
-        coords.to_y(&report.x, &mut y, &mut s);
+        coords.to_y(&report.coords, &mut y, &mut s);
         Cost {
             kernel: self.dynamics(),
             base,

@@ -70,10 +70,10 @@ impl<D: Dynamics> BaseSolver<'_, D> {
             .filter(|phi| phi.len() == self.map.n_params())
             .map(|phi| self.coordinates_of(phi));
         let Some(y) = parent else {
-            return self.solve_at(base, left.map(|r| r.x.as_slice()));
+            return self.solve_at(base, left.map(|r| r.coords.as_slice()));
         };
         if !self.multi_start() {
-            let warm = left.map(|r| r.x.as_slice());
+            let warm = left.map(|r| r.coords.as_slice());
             return self.solve_at_with(base, Start::From { cold: &y, warm });
         }
         let own = left.map(|r| self.coordinates_of(&r.phi));

@@ -241,7 +241,7 @@ impl<'a> Watch<'a> {
 /// A solved point's motion (`report.x`), to warm-start another solve.
 fn solution(p: &BaseResult) -> Option<&[f64]> {
     match p.status.is_ok() {
-        true => p.report.as_ref().map(|rep| rep.x.as_slice()),
+        true => p.report.as_ref().map(|rep| rep.coords.as_slice()),
         false => None,
     }
 }

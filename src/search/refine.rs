@@ -109,7 +109,7 @@ impl<D: Dynamics> Objective for Placement<'_, '_, D> {
             _ => return None,
         }
         self.solves += 1;
-        let warm = self.current.report.as_ref().map(|r| r.x.as_slice());
+        let warm = self.current.report.as_ref().map(|r| r.coords.as_slice());
         let r = self.opt.solve_at(b, warm);
         let cost = r.cost.filter(|_| r.status.is_ok())?;
         let (_, grad) = self.opt.base_partials(b, r.report.as_ref()?)?;

@@ -88,7 +88,7 @@ pub fn solve<K: Kernel>(
     let report = |x: Vec<f64>, cost: Option<f64>, stop, it, evals, gn| SolveReport {
         cost,
         phi: phi_of(&x),
-        x,
+        coords: x,
         iterations: it,
         cost_evals: evals,
         grad_evals: evals,

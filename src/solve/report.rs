@@ -76,7 +76,7 @@ pub struct SolveReport {
     pub phi: Vec<f64>,
     /// The solver coordinates (for warm starts at a neighbouring base).
     #[serde(skip)]
-    pub x: Vec<f64>,
+    pub coords: Vec<f64>,
     pub iterations: u64,
     /// Cost and gradient evaluations by the solver (one pass gives both).
     pub cost_evals: u64,

@@ -50,7 +50,7 @@ fn the_multi_start_solve_keeps_the_best_local_minimum() {
         );
         // The kept motion is a minimum: solved again from itself, J does
         // not fall.
-        let again = opt.solve_at_from(base, &r.report.as_ref().unwrap().x);
+        let again = opt.solve_at_from(base, &r.report.as_ref().unwrap().coords);
         let ja = again.cost.unwrap();
         assert!(
             ja >= best * (1.0 - 1e-7),

@@ -98,7 +98,7 @@ fn active_upper_bound_is_respected_and_kkt_holds() {
     };
     let mut y = vec![0.0; sub.dim()];
     let mut s = vec![0.0; 4];
-    coords.to_y(&rep.x, &mut y, &mut s);
+    coords.to_y(&rep.coords, &mut y, &mut s);
     let cost = Cost {
         kernel: &toy,
         base: [0.0, 0.0],

@@ -41,7 +41,7 @@ fn cost_converges_to_1e_minus_9_regular_and_near_s() {
         };
         let mut y = vec![0.0; sub.dim()];
         let mut sm = vec![0.0; 4];
-        coords.to_y(&rep.x, &mut y, &mut sm);
+        coords.to_y(&rep.coords, &mut y, &mut sm);
         let window = opt.reachability().phi_window(&base);
         let j = |rule: &Rule| {
             let maps = NodeMaps::new(map, &sub, rule);
