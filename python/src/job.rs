@@ -24,13 +24,12 @@ use door::dynamics::evaluator::Evaluator;
 use door::dynamics::{Dynamics, Kernel};
 use door::params::Source;
 use door::search::{
-    grid_json, refine, solve_rows_watched, GridError, GridOptions, GridSpec, GridSummary,
-    RefineOptions, Refined, Watch, LARGE_GRID,
+    grid_json, solve_rows_watched, GridError, GridOptions, GridSpec, GridSummary, Watch, LARGE_GRID,
 };
 use door::sweep::vary::{scenarios, InertiaScale, MAX_VALUES};
 use door::sweep::{
-    nominal_index, refine_robust_sweep, sweep_rows, Robust, RobustKind, RobustRefined, Scenario,
-    ScenarioJson, SweepJson, Vary,
+    nominal_index, refine_each, refine_robust_from, sweep_rows, Robust, RobustKind, RobustRefined,
+    Scenario, ScenarioJson, SweepJson, Vary,
 };
 
 use crate::args::{number, numbers, repr};
@@ -521,26 +520,16 @@ pub fn finish<D: Dynamics>(
         wanted.extend((0..solvers.len()).map(|s| (s, k)));
     }
     let solved = lookup(l, solvers, memory, &wanted, watch)?;
-    let refined: Vec<Option<Refined>> = bests
+    let at_best: Vec<Option<&BaseResult>> = bests
         .iter()
         .enumerate()
-        .map(|(s, b)| match (l.job.refine, b) {
-            (true, Some(k)) => {
-                refine(&solvers[s], &solved[&(s, *k)], &RefineOptions::default()).ok()
-            }
-            _ => None,
-        })
+        .map(|(s, b)| b.filter(|_| l.job.refine).map(|k| &solved[&(s, k)]))
         .collect();
+    let refined = refine_each(solvers, &at_best);
     let robust_refined: Option<RobustRefined> = match (&robust, robust_at) {
         (Some(r), Some(k)) => {
-            let warms: Vec<Option<Vec<f64>>> = (0..solvers.len())
-                .map(|s| solved[&(s, k)].report.as_ref().map(|rep| rep.phi.clone()))
-                .collect();
-            let optima: Vec<Option<f64>> = refined
-                .iter()
-                .map(|rf| rf.as_ref().map(|rf| rf.cost))
-                .collect();
-            refine_robust_sweep(solvers, r, &optima, &warms, l.spec.step)
+            let at: Vec<&BaseResult> = (0..solvers.len()).map(|s| &solved[&(s, k)]).collect();
+            refine_robust_from(solvers, r, &refined, &at, l.spec.step)
         }
         _ => None,
     };

@@ -10,11 +10,11 @@ use serde_json::{json, Value};
 use door::base::{BaseResult, BaseSolver, PointStatus};
 use door::dynamics::{Base, Dynamics};
 use door::figures::FigureSet;
-use door::search::{refine, GridSpec, GridSummary, RefineOptions, Refined, LARGE_GRID};
+use door::search::{GridSpec, GridSummary, Refined, LARGE_GRID};
 use door::sweep::figures::{robust_map, sweep_figure};
 use door::sweep::{
-    load_scenarios, nominal_index, refine_robust_sweep, sweep_grid, Robust, RobustKind, Scenario,
-    ScenarioGrid, ScenarioJson, SweepJson, Vary,
+    load_scenarios, nominal_index, optimize_continued, refine_each, refine_robust_from, sweep_grid,
+    Robust, RobustKind, Scenario, ScenarioGrid, ScenarioJson, SweepJson, Vary,
 };
 
 use super::args::{Common, GridArgs, OptimizeArgs, SolveArgs, VaryArgs};
@@ -156,24 +156,14 @@ pub fn grid(c: &Common, a: &GridArgs, spec: GridSpec, n: usize) -> CmdResult {
         let start = Instant::now();
         let grids = sweep_grid(&solvers, &sw.scenarios, &spec, Some(&tick)).map_err(usage)?;
         bar.finish_and_clear();
-        let refined: Vec<Option<Refined>> = grids
-            .iter()
-            .zip(&solvers)
-            .map(|(g, opt)| match (a.refine, g.grid.best()) {
-                (true, Some(b)) => refine(opt, b, &RefineOptions::default()).ok(),
-                _ => None,
-            })
-            .collect();
+        let bests: Vec<Option<&BaseResult>> =
+            grids.iter().map(|g| g.grid.best().filter(|_| a.refine)).collect();
+        let refined = refine_each(&solvers, &bests);
         let rob = robust.map(|k| Robust::new(k, &grids));
         let rob_refined = match (&rob, a.refine) {
             (Some(r), true) => r.best.and_then(|k| {
-                let warms: Vec<Option<Vec<f64>>> = grids
-                    .iter()
-                    .map(|g| g.grid.points[k].report.as_ref().map(|rep| rep.phi.clone()))
-                    .collect();
-                let optima: Vec<Option<f64>> =
-                    refined.iter().map(|rf| rf.as_ref().map(|rf| rf.cost)).collect();
-                refine_robust_sweep(&solvers, r, &optima, &warms, spec.step)
+                let at: Vec<&BaseResult> = grids.iter().map(|g| &g.grid.points[k]).collect();
+                refine_robust_from(&solvers, r, &refined, &at, spec.step)
             }),
             _ => None,
         };
@@ -483,16 +473,7 @@ pub fn optimize(c: &Common, a: &OptimizeArgs, base: Base) -> CmdResult {
     door::with_evaluators!(sw.setups.iter().map(|s| &s.evaluator), models => {
         let solvers = solvers(&models, &sw.setups);
         let start = Instant::now();
-        let mut results: Vec<BaseResult> = Vec::with_capacity(solvers.len());
-        for (opt, sc) in solvers.iter().zip(&sw.scenarios) {
-            let parent: Option<&[f64]> = sc
-                .parent
-                .filter(|&p| solvers[p].task() == opt.task())
-                .and_then(|p| results[p].report.as_ref().filter(|_| results[p].status.is_ok()))
-                .map(|rep| rep.phi.as_slice());
-            let r = opt.solve_at_continued(base, parent, None);
-            results.push(r);
-        }
+        let results = optimize_continued(&solvers, &sw.scenarios, base);
         let elapsed = start.elapsed().as_secs_f64();
         if a.json {
             let mut v = sw.nominal.run_json();

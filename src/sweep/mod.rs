@@ -11,7 +11,10 @@ pub mod run;
 pub mod vary;
 
 pub use json::{ScenarioJson, SweepJson};
-pub use refine::{refine_robust, refine_robust_sweep, RobustRefined};
+pub use refine::{
+    optimize_continued, refine_each, refine_robust, refine_robust_from, refine_robust_sweep,
+    RobustRefined,
+};
 pub use robust::{Robust, RobustKind, RobustPoint};
 pub use run::{
     load_scenarios, nominal_index, scenario_solvers, sweep_grid, sweep_rows, ScenarioGrid,

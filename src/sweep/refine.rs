@@ -9,10 +9,12 @@ use argmin::solver::neldermead::NelderMead;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::base::BaseSolver;
+use crate::base::{BaseResult, BaseSolver};
 use crate::dynamics::{Base, Dynamics};
+use crate::search::{refine, RefineOptions, Refined};
 
 use super::robust::RobustKind;
+use super::vary::Scenario;
 
 /// Stop when the simplex's scores spread less than this (scores are J or
 /// J/J*, of order 1 to 100), or after this many iterations.
@@ -135,4 +137,65 @@ pub fn refine_robust_sweep<D: Dynamics>(
         .map(|(o, rf)| rf.or(*o))
         .collect();
     refine_robust(solvers, robust.kind, &optima?, [p.x, p.y], warms, step)
+}
+
+/// Every scenario refined from its own grid best (`bests[s]`), as
+/// `grid --vary --refine` and the Python sweep report them; None where a
+/// scenario has no best or its refinement fails.
+pub fn refine_each<D: Dynamics>(
+    solvers: &[BaseSolver<'_, D>],
+    bests: &[Option<&BaseResult>],
+) -> Vec<Option<Refined>> {
+    solvers
+        .iter()
+        .zip(bests)
+        .map(|(opt, b)| b.and_then(|b| refine(opt, b, &RefineOptions::default()).ok()))
+        .collect()
+}
+
+/// [`refine_robust_sweep`] from each scenario's result at the robust grid
+/// point (`at_robust[s]`, whose motion warm-starts it) and the scenarios'
+/// refined optima.
+pub fn refine_robust_from<D: Dynamics>(
+    solvers: &[BaseSolver<'_, D>],
+    robust: &super::Robust,
+    refined: &[Option<Refined>],
+    at_robust: &[&BaseResult],
+    step: f64,
+) -> Option<RobustRefined> {
+    let warms: Vec<Option<Vec<f64>>> = at_robust
+        .iter()
+        .map(|r| r.report.as_ref().map(|rep| rep.phi.clone()))
+        .collect();
+    let optima: Vec<Option<f64>> = refined
+        .iter()
+        .map(|rf| rf.as_ref().map(|rf| rf.cost))
+        .collect();
+    refine_robust_sweep(solvers, robust, &optima, &warms, step)
+}
+
+/// The motion at one base in every scenario, each continued from its
+/// parent scenario's (when that solved ok on the same task), as `optimize
+/// --vary` reports them.
+pub fn optimize_continued<D: Dynamics>(
+    solvers: &[BaseSolver<'_, D>],
+    scenarios: &[Scenario],
+    base: Base,
+) -> Vec<BaseResult> {
+    let mut results: Vec<BaseResult> = Vec::with_capacity(solvers.len());
+    for (opt, sc) in solvers.iter().zip(scenarios) {
+        let parent: Option<&[f64]> = sc
+            .parent
+            .filter(|&p| solvers[p].task() == opt.task())
+            .and_then(|p| {
+                results[p]
+                    .report
+                    .as_ref()
+                    .filter(|_| results[p].status.is_ok())
+            })
+            .map(|rep| rep.phi.as_slice());
+        let r = opt.solve_at_continued(base, parent, None);
+        results.push(r);
+    }
+    results
 }
