@@ -5,6 +5,7 @@
 //! so a typo never silently falls back to a default; [`validate`] then
 //! checks every range. Every error names the file and the field.
 
+pub mod arm;
 mod error;
 mod ranges;
 mod record;
@@ -14,6 +15,7 @@ mod validate;
 
 use std::path::Path;
 
+pub use arm::{Arm, Grasp, Link};
 pub use error::ParamsError;
 pub use ranges::{num, range_of, Range, RANGES};
 pub use record::{sha256, RESOLVED_KEY};
@@ -444,6 +446,16 @@ pub fn load(path: &Path) -> Result<ParamsFile, ParamsError> {
 pub fn parse(text: &str, path: &Path) -> Result<ParamsFile, ParamsError> {
     let raw = schema::read(text).map_err(|e| e.at(path))?;
     validate::validate(raw).map_err(|e| e.at(path))
+}
+
+/// Reads the arm of params text in either form (`[[arm.link]]` or the
+/// paper's keys), for any N ≥ 2 and either grasp: what the generator and
+/// the N-link baseline take. The rest of the file must be well formed too,
+/// but only [`parse`] checks it in full, and [`parse`] refuses the arms the
+/// runtime does not solve ([`Arm::unsupported`]).
+pub fn parse_arm(text: &str, path: &Path) -> Result<Arm, ParamsError> {
+    let raw = schema::read(text).map_err(|e| e.at(path))?;
+    arm::read(&raw.arm).map_err(|e| e.at(path))
 }
 
 /// One `--set section.key=value` over a params file (a number, or a

@@ -36,14 +36,33 @@ pub(crate) struct Room {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct Arm {
-    pub l1: f64,
-    pub l2: f64,
-    pub m1: f64,
-    pub m2: f64,
-    pub c1: f64,
-    pub c2: f64,
-    pub i1: f64,
-    pub i2: f64,
+    // The paper's two-link form; each is required unless the file gives
+    // the arm as `[[arm.link]]` tables instead (crate::arm checks which).
+    #[serde(default)]
+    pub l1: Option<f64>,
+    #[serde(default)]
+    pub l2: Option<f64>,
+    #[serde(default)]
+    pub m1: Option<f64>,
+    #[serde(default)]
+    pub m2: Option<f64>,
+    #[serde(default)]
+    pub c1: Option<f64>,
+    #[serde(default)]
+    pub c2: Option<f64>,
+    #[serde(default)]
+    pub i1: Option<f64>,
+    #[serde(default)]
+    pub i2: Option<f64>,
+    /// `[[arm.link]]`: the N-link form, one table per link from the base.
+    #[serde(default)]
+    pub link: Option<Vec<Link>>,
+    /// `"hinge"` (the paper's, the default) or `"rigid"`.
+    #[serde(default)]
+    pub grasp: Option<String>,
+    /// The rigid grasp's angle from the leaf to the last link [rad].
+    #[serde(default)]
+    pub grasp_angle: Option<f64>,
     #[serde(default)]
     pub torque_max: Option<[f64; 2]>,
     #[serde(default)]
@@ -56,6 +75,22 @@ pub(crate) struct Arm {
     pub hand_length: Option<f64>,
     #[serde(default)]
     pub elbow: Option<String>,
+}
+
+/// One `[[arm.link]]` table.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct Link {
+    pub length: f64,
+    pub mass: f64,
+    pub com: f64,
+    pub inertia: f64,
+    #[serde(default)]
+    pub joint_min: Option<f64>,
+    #[serde(default)]
+    pub joint_max: Option<f64>,
+    #[serde(default)]
+    pub torque_max: Option<f64>,
 }
 
 #[derive(Deserialize)]

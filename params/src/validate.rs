@@ -20,17 +20,31 @@ pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
             ));
         }
     }
+    // The arm in either form; the runtime solves the two-link hinge arm,
+    // which the `[[arm.link]]` form then gives as the paper's keys.
+    let mut raw = raw;
+    let arm = crate::arm::read(&raw.arm)?;
+    if let Some(why) = arm.unsupported() {
+        let (field, value) = if arm.link_form {
+            ("arm.link", format!("{} links", arm.n()))
+        } else {
+            ("arm.grasp", format!("{:?}", arm.grasp.name()))
+        };
+        return Err(Fault::value(field, value, why));
+    }
+    crate::arm::as_paper_form(&mut raw.arm, &arm);
     let (a, d) = (&raw.arm, &raw.door);
     let c = &d.closer;
+    let given = |v: Option<f64>| v.expect("crate::arm::read checked the paper's keys");
     let file_values: [f64; N_PARAMS - 1] = [
-        a.l1,
-        a.l2,
-        a.m1,
-        a.m2,
-        a.c1,
-        a.c2,
-        a.i1,
-        a.i2,
+        given(a.l1),
+        given(a.l2),
+        given(a.m1),
+        given(a.m2),
+        given(a.c1),
+        given(a.c2),
+        given(a.i1),
+        given(a.i2),
         d.l3,
         d.mass,
         d.com,
