@@ -33,8 +33,17 @@ fn variant(module: &str) -> proc_macro2::Ident {
 }
 
 /// `lib.rs`: `folded` are the params-file models in order, then `generic`.
-pub fn lib(folded: &[&Module], generic: &Module) -> String {
+/// `nlinks` are the N-link arms' modules (issue 22), listed after them.
+pub fn lib(folded: &[&Module], generic: &Module, nlinks: &[String]) -> String {
     let all: Vec<&Module> = folded.iter().copied().chain([generic]).collect();
+    let nlink_mods = nlinks.iter().map(|name| {
+        let ident = format_ident!("{}", name);
+        let doc = format!(
+            " The {}-link planar arm, every parameter at run time (issue 22).",
+            name.trim_start_matches("nlink")
+        );
+        quote!(#[doc = #doc] #[rustfmt::skip] pub mod #ident;)
+    });
     let mods = all.iter().map(|m| {
         let name = format_ident!("{}", m.name);
         let doc = match &m.source {
@@ -83,6 +92,7 @@ pub fn lib(folded: &[&Module], generic: &Module) -> String {
         #[rustfmt::skip]
         pub mod math;
         #(#mods)*
+        #(#nlink_mods)*
 
         /// Every mechanism parameter as "section.key", in the order of the
         /// `values` arrays below.

@@ -66,6 +66,8 @@ pub struct Output {
     /// (file name inside `generated/src`, contents), sorted by name.
     pub files: Vec<(String, String)>,
     pub opcounts: Vec<OpRow>,
+    /// The N-link modules' derivation times (module, time), for the log.
+    pub timings: Vec<(String, std::time::Duration)>,
 }
 
 /// The workspace root (parent of this crate).
@@ -121,7 +123,10 @@ pub fn load_all(paths: &[PathBuf]) -> Result<Vec<Input>, GenerateError> {
             .unwrap_or_else(|| path.clone())
             .display()
             .to_string();
-        let problem = if RESERVED.contains(&name.as_str()) {
+        let nlink = name
+            .strip_prefix("nlink")
+            .is_some_and(|rest| rest.parse::<usize>().is_ok());
+        let problem = if RESERVED.contains(&name.as_str()) || nlink {
             Some("is reserved for a generated module".to_owned())
         } else if !names.insert(name.clone()) {
             Some("is already the name of another params file".to_owned())
@@ -175,11 +180,32 @@ pub fn generate(inputs: &[Input]) -> Output {
             });
         }
     }
+    // The N-link arms (issue 22): every parameter at run time, so they do
+    // not depend on the params files.
+    let mut nlinks = Vec::new();
+    let mut timings = Vec::new();
+    for n in crate::nlink::SIZES {
+        let m = crate::nlink::build(n);
+        files.push((
+            format!("{}.rs", crate::nlink::module_name(n)),
+            crate::nlink::module_text(&m),
+        ));
+        opcounts.extend(crate::nlink::opcounts(&m));
+        timings.push((crate::nlink::module_name(n), m.derive_time));
+        nlinks.push(crate::nlink::module_name(n));
+    }
     let folded: Vec<&Module> = models.iter().collect();
-    files.push(("lib.rs".to_owned(), emit_crate::lib(&folded, &generic)));
+    files.push((
+        "lib.rs".to_owned(),
+        emit_crate::lib(&folded, &generic, &nlinks),
+    ));
     files.push(("math.rs".to_owned(), emit_crate::math()));
     files.sort();
-    Output { files, opcounts }
+    Output {
+        files,
+        opcounts,
+        timings,
+    }
 }
 
 /// The default run: every params file of the workspace.
@@ -210,6 +236,7 @@ pub fn opcounts_markdown(rows: &[OpRow]) -> String {
          min/max/signum are not counted. Regenerate with `{REGENERATE}`.\n"
     );
     let mut module = "";
+    nlink_summary(&mut s, rows);
     for r in rows {
         if r.module != module {
             module = &r.module;
@@ -232,4 +259,45 @@ pub fn opcounts_markdown(rows: &[OpRow]) -> String {
         );
     }
     s
+}
+
+/// The N-link arms' inverse dynamics, closed form against unrolled
+/// recursion, after CSE (all four kinds of operation summed).
+fn nlink_summary(s: &mut String, rows: &[OpRow]) {
+    let total = |c: &OpCounts| c.adds + c.muls + c.divs + c.transcendental;
+    let find = |module: &str, function: &str| {
+        rows.iter()
+            .find(|r| r.module == module && r.function == function)
+            .map(|r| r.after)
+    };
+    let sizes = crate::nlink::SIZES;
+    if find(&crate::nlink::module_name(sizes[0]), "mass_matrix").is_none() {
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "\n## N-link arms (issue 22): closed form against recursion\n\n\
+         `generated::nlink{{N}}`, every parameter at run time. Operations after CSE \
+         (adds + muls + divs + transcendental). `inverse_dynamics` is Mθ̈ + h from the \
+         Lagrangian closed forms; `inverse_dynamics_rnea` the same τ by the recursive \
+         Newton–Euler algorithm, unrolled. The generator's run time is measured, so it is \
+         not in this generated file: see `docs/nlink.md`.\n\n\
+         | N | `mass_matrix` | `bias` | `jacobian` | `inverse_dynamics` (closed) | \
+         `inverse_dynamics_rnea` | `min_norm_torque` |\n\
+         |---:|---:|---:|---:|---:|---:|---:|"
+    );
+    for n in sizes {
+        let m = crate::nlink::module_name(n);
+        let cell = |f: &str| find(&m, f).map_or("—".to_owned(), |c| count(total(&c)));
+        let _ = writeln!(
+            s,
+            "| {n} | {} | {} | {} | {} | {} | {} |",
+            cell("mass_matrix"),
+            cell("bias"),
+            cell("jacobian"),
+            cell("inverse_dynamics"),
+            cell("inverse_dynamics_rnea"),
+            cell("min_norm_torque"),
+        );
+    }
 }

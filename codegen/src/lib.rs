@@ -25,6 +25,7 @@ pub mod generate;
 pub mod kernel;
 pub mod layout;
 pub mod module;
+pub mod nlink;
 pub mod poly;
 pub mod simplify;
 pub mod stages;

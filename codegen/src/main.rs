@@ -65,7 +65,9 @@ fn run(opts: &Options) -> Result<(), Failure> {
     };
     let inputs =
         generate::load_all(&paths).map_err(|e: GenerateError| Failure::Input(e.to_string()))?;
+    let start = std::time::Instant::now();
     let output = generate::generate(&inputs);
+    let elapsed = start.elapsed();
     let table = generate::opcounts_markdown(&output.opcounts);
     print!("{table}");
 
@@ -79,6 +81,16 @@ fn run(opts: &Options) -> Result<(), Failure> {
     writes.push((opts.opcounts.clone(), table.as_str()));
     write_all(&writes).map_err(Failure::Write)?;
     remove_stale(&opts.out, &output.files).map_err(Failure::Write)?;
+    for (module, t) in &output.timings {
+        eprintln!(
+            "codegen: {module} derived and folded in {:.1} ms",
+            t.as_secs_f64() * 1e3
+        );
+    }
+    eprintln!(
+        "codegen: generated everything in {:.2} s",
+        elapsed.as_secs_f64()
+    );
     eprintln!(
         "codegen: wrote {} files to {}",
         output.files.len(),

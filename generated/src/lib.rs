@@ -28,6 +28,18 @@ pub mod paper;
 #[rustfmt::skip]
 pub mod generic;
 
+/// The 2-link planar arm, every parameter at run time (issue 22).
+#[rustfmt::skip]
+pub mod nlink2;
+
+/// The 3-link planar arm, every parameter at run time (issue 22).
+#[rustfmt::skip]
+pub mod nlink3;
+
+/// The 4-link planar arm, every parameter at run time (issue 22).
+#[rustfmt::skip]
+pub mod nlink4;
+
 /// Every mechanism parameter as "section.key", in the order of the
 /// `values` arrays below.
 pub const KEYS: [&str; 19] = [
