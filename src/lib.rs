@@ -19,6 +19,7 @@ pub mod geometry;
 pub mod io;
 pub mod limits;
 pub mod motion;
+pub mod nlink;
 pub mod numerics;
 pub mod reproduce;
 pub mod search;

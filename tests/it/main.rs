@@ -36,6 +36,7 @@ mod golden_docs;
 mod handwritten_baseline;
 mod kronrod;
 mod multi_start;
+mod nlink_dynamics;
 mod nlink_params;
 mod optim_constraint;
 mod optim_gradient;
