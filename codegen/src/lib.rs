@@ -79,3 +79,30 @@ pub fn generate(
     }
     Ok(out)
 }
+
+/// Derives the N-link evaluators (`door_codegen::nlink`) of the arm of the
+/// params file at `params`, in either form and for any N ≥ 2, and writes
+/// them as one file `<out_dir>/<name>.rs` for `include!`, with the file's
+/// values as `PARAMS` and `HINGE_INERTIA`. Returns the path written.
+pub fn generate_arm(
+    params: impl AsRef<Path>,
+    out_dir: impl AsRef<Path>,
+) -> Result<PathBuf, GenerateError> {
+    let path = params.as_ref();
+    let file = door_params::load_arm(path)?;
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().replace('-', "_"))
+        .unwrap_or_default();
+    let name = file.name.clone().unwrap_or(stem);
+    let m = nlink::build(file.arm.n());
+    let text = nlink::standalone_text(&m, &file, &path.display().to_string());
+    let out = out_dir.as_ref().join(format!("{name}.rs"));
+    if std::fs::read_to_string(&out).ok().as_deref() != Some(text.as_str()) {
+        std::fs::write(&out, text).map_err(|reason| GenerateError::Write {
+            path: out.clone(),
+            reason,
+        })?;
+    }
+    Ok(out)
+}

@@ -28,6 +28,16 @@ fn math_items() -> String {
         .join("\n")
 }
 
+/// The `math` module as items for `include!` (std's libm).
+pub fn math_module() -> String {
+    format!(
+        "/// Elementary functions (std's libm).\n\
+         #[allow(dead_code)]\n\
+         pub mod math {{\n{}\n}}",
+        math_items()
+    )
+}
+
 /// The whole file for `m`.
 pub fn file(m: &Module, source_label: &str) -> String {
     let doc = module_doc(m);

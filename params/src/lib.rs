@@ -458,6 +458,44 @@ pub fn parse_arm(text: &str, path: &Path) -> Result<Arm, ParamsError> {
     arm::read(&raw.arm).map_err(|e| e.at(path))
 }
 
+/// A params file read for the N-link generator: its name, the arm (any
+/// N, either grasp) and the door's knob distance and hinge inertia.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArmFile {
+    pub name: Option<String>,
+    pub arm: Arm,
+    /// `door.l3`, hinge to knob [m].
+    pub l3: f64,
+    /// The door's inertia about the hinge [kg m²].
+    pub hinge_inertia: f64,
+}
+
+/// Loads a params file for the N-link generator: [`parse_arm`] plus the
+/// door's body, each value range-checked and named.
+pub fn load_arm(path: &Path) -> Result<ArmFile, ParamsError> {
+    let text = std::fs::read_to_string(path).map_err(|reason| ParamsError::Read {
+        path: path.to_owned(),
+        reason,
+    })?;
+    let raw = schema::read(&text).map_err(|e| e.at(path))?;
+    let arm = arm::read(&raw.arm).map_err(|e| e.at(path))?;
+    let d = &raw.door;
+    let door = || -> Result<(f64, f64), error::Fault> {
+        let l3 = validate::in_range("door.l3", d.l3)?;
+        let mass = validate::in_range("door.mass", d.mass)?;
+        let com = validate::in_range("door.com", d.com)?;
+        let inertia = validate::in_range("door.inertia", d.inertia)?;
+        Ok((l3, inertia + mass * com * com))
+    };
+    let (l3, hinge_inertia) = door().map_err(|e| e.at(path))?;
+    Ok(ArmFile {
+        name: raw.name,
+        arm,
+        l3,
+        hinge_inertia,
+    })
+}
+
 /// One `--set section.key=value` over a params file (a number, or a
 /// comma-separated list for an array such as `arm.torque_max=1.8,3.5`).
 #[derive(Clone, Debug, PartialEq)]

@@ -273,7 +273,7 @@ fn arm_limits(a: &crate::schema::Arm, heading: Option<f64>) -> Result<ArmLimits,
 }
 
 /// `v` if it lies in `field`'s plausible range, else the fault naming both.
-fn in_range(field: &str, v: f64) -> Result<f64, Fault> {
+pub(crate) fn in_range(field: &str, v: f64) -> Result<f64, Fault> {
     let range = range_of(field).expect("every checked key has a range");
     match range.problem(v) {
         None => Ok(v),
