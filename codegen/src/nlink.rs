@@ -781,7 +781,8 @@ pub fn standalone_text(m: &NLink, file: &door_params::ArmFile, label: &str) -> S
         quote! {
             #items
 
-            /// The params file's values.
+            /// The params file's values (an angle may be ±π/2 to the digit).
+            #[allow(clippy::approx_constant)]
             pub const PARAMS: Params = Params { #(#values)* };
 
             /// The params file's door inertia about the hinge [kg m²].
