@@ -66,8 +66,9 @@ pub struct Output {
     /// (file name inside `generated/src`, contents), sorted by name.
     pub files: Vec<(String, String)>,
     pub opcounts: Vec<OpRow>,
-    /// The N-link modules' derivation times (module, time), for the log.
-    pub timings: Vec<(String, std::time::Duration)>,
+    /// The N-link modules' times (module, derivation, derivation and
+    /// emission), for the log.
+    pub timings: Vec<(String, std::time::Duration, std::time::Duration)>,
 }
 
 /// The workspace root (parent of this crate).
@@ -185,13 +186,12 @@ pub fn generate(inputs: &[Input]) -> Output {
     let mut nlinks = Vec::new();
     let mut timings = Vec::new();
     for n in crate::nlink::SIZES {
+        let start = std::time::Instant::now();
         let m = crate::nlink::build(n);
-        files.push((
-            format!("{}.rs", crate::nlink::module_name(n)),
-            crate::nlink::module_text(&m),
-        ));
+        let text = crate::nlink::module_text(&m);
+        timings.push((crate::nlink::module_name(n), m.derive_time, start.elapsed()));
+        files.push((format!("{}.rs", crate::nlink::module_name(n)), text));
         opcounts.extend(crate::nlink::opcounts(&m));
-        timings.push((crate::nlink::module_name(n), m.derive_time));
         nlinks.push(crate::nlink::module_name(n));
     }
     let folded: Vec<&Module> = models.iter().collect();

@@ -81,10 +81,11 @@ fn run(opts: &Options) -> Result<(), Failure> {
     writes.push((opts.opcounts.clone(), table.as_str()));
     write_all(&writes).map_err(Failure::Write)?;
     remove_stale(&opts.out, &output.files).map_err(Failure::Write)?;
-    for (module, t) in &output.timings {
+    for (module, derive, all) in &output.timings {
         eprintln!(
-            "codegen: {module} derived and folded in {:.1} ms",
-            t.as_secs_f64() * 1e3
+            "codegen: {module} derived in {:.1} ms, emitted by {:.1} ms",
+            derive.as_secs_f64() * 1e3,
+            all.as_secs_f64() * 1e3
         );
     }
     eprintln!(

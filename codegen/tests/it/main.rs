@@ -4,5 +4,6 @@
 
 mod bad_params;
 mod build_time;
+mod nlink;
 mod snapshots;
 mod staleness;
