@@ -107,10 +107,10 @@ impl Arm {
             (2, Grasp::Hinge) => None,
             (3, Grasp::Rigid { .. }) => Some(format!(
                 "{n} links with a {g} grasp leave the closed chain 1 degree of freedom, as the \
-                 paper's arm; the generator derives its dynamics (door-codegen's `nlink`, \
-                 generated::nlink3) but the optimiser's three-link solve (inverse kinematics \
-                 with an elbow branch, the minimum-norm torque over 2 constraint forces, its \
-                 limits) is not built yet: it is the rest of issue 22"
+                 paper's arm; the generator derives its dynamics and minimum-norm torque \
+                 (generated::nlink3, see docs/nlink.md) but the optimiser's three-link solve \
+                 (inverse kinematics with an elbow branch, the reach and limit checks, the cost \
+                 over the motion) is not built yet: it is the rest of issue 22"
             )),
             _ => Some(format!(
                 "{n} links with a {g} grasp leave the closed chain {dof} degrees of freedom \
