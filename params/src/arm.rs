@@ -442,6 +442,26 @@ mod tests {
     }
 
     #[test]
+    fn set_reaches_one_link() {
+        use crate::{parse_with, Set};
+        let text = with_arm(PAPER_LINKS);
+        let f = parse_with(
+            &text,
+            Path::new("x.toml"),
+            &[Set::number("arm.link.2.mass", 2.5)],
+        )
+        .unwrap();
+        assert_eq!((f.mechanism.m1, f.mechanism.m2), (6.19, 2.5));
+        for bad in ["arm.link.3.mass", "arm.link.0.mass", "arm.link.x.mass"] {
+            let e = parse_with(&text, Path::new("x.toml"), &[Set::number(bad, 1.0)]).unwrap_err();
+            assert!(e.to_string().contains(bad), "{e}");
+        }
+        // The paper's keys over a file of tables mix the forms.
+        let e = parse_with(&text, Path::new("x.toml"), &[Set::number("arm.l1", 0.4)]).unwrap_err();
+        assert!(e.to_string().contains("mixes the two forms"), "{e}");
+    }
+
+    #[test]
     fn grasp_and_link_values_are_checked_by_name() {
         let cases: &[(String, &str)] = &[
             (

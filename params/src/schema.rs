@@ -166,14 +166,29 @@ pub(crate) fn put_sets(
         let mut parts: Vec<&str> = key.split('.').collect();
         let last = parts.pop().unwrap_or_default();
         let mut t = &mut *table;
-        for p in parts {
+        let mut i = 0;
+        while i < parts.len() {
             let entry = t
-                .entry(p.to_owned())
+                .entry(parts[i].to_owned())
                 .or_insert_with(|| toml::Value::Table(toml::Table::new()));
             t = match entry {
                 toml::Value::Table(inner) => inner,
+                // `arm.link.K.key`: the K-th (from 1) `[[arm.link]]` table.
+                toml::Value::Array(items) => {
+                    let k = parts
+                        .get(i + 1)
+                        .and_then(|s| s.parse::<usize>().ok())
+                        .filter(|k| (1..=items.len()).contains(k))
+                        .ok_or_else(|| Fault::Unknown(key.clone()))?;
+                    i += 1;
+                    match &mut items[k - 1] {
+                        toml::Value::Table(inner) => inner,
+                        _ => return Err(Fault::Unknown(key.clone())),
+                    }
+                }
                 _ => return Err(Fault::Unknown(key.clone())),
             };
+            i += 1;
         }
         t.insert(last.to_owned(), value.clone());
     }
