@@ -283,21 +283,22 @@ fn nlink_summary(s: &mut String, rows: &[OpRow]) {
          Newton–Euler algorithm, unrolled. The generator's run time is measured, so it is \
          not in this generated file: see `docs/nlink.md`.\n\n\
          | N | `mass_matrix` | `bias` | `jacobian` | `inverse_dynamics` (closed) | \
-         `inverse_dynamics_rnea` | `min_norm_torque` |\n\
-         |---:|---:|---:|---:|---:|---:|---:|"
+         `inverse_dynamics_rnea` | `min_norm_torque` | `min_norm_torque_grad` |\n\
+         |---:|---:|---:|---:|---:|---:|---:|---:|"
     );
     for n in sizes {
         let m = crate::nlink::module_name(n);
         let cell = |f: &str| find(&m, f).map_or("—".to_owned(), |c| count(total(&c)));
         let _ = writeln!(
             s,
-            "| {n} | {} | {} | {} | {} | {} | {} |",
+            "| {n} | {} | {} | {} | {} | {} | {} | {} |",
             cell("mass_matrix"),
             cell("bias"),
             cell("jacobian"),
             cell("inverse_dynamics"),
             cell("inverse_dynamics_rnea"),
             cell("min_norm_torque"),
+            cell("min_norm_torque_grad"),
         );
     }
 }

@@ -527,6 +527,22 @@ pub fn build(n: usize) -> NLink {
         vars: vec![(id, name.to_owned())],
     };
 
+    // ∂τ/∂(θ, θ̇, θ̈, φ, K_φ) of the minimum-norm torque, differentiated
+    // after the atoms became sin θ_k, cos θ_k (so the chain rule sees θ).
+    let min_norm_grad: Option<Vec<Id>> = dv.min_norm.as_ref().map(|tau| {
+        let tau = arena.substitute(tau, &angle_map);
+        let inputs: Vec<Id> =
+            s.q.iter()
+                .flatten()
+                .copied()
+                .chain([s.phi, s.k_phi])
+                .collect();
+        let columns: Vec<Vec<Id>> = inputs.iter().map(|&x| arena.diff(&tau, x)).collect();
+        (0..n)
+            .flat_map(|i| columns.iter().map(move |c| c[i]))
+            .collect()
+    });
+
     let mut functions = Vec::new();
     let mut add =
         |name: &'static str, doc: String, args: Vec<Arg>, dims: Vec<usize>, ids: Vec<Id>| {
@@ -630,6 +646,25 @@ pub fn build(n: usize) -> NLink {
             ],
             vec![n],
             tau,
+        );
+    }
+    if let Some(grad) = min_norm_grad {
+        add(
+            "min_norm_torque_grad",
+            format!(
+                "∂τ_i/∂x_j of `min_norm_torque`, x = (θ1…θ{n}, θ̇1…θ̇{n}, θ̈1…θ̈{n}, φ, K_φ): \
+                 the building block of the cost's gradient through the inverse kinematics."
+            ),
+            vec![
+                p(),
+                theta(),
+                theta_d(),
+                theta_dd(),
+                scalar("phi", s.phi),
+                scalar("k_phi", s.k_phi),
+            ],
+            vec![n, 3 * n + 2],
+            grad,
         );
     }
     NLink {

@@ -455,3 +455,52 @@ fn min_norm_torque_is_the_least_over_the_constraint_forces() {
         }
     }
 }
+
+/// `min_norm_torque_grad` against central differences of
+/// `min_norm_torque`, for both one-dof arms.
+macro_rules! min_norm_grad_matches_fd {
+    ($test:ident, $m:ident) => {
+        #[test]
+        fn $test() {
+            use generated::$m as g;
+            const N: usize = g::N;
+            let mut rng = Rng(0x5eed + N as u64);
+            for sample in 0..SAMPLES {
+                let links = rng.arm(N);
+                let l3 = rng.uniform(0.3, 1.0);
+                let p = g::Params::from_fn(|k| key(&links, l3, 0.3, k));
+                // x = (θ, θ̇, θ̈, φ, K_φ).
+                let mut x: Vec<f64> = (0..3 * N)
+                    .map(|i| rng.uniform(-2.0, 2.0) * if i < N { 1.5 } else { 1.0 })
+                    .collect();
+                x.push(rng.uniform(0.0, 1.5));
+                x.push(rng.uniform(-20.0, 20.0));
+                let tau = |x: &[f64]| {
+                    let a = |o: usize| -> [f64; N] { std::array::from_fn(|i| x[o + i]) };
+                    g::min_norm_torque(&p, &a(0), &a(N), &a(2 * N), x[3 * N], x[3 * N + 1])
+                };
+                let a = |o: usize| -> [f64; N] { std::array::from_fn(|i| x[o + i]) };
+                let grad =
+                    g::min_norm_torque_grad(&p, &a(0), &a(N), &a(2 * N), x[3 * N], x[3 * N + 1]);
+                for j in 0..3 * N + 2 {
+                    let (mut hi, mut lo) = (x.clone(), x.clone());
+                    hi[j] += H;
+                    lo[j] -= H;
+                    let (th, tl) = (tau(&hi), tau(&lo));
+                    for i in 0..N {
+                        let fd = (th[i] - tl[i]) / (2.0 * H);
+                        let scale = 1.0 + fd.abs() + tau(&x)[i].abs();
+                        assert!(
+                            (grad[i][j] - fd).abs() <= FD_TOL * scale,
+                            "N = {N}, sample {sample}: ∂τ{i}/∂x{j} = {} against {fd}",
+                            grad[i][j]
+                        );
+                    }
+                }
+            }
+        }
+    };
+}
+
+min_norm_grad_matches_fd!(min_norm_grad_two_links_hinge, nlink2);
+min_norm_grad_matches_fd!(min_norm_grad_three_links_rigid, nlink3);
