@@ -516,7 +516,7 @@ pub fn build(n: usize) -> NLink {
     let theta = || joints("theta", &s.q[0]);
     let theta_d = || joints("theta_d", &s.q[1]);
     let theta_dd = || joints("theta_dd", &s.q[2]);
-    let base = Arg {
+    let base = || Arg {
         name: "base",
         ty: "&[f64; 2]",
         vars: vec![(s.base[0], "base[0]".into()), (s.base[1], "base[1]".into())],
@@ -526,6 +526,64 @@ pub fn build(n: usize) -> NLink {
         ty: "f64",
         vars: vec![(id, name.to_owned())],
     };
+
+    // The one-dof arms' inverse kinematics: the wrist (joint N−1's
+    // successor for a rigid grasp, the hand for a hinge one) is fixed by
+    // the knob and the grasp, and the first two links reach it on the
+    // elbow branch sign(θ2) = `elbow`.
+    let elbow = arena.var("elbow");
+    let ik: Option<Vec<Id>> = one_dof_grasp(n).map(|grasp| {
+        let a = &mut arena;
+        let minus_l3 = a.neg(s.l3);
+        let knob = [a.mul(minus_l3, cp), a.mul(minus_l3, sp)];
+        // α_N = φ + π + grasp_angle, written through β = φ + grasp_angle
+        // (cos α = −cos β, sin α = −sin β) so that no π literal is needed.
+        let beta = a.add(s.phi, s.grasp_angle);
+        let mut wrist = [a.sub(knob[0], s.base[0]), a.sub(knob[1], s.base[1])];
+        if grasp == "rigid" {
+            let last = s.link[n - 1][0];
+            let (cb, sb) = (a.cos(beta), a.sin(beta));
+            let dx = a.mul(last, cb);
+            let dy = a.mul(last, sb);
+            wrist = [a.add(wrist[0], dx), a.add(wrist[1], dy)];
+        }
+        let (l1, l2) = (s.link[0][0], s.link[1][0]);
+        let x2 = a.mul(wrist[0], wrist[0]);
+        let y2 = a.mul(wrist[1], wrist[1]);
+        let d2 = a.add(x2, y2);
+        let l1s = a.mul(l1, l1);
+        let l2s = a.mul(l2, l2);
+        let num = a.sub(d2, l1s);
+        let num = a.sub(num, l2s);
+        let two = a.constant(2.0);
+        let l1l2 = a.mul(l1, l2);
+        let den = a.mul(two, l1l2);
+        let c2 = a.div(num, den);
+        let c2 = a.clamp(c2, -1.0, 1.0);
+        let one = a.constant(1.0);
+        let c2s = a.mul(c2, c2);
+        let r = a.sub(one, c2s);
+        let root = a.sqrt(r);
+        let s2 = a.mul(elbow, root);
+        let t2 = a.atan2(s2, c2);
+        let l2s2 = a.mul(l2, s2);
+        let l2c2 = a.mul(l2, c2);
+        let reach = a.add(l1, l2c2);
+        let to_wrist = a.atan2(wrist[1], wrist[0]);
+        let inner = a.atan2(l2s2, reach);
+        let t1 = a.sub(to_wrist, inner);
+        let mut out = vec![t1, t2];
+        if grasp == "rigid" {
+            // θ3 = α_N − θ1 − θ2, wrapped to (−π, π]: atan2(−sin δ, −cos δ)
+            // with δ = β − θ1 − θ2.
+            let sum = a.add(t1, t2);
+            let delta = a.sub(beta, sum);
+            let (sd, cd) = (a.sin(delta), a.cos(delta));
+            let (nsd, ncd) = (a.neg(sd), a.neg(cd));
+            out.push(a.atan2(nsd, ncd));
+        }
+        out
+    });
 
     // ∂τ/∂(θ, θ̇, θ̈, φ, K_φ) of the minimum-norm torque, differentiated
     // after the atoms became sin θ_k, cos θ_k (so the chain rule sees θ).
@@ -561,7 +619,7 @@ pub fn build(n: usize) -> NLink {
         "The hand's pose (x, y, α_N): its position and the last link's absolute angle \
          α_N = θ1 + … + θN [m, m, rad]."
             .into(),
-        vec![p(), base, theta()],
+        vec![p(), base(), theta()],
         vec![3],
         dv.hand.to_vec(),
     );
@@ -646,6 +704,29 @@ pub fn build(n: usize) -> NLink {
             ],
             vec![n],
             tau,
+        );
+    }
+    if let (Some(ik), Some(grasp)) = (ik, one_dof_grasp(n)) {
+        add(
+            "inverse_kinematics",
+            format!(
+                "θ holding the knob at door angle φ with the {grasp} grasp, joint 1 at `base`: \
+                 {}the first two links reach it on the branch sign θ2 = `elbow` (+1 or −1){}. \
+                 Out of reach, cos θ2 is clamped to ±1 (the arm stretched or folded toward it).",
+                if grasp == "rigid" {
+                    "the last link points at α_N = φ + π + grasp_angle, which fixes its joint; "
+                } else {
+                    "the hand is on the knob; "
+                },
+                if grasp == "rigid" {
+                    ", and θ3 is wrapped to (−π, π]"
+                } else {
+                    ""
+                }
+            ),
+            vec![p(), base(), scalar("phi", s.phi), scalar("elbow", elbow)],
+            vec![n],
+            ik,
         );
     }
     if let Some(grad) = min_norm_grad {

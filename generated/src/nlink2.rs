@@ -528,6 +528,48 @@ pub fn min_norm_torque(
     [v78, v80]
 }
 
+/// θ holding the knob at door angle φ with the hinge grasp, joint 1 at `base`: the hand is on the knob; the first two links reach it on the branch sign θ2 = `elbow` (+1 or −1). Out of reach, cos θ2 is clamped to ±1 (the arm stretched or folded toward it).
+#[inline]
+pub fn inverse_kinematics(
+    p: &Params,
+    base: &[f64; 2],
+    phi: f64,
+    elbow: f64,
+) -> [f64; 2] {
+    let v0 = p.link1_length * p.link1_length;
+    let v1 = p.link1_length * p.link2_length;
+    let v2 = math::sin(phi);
+    let v3 = math::cos(phi);
+    let v4 = p.door_l3 * v3;
+    let v5 = p.door_l3 * v2;
+    let v6 = base[0] + v4;
+    let v7 = -v6;
+    let v8 = base[1] + v5;
+    let v9 = -v8;
+    let v10 = v6 * v6;
+    let v11 = v8 * v8;
+    let v12 = v10 + v11;
+    let v13 = p.link2_length * p.link2_length;
+    let v14 = v12 - v0;
+    let v15 = v14 - v13;
+    let v16 = 2.0 * v1;
+    let v17 = v15 / v16;
+    let v18 = f64::max(-1.0, v17);
+    let v19 = f64::min(1.0, v18);
+    let v20 = v19 * v19;
+    let v21 = 1.0 - v20;
+    let v22 = math::sqrt(v21);
+    let v23 = elbow * v22;
+    let v24 = math::atan2(v23, v19);
+    let v25 = p.link2_length * v23;
+    let v26 = p.link2_length * v19;
+    let v27 = p.link1_length + v26;
+    let v28 = math::atan2(v9, v7);
+    let v29 = math::atan2(v25, v27);
+    let v30 = v28 - v29;
+    [v30, v24]
+}
+
 /// ∂τ_i/∂x_j of `min_norm_torque`, x = (θ1…θ2, θ̇1…θ̇2, θ̈1…θ̈2, φ, K_φ): the building block of the cost's gradient through the inverse kinematics.
 pub fn min_norm_torque_grad(
     p: &Params,

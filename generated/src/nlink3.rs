@@ -1318,6 +1318,60 @@ pub fn min_norm_torque(
     [v215, v216, v217]
 }
 
+/// θ holding the knob at door angle φ with the rigid grasp, joint 1 at `base`: the last link points at α_N = φ + π + grasp_angle, which fixes its joint; the first two links reach it on the branch sign θ2 = `elbow` (+1 or −1), and θ3 is wrapped to (−π, π]. Out of reach, cos θ2 is clamped to ±1 (the arm stretched or folded toward it).
+#[inline]
+pub fn inverse_kinematics(
+    p: &Params,
+    base: &[f64; 2],
+    phi: f64,
+    elbow: f64,
+) -> [f64; 3] {
+    let v0 = p.link2_length * p.link2_length;
+    let v1 = p.link1_length * p.link2_length;
+    let v2 = p.link1_length * p.link1_length;
+    let v3 = math::sin(phi);
+    let v4 = math::cos(phi);
+    let v5 = p.door_l3 * v4;
+    let v6 = p.door_l3 * v3;
+    let v7 = p.arm_grasp_angle + phi;
+    let v8 = base[0] + v5;
+    let v9 = base[1] + v6;
+    let v10 = math::cos(v7);
+    let v11 = math::sin(v7);
+    let v12 = p.link3_length * v10;
+    let v13 = p.link3_length * v11;
+    let v14 = v12 - v8;
+    let v15 = v13 - v9;
+    let v16 = v14 * v14;
+    let v17 = v15 * v15;
+    let v18 = v16 + v17;
+    let v19 = v18 - v2;
+    let v20 = v19 - v0;
+    let v21 = 2.0 * v1;
+    let v22 = v20 / v21;
+    let v23 = f64::max(-1.0, v22);
+    let v24 = f64::min(1.0, v23);
+    let v25 = v24 * v24;
+    let v26 = 1.0 - v25;
+    let v27 = math::sqrt(v26);
+    let v28 = elbow * v27;
+    let v29 = math::atan2(v28, v24);
+    let v30 = p.link2_length * v28;
+    let v31 = p.link2_length * v24;
+    let v32 = p.link1_length + v31;
+    let v33 = math::atan2(v15, v14);
+    let v34 = math::atan2(v30, v32);
+    let v35 = v33 - v34;
+    let v36 = v29 + v35;
+    let v37 = v7 - v36;
+    let v38 = math::sin(v37);
+    let v39 = math::cos(v37);
+    let v40 = -v38;
+    let v41 = -v39;
+    let v42 = math::atan2(v40, v41);
+    [v35, v29, v42]
+}
+
 /// ∂τ_i/∂x_j of `min_norm_torque`, x = (θ1…θ3, θ̇1…θ̇3, θ̈1…θ̈3, φ, K_φ): the building block of the cost's gradient through the inverse kinematics.
 pub fn min_norm_torque_grad(
     p: &Params,

@@ -107,10 +107,10 @@ impl Arm {
             (2, Grasp::Hinge) => None,
             (3, Grasp::Rigid { .. }) => Some(format!(
                 "{n} links with a {g} grasp leave the closed chain 1 degree of freedom, as the \
-                 paper's arm; the generator derives its dynamics and minimum-norm torque \
-                 (generated::nlink3, see docs/nlink.md) but the optimiser's three-link solve \
-                 (inverse kinematics with an elbow branch, the reach and limit checks, the cost \
-                 over the motion) is not built yet: it is the rest of issue 22"
+                 paper's arm; the generator derives its dynamics, inverse kinematics and \
+                 minimum-norm torque (generated::nlink3, see docs/nlink.md) but the \
+                 optimiser's three-link solve (the reach and limit checks per base, the kernel \
+                 and the cost over the motion) is not built yet: it is the rest of issue 22"
             )),
             _ => Some(format!(
                 "{n} links with a {g} grasp leave the closed chain {dof} degrees of freedom \

@@ -504,3 +504,64 @@ macro_rules! min_norm_grad_matches_fd {
 
 min_norm_grad_matches_fd!(min_norm_grad_two_links_hinge, nlink2);
 min_norm_grad_matches_fd!(min_norm_grad_three_links_rigid, nlink3);
+
+/// The one-dof arms' inverse kinematics: the hand on the knob (1e−12 m),
+/// a rigid grasp's last link at φ + π + grasp_angle (1e−12 rad, mod 2π),
+/// θ2 on the branch asked for, from bases where the wrist is in reach.
+macro_rules! inverse_kinematics_holds_the_knob {
+    ($test:ident, $m:ident) => {
+        #[test]
+        fn $test() {
+            use generated::$m as g;
+            const N: usize = g::N;
+            let mut rng = Rng(0x1c + N as u64);
+            let mut checked = 0;
+            while checked < SAMPLES {
+                let links = rng.arm(N);
+                let (l3, grasp_angle) = (rng.uniform(0.3, 1.0), rng.uniform(-2.0, 2.0));
+                let p = g::Params::from_fn(|k| key(&links, l3, grasp_angle, k));
+                let phi = rng.uniform(0.0, 1.5);
+                // A base from a random pose that holds the knob: reachable.
+                let th: [f64; N] = std::array::from_fn(|_| rng.uniform(-3.0, 3.0));
+                let mut th = th;
+                let first_two = th[0] + th[1];
+                if let Some(last) = th.get_mut(2) {
+                    *last = phi + std::f64::consts::PI + grasp_angle - first_two;
+                }
+                let (s, c) = phi.sin_cos();
+                let knob = [-l3 * c, -l3 * s];
+                let reach = g::hand(&p, &[0.0, 0.0], &th);
+                let base = [knob[0] - reach[0], knob[1] - reach[1]];
+                let elbow = th[1].signum();
+                let got = g::inverse_kinematics(&p, &base, phi, elbow);
+                let hand = g::hand(&p, &base, &got);
+                assert!(
+                    (hand[0] - knob[0]).hypot(hand[1] - knob[1]) < 1e-12,
+                    "N = {N}: {hand:?} against the knob {knob:?}"
+                );
+                assert!(
+                    got[1] * elbow >= 0.0,
+                    "N = {N}: branch {elbow}, θ = {got:?}"
+                );
+                if N == 3 {
+                    let tau = std::f64::consts::TAU;
+                    let want = phi + std::f64::consts::PI + grasp_angle;
+                    let off = (hand[2] - want).rem_euclid(tau);
+                    assert!(off.min(tau - off) < 1e-12, "N = {N}: angle off by {off}");
+                }
+                // The pose found is the one the base came from (same branch).
+                for (a, b) in got.iter().zip(th) {
+                    let off = (a - b).rem_euclid(std::f64::consts::TAU);
+                    assert!(
+                        off.min(std::f64::consts::TAU - off) < 1e-9,
+                        "{got:?} {th:?}"
+                    );
+                }
+                checked += 1;
+            }
+        }
+    };
+}
+
+inverse_kinematics_holds_the_knob!(inverse_kinematics_two_links_hinge, nlink2);
+inverse_kinematics_holds_the_knob!(inverse_kinematics_three_links_rigid, nlink3);
