@@ -5,6 +5,7 @@
 //! so a typo never silently falls back to a default; [`validate`] then
 //! checks every range. Every error names the file and the field.
 
+pub mod arm;
 mod error;
 mod ranges;
 mod record;
@@ -14,6 +15,7 @@ mod validate;
 
 use std::path::Path;
 
+pub use arm::{Arm, Grasp, Link};
 pub use error::ParamsError;
 pub use ranges::{num, range_of, Range, RANGES};
 pub use record::{sha256, RESOLVED_KEY};
@@ -444,6 +446,54 @@ pub fn load(path: &Path) -> Result<ParamsFile, ParamsError> {
 pub fn parse(text: &str, path: &Path) -> Result<ParamsFile, ParamsError> {
     let raw = schema::read(text).map_err(|e| e.at(path))?;
     validate::validate(raw).map_err(|e| e.at(path))
+}
+
+/// Reads the arm of params text in either form (`[[arm.link]]` or the
+/// paper's keys), for any N ≥ 2 and either grasp: what the generator and
+/// the N-link baseline take. The rest of the file must be well formed too,
+/// but only [`parse`] checks it in full, and [`parse`] refuses the arms the
+/// runtime does not solve ([`Arm::unsupported`]).
+pub fn parse_arm(text: &str, path: &Path) -> Result<Arm, ParamsError> {
+    let raw = schema::read(text).map_err(|e| e.at(path))?;
+    arm::read(&raw.arm).map_err(|e| e.at(path))
+}
+
+/// A params file read for the N-link generator: its name, the arm (any
+/// N, either grasp) and the door's knob distance and hinge inertia.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArmFile {
+    pub name: Option<String>,
+    pub arm: Arm,
+    /// `door.l3`, hinge to knob [m].
+    pub l3: f64,
+    /// The door's inertia about the hinge [kg m²].
+    pub hinge_inertia: f64,
+}
+
+/// Loads a params file for the N-link generator: [`parse_arm`] plus the
+/// door's body, each value range-checked and named.
+pub fn load_arm(path: &Path) -> Result<ArmFile, ParamsError> {
+    let text = std::fs::read_to_string(path).map_err(|reason| ParamsError::Read {
+        path: path.to_owned(),
+        reason,
+    })?;
+    let raw = schema::read(&text).map_err(|e| e.at(path))?;
+    let arm = arm::read(&raw.arm).map_err(|e| e.at(path))?;
+    let d = &raw.door;
+    let door = || -> Result<(f64, f64), error::Fault> {
+        let l3 = validate::in_range("door.l3", d.l3)?;
+        let mass = validate::in_range("door.mass", d.mass)?;
+        let com = validate::in_range("door.com", d.com)?;
+        let inertia = validate::in_range("door.inertia", d.inertia)?;
+        Ok((l3, inertia + mass * com * com))
+    };
+    let (l3, hinge_inertia) = door().map_err(|e| e.at(path))?;
+    Ok(ArmFile {
+        name: raw.name,
+        arm,
+        l3,
+        hinge_inertia,
+    })
 }
 
 /// One `--set section.key=value` over a params file (a number, or a

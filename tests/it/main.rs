@@ -37,6 +37,8 @@ mod handwritten_baseline;
 mod kronrod;
 mod module_order;
 mod multi_start;
+mod nlink_dynamics;
+mod nlink_params;
 mod optim_constraint;
 mod optim_gradient;
 mod optim_paper;
