@@ -15,7 +15,7 @@
 //! (`tests/it/module_order.rs` checks it, and that no two files of one
 //! folder use each other).
 //! 1. `text`, `io`, `numerics`
-//! 2. `dynamics`, `figures`
+//! 2. `dynamics`, `figures`, `nlink`
 //! 3. `motion`, `singular`, `geometry`
 //! 4. `limits`
 //! 5. `cost`
