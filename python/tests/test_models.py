@@ -80,6 +80,10 @@ def test_a_bad_file_gives_the_cli_message(tmp_path, cli):
         (dict(heading="north"), "heading='north'"),
         (dict(starts=0), "starts=0: need a whole number from 1 to 64"),
         (dict(samples=1), "samples=1: need a whole number, at least 2"),
+        # The CLI's rules (door::base::choices), not looser ones of Python's own.
+        (dict(fmax=1e300), "fmax=1e+300: the force limit must be a positive number of newtons, at most"),
+        (dict(tau_max=(1e300, 1.0)), "tau1 = 1e300 N m"),
+        (dict(heading=1e300), "heading=1e+300:"),
     ],
 )
 def test_bad_options_raise_value_error_naming_the_keyword(kwargs, message):
