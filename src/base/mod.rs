@@ -225,7 +225,7 @@ impl<D> std::ops::Deref for Held<'_, D> {
 }
 
 use feasibility::Feasibility;
-pub use verdict::{STOP_SAMPLES, VERIFY_SAMPLES, VERIFY_SLACK};
+pub use verdict::{VERIFY_SAMPLES, VERIFY_SLACK};
 
 impl<'a, D: Dynamics> BaseSolver<'a, D> {
     /// The solver for `dynamics` on the elbow branch `opts.elbow` asks for

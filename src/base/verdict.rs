@@ -16,24 +16,17 @@ use super::{BaseSolver, PointStatus};
 /// maximisers of |K₃|), and its relative slack.
 pub const VERIFY_SAMPLES: usize = 2001;
 pub const VERIFY_SLACK: f64 = 1e-9;
-/// Uniform samples of the dense check of the door stop.
-pub const STOP_SAMPLES: usize = 20001;
 
 /// A line gradient tolerance below which a line-search failure is just
 /// the rounding floor of a converged solve.
 const ROUNDING_FLOOR_GRAD: f64 = 1e-6;
 
 impl<D: Dynamics> BaseSolver<'_, D> {
-    /// The dense check of the door stop: 0 ≤ φ ≤ φ_T (to 1e−9 rad) at
-    /// [`STOP_SAMPLES`] uniform instants and at every interior extreme.
+    /// The exact check of the door stop: 0 ≤ φ ≤ φ_T (to 1e−9 rad) at
+    /// every piece's ends and interior extremes, so on all of [0, T].
     pub fn door_stop_check(&self, phi: &[f64]) -> Result<(), String> {
         let traj = self.map.trajectory(phi);
-        check_door_stop(
-            &traj,
-            self.map.duration(),
-            self.map.final_angle(),
-            STOP_SAMPLES,
-        )
+        check_door_stop(&traj, self.map.duration(), self.map.final_angle())
     }
     /// The dense check of a force-limited solution: ‖F(t)‖ ≤ F_max (within
     /// [`VERIFY_SLACK`]) at [`VERIFY_SAMPLES`] uniform instants and at every

@@ -203,14 +203,12 @@ impl PathBound {
 }
 
 /// The door stop on a concrete motion: Err(why) if φ leaves
-/// [−1e−9, φ_T + 1e−9] rad at any of `n` uniform instants or at a
-/// critical point of a piece.
-pub fn check_door_stop(
-    traj: &Trajectory,
-    duration: f64,
-    final_angle: f64,
-    n: usize,
-) -> Result<(), String> {
+/// [−1e−9, φ_T + 1e−9] rad anywhere on [0, T]. Exact: on each piece φ is
+/// a quintic in the local s ∈ [0, 1], so its extremes there lie at the
+/// piece's two ends or at a critical point inside (every real root of φ′
+/// in (0, 1), bracketed and bisected to full precision), and those are
+/// the only instants checked. The first violation in time is reported.
+pub fn check_door_stop(traj: &Trajectory, duration: f64, final_angle: f64) -> Result<(), String> {
     const TOL: f64 = 1e-9;
     let c = traj.coefficients();
     let h = duration / c.len() as f64;
@@ -229,21 +227,24 @@ pub fn check_door_stop(
         }
         None
     };
-    let n = n.max(2);
-    for k in 0..n {
-        let t = duration * k as f64 / (n - 1) as f64;
-        let i = ((t / h) as usize).min(c.len() - 1);
-        if let Some(why) = bad(t, eval(&c[i], t - h * i as f64)) {
-            return Err(why);
-        }
-    }
     for (i, p) in c.iter().enumerate() {
+        let t0 = h * i as f64;
+        let t1 = if i + 1 == c.len() {
+            duration
+        } else {
+            h * (i + 1) as f64
+        };
         let local: Vec<f64> = (0..6).map(|k| p[k] * h.powi(k as i32)).collect();
-        for s in super::path::critical_points(&local) {
-            let t = h * (i as f64 + s);
-            if let Some(why) = bad(t, eval(p, h * s)) {
-                return Err(why);
-            }
+        let mut crit = super::path::critical_points(&local);
+        crit.sort_by(f64::total_cmp);
+        let inner = crit
+            .into_iter()
+            .map(|s| (h * (i as f64 + s), eval(p, h * s)));
+        let mut points = std::iter::once((t0, p[0]))
+            .chain(inner)
+            .chain(std::iter::once((t1, eval(p, h))));
+        if let Some(why) = points.find_map(|(t, phi)| bad(t, phi)) {
+            return Err(why);
         }
     }
     Ok(())

@@ -6,7 +6,8 @@ use door::base::{BaseSolver, Options, PointStatus};
 use door::dynamics::generated::GeneratedModel;
 use door::limits::path::{critical_points, quantity_maxima, PathMap};
 use door::limits::roots::roots_in_unit;
-use door::limits::PathBound;
+use door::limits::{check_door_stop, PathBound};
+use door::motion::spline::Trajectory;
 use door::motion::{RestEnds, SplineKind, SplineMap, Subspace};
 use door::params::{Mechanism, Source, Task};
 use proptest::prelude::*;
@@ -247,4 +248,185 @@ fn with_a_closer_every_solve_keeps_the_stop() {
         passed >= 2,
         "the free optimum passed the frame at only {passed} bases"
     );
+}
+
+/// The door-stop check as it was before issue 23, kept here only as the
+/// reference: φ within [−1e−9, φ_T + 1e−9] at 20001 uniform instants and
+/// at every piece's interior critical point. True where it holds.
+fn dense_stop_holds(tr: &Trajectory, duration: f64, final_angle: f64) -> bool {
+    const TOL: f64 = 1e-9;
+    let c = tr.coefficients();
+    let h = duration / c.len() as f64;
+    let eval = |p: &[f64; 6], tau: f64| p.iter().rev().fold(0.0, |acc, v| acc * tau + v);
+    let ok = |phi: f64| phi >= -TOL && phi <= final_angle + TOL;
+    let n = 20_001;
+    let uniform = (0..n).all(|k| {
+        let t = duration * k as f64 / (n - 1) as f64;
+        let i = ((t / h) as usize).min(c.len() - 1);
+        ok(eval(&c[i], t - h * i as f64))
+    });
+    uniform
+        && c.iter().all(|p| {
+            let local: Vec<f64> = (0..6).map(|k| p[k] * h.powi(k as i32)).collect();
+            critical_points(&local)
+                .into_iter()
+                .all(|s| ok(eval(p, h * s)))
+        })
+}
+
+/// φ's extremes over [0, T]: every local best of a dense sampling,
+/// refined by a golden-section search between its neighbours (only to
+/// place motions at the check's tolerance edge, independently of it).
+fn phi_range(tr: &Trajectory, duration: f64) -> (f64, f64) {
+    let n = 20_000;
+    let dt = duration / n as f64;
+    let refine = |sign: f64| -> f64 {
+        let f = |t: f64| sign * tr.eval(t.clamp(0.0, duration))[0];
+        let v: Vec<f64> = (0..=n).map(|k| f(k as f64 * dt)).collect();
+        let mut best = f64::NEG_INFINITY;
+        for k in 0..=n {
+            let left = if k == 0 { f64::NEG_INFINITY } else { v[k - 1] };
+            let right = if k == n { f64::NEG_INFINITY } else { v[k + 1] };
+            best = best.max(v[k]);
+            if v[k] < left || v[k] < right {
+                continue;
+            }
+            let (mut a, mut b) = ((k as f64 - 1.0) * dt, (k as f64 + 1.0) * dt);
+            let g = 0.5 * (5f64.sqrt() - 1.0);
+            for _ in 0..100 {
+                let (c, d) = (b - g * (b - a), a + g * (b - a));
+                if f(c) > f(d) {
+                    b = d;
+                } else {
+                    a = c;
+                }
+            }
+            best = best.max(f(0.5 * (a + b)));
+        }
+        best
+    };
+    (-refine(-1.0), refine(1.0))
+}
+
+/// The exact check's and the dense reference's verdicts at `phi`.
+fn same_stop_verdict(map: &SplineMap, phi: &[f64]) -> (bool, bool) {
+    let tr = map.trajectory(phi);
+    let (t, fa) = (map.duration(), map.final_angle());
+    let exact = check_door_stop(&tr, t, fa).is_ok();
+    let dense = dense_stop_holds(&tr, t, fa);
+    (exact, dense)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(3000))]
+
+    /// The exact door-stop check (piece ends and critical points) gives the
+    /// verdict of the dense uniform one on random motions of every size,
+    /// from far inside the stop to far outside.
+    #[test]
+    fn the_exact_stop_check_agrees_with_dense_sampling(
+        segments in 1usize..12,
+        log_amp in -6.0f64..0.5,
+        dir in proptest::collection::vec(-1.0f64..1.0, 35),
+    ) {
+        let map = SplineMap::new(&Task { segments, ..task() });
+        let amp = 10f64.powf(log_amp);
+        let phi: Vec<f64> = map
+            .initial_phi()
+            .iter()
+            .zip(&dir)
+            .map(|(p, d)| p + amp * d)
+            .collect();
+        let (exact, dense) = same_stop_verdict(&map, &phi);
+        prop_assert_eq!(exact, dense, "amp {}", amp);
+    }
+}
+
+#[test]
+fn the_exact_stop_check_agrees_at_its_tolerance_edge() {
+    // Motions on the segment from the single cubic (within the stop) to one
+    // outside, placed where φ leaves the stop by 1e−9 ± 1e−12 rad: both
+    // checks pass the first and fail the second.
+    let map = SplineMap::new(&Task {
+        segments: 6,
+        ..task()
+    });
+    let (t, fa) = (map.duration(), map.final_angle());
+    let p0 = map.initial_phi();
+    let mut tested = 0;
+    for k in 0..40 {
+        let dir: Vec<f64> = (0..p0.len())
+            .map(|i| ((k * 37 + i * 11) as f64 * 0.7).sin())
+            .collect();
+        let at = |lam: f64| -> Vec<f64> { p0.iter().zip(&dir).map(|(p, d)| p + lam * d).collect() };
+        // The excess over the stop, exact enough near the edge.
+        let excess = |lam: f64| {
+            let (lo, hi) = phi_range(&map.trajectory(&at(lam)), t);
+            (-lo).max(hi - fa)
+        };
+        if excess(1.0) < 1e-6 {
+            continue;
+        }
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..80 {
+            let mid = 0.5 * (lo + hi);
+            if check_door_stop(&map.trajectory(&at(mid)), t, fa).is_ok() {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        // The edge found by the exact check is where the excess is 1e−9.
+        let e = excess(hi);
+        assert!((e - 1e-9).abs() < 1e-11, "{k}: excess {e:e} at the edge");
+        // Step off the edge by about 1e−12 rad of excess either way.
+        let slope = (excess(hi * 1.001) - excess(hi)) / (hi * 0.001);
+        for (d, holds) in [(-1e-12, true), (1e-12, false)] {
+            let (exact, dense) = same_stop_verdict(&map, &at(hi + d / slope));
+            assert_eq!((exact, dense), (holds, holds), "{k}: {d:e}");
+        }
+        tested += 1;
+    }
+    assert!(tested >= 20, "only {tested} directions left the stop");
+}
+
+#[test]
+fn the_exact_stop_check_agrees_on_solved_motions() {
+    // Solves with and without the stop, the free door and the closer, at
+    // bases across the map: the exact check's verdict is the dense one's on
+    // every solved motion, and both verdicts occur.
+    let closer_file = params("door-closer.toml");
+    let paper = Source::paper();
+    let mut counts = [0usize; 2];
+    for (m, t) in [
+        (&paper.file.mechanism, &paper.file.task),
+        (&closer_file.mechanism, &closer_file.task),
+    ] {
+        let d = GeneratedModel::for_mechanism(m);
+        for door_stop in [true, false] {
+            let s = BaseSolver::new(
+                &d,
+                m,
+                t,
+                Options {
+                    door_stop,
+                    starts: Some(1),
+                    ..Options::default()
+                },
+            );
+            let map = s.spline();
+            for i in 0..6 {
+                for j in 0..6 {
+                    let base = [-0.95 + 0.18 * i as f64, -0.95 + 0.18 * j as f64];
+                    let r = s.solve_at(base, None);
+                    let Some(rep) = &r.report else { continue };
+                    let (exact, dense) = same_stop_verdict(map, &rep.phi);
+                    assert_eq!(exact, dense, "{base:?}, stop {door_stop}");
+                    assert_eq!(exact, s.door_stop_check(&rep.phi).is_ok());
+                    counts[exact as usize] += 1;
+                }
+            }
+        }
+    }
+    assert!(counts[0] >= 5 && counts[1] >= 50, "{counts:?}");
 }
