@@ -18,7 +18,7 @@ use crate::motion::spline::{SplineMap, Trajectory};
 use crate::motion::Subspace;
 
 use super::constraint::{Barrier, PathConstraint, Probe, Row, EXCHANGE_TOL, WALL_SLACK};
-use super::path::{PathMap, Samples};
+use super::path::{piece_enclosure, piece_extrema, PathMap, Samples};
 
 /// What a bound is, for messages.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -153,10 +153,29 @@ impl PathBound {
         if self.centered() {
             return self.map.max_abs(y);
         }
-        (0..self.map.pieces()).fold(f64::NEG_INFINITY, |m, i| {
-            let ((lo, _), (hi, _)) = self.map.extrema(i, y);
+        // The exact extremes need each piece's critical points; a piece
+        // whose enclosure (its Bernstein hull) stays strictly below what
+        // the pieces' ends already reach cannot raise the max, so it is
+        // left out: the same fold over the pieces that can, so the same
+        // bits.
+        let pieces: Vec<Vec<f64>> = (0..self.map.pieces())
+            .map(|i| self.map.piece(i, y))
+            .collect();
+        let boxes: Vec<_> = pieces.iter().map(|a| piece_enclosure(a)).collect();
+        let reached = boxes.iter().fold(f64::NEG_INFINITY, |m, ((lo, hi), _)| {
             m.max(self.lo - lo).max(hi - self.hi)
-        })
+        });
+        pieces
+            .iter()
+            .zip(&boxes)
+            .fold(f64::NEG_INFINITY, |m, (a, (_, (lo, hi)))| {
+                let could = (self.lo - lo).max(hi - self.hi);
+                if could < reached {
+                    return m;
+                }
+                let ((lo, _), (hi, _)) = piece_extrema(a);
+                m.max(self.lo - lo).max(hi - self.hi)
+            })
     }
 
     /// The largest [`PathBound::measure`] that is inside with `margin` (a

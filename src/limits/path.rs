@@ -285,21 +285,7 @@ impl PathMap {
     /// The least and the largest q on piece i (its ends included), as
     /// ((min, s), (max, s)).
     pub fn extrema(&self, i: usize, y: &[f64]) -> ((f64, f64), (f64, f64)) {
-        let a = self.piece(i, y);
-        let mut lo = (f64::INFINITY, 0.0);
-        let mut hi = (f64::NEG_INFINITY, 0.0);
-        let mut at = critical_points(&a);
-        at.extend([0.0, 1.0]);
-        for s in at {
-            let v = eval(&a, s);
-            if v < lo.0 {
-                lo = (v, s);
-            }
-            if v > hi.0 {
-                hi = (v, s);
-            }
-        }
-        (lo, hi)
+        piece_extrema(&self.piece(i, y))
     }
 
     /// Replaces the polynomial of piece i by `f` of it (linear in the
@@ -451,4 +437,89 @@ impl Samples {
         }
         Some(h)
     }
+}
+
+/// ((min, where), (max, where)) of the polynomial `a` on s ∈ [0, 1]: at
+/// its ends or at a critical point inside.
+pub fn piece_extrema(a: &[f64]) -> ((f64, f64), (f64, f64)) {
+    let mut lo = (f64::INFINITY, 0.0);
+    let mut hi = (f64::NEG_INFINITY, 0.0);
+    let mut at = critical_points(a);
+    at.extend([0.0, 1.0]);
+    for s in at {
+        let v = eval(a, s);
+        if v < lo.0 {
+            lo = (v, s);
+        }
+        if v > hi.0 {
+            hi = (v, s);
+        }
+    }
+    (lo, hi)
+}
+
+/// Cheap enclosures of the polynomial `a` on s ∈ [0, 1] without its
+/// critical points: its values at the two ends (evaluated as
+/// [`piece_extrema`] does, so they are among the values it compares) and
+/// the range of its Bernstein coefficients (which holds the polynomial),
+/// widened by far more than the rounding of either:
+/// ((end min, end max), (hull min, hull max)).
+pub fn piece_enclosure(a: &[f64]) -> ((f64, f64), (f64, f64)) {
+    let (e0, e1) = (eval(a, 0.0), eval(a, 1.0));
+    let ends = (e0.min(e1), e0.max(e1));
+    let d = a.len().saturating_sub(1);
+    if d >= TERMS {
+        return (ends, (f64::NEG_INFINITY, f64::INFINITY));
+    }
+    let (mut bmin, mut bmax) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut size = 0.0;
+    for (j, row) in BERNSTEIN[d].iter().enumerate().take(d + 1) {
+        let b: f64 = row.iter().zip(a).take(j + 1).map(|(m, ak)| m * ak).sum();
+        if b.is_nan() {
+            return (ends, (f64::NEG_INFINITY, f64::INFINITY));
+        }
+        bmin = bmin.min(b);
+        bmax = bmax.max(b);
+    }
+    for ak in a {
+        size += ak.abs();
+    }
+    let slack = 1e-12 * size;
+    let hull = if slack.is_finite() && bmin.is_finite() && bmax.is_finite() {
+        (bmin - slack, bmax + slack)
+    } else {
+        (f64::NEG_INFINITY, f64::INFINITY)
+    };
+    (ends, hull)
+}
+
+/// The power-to-Bernstein conversion for each degree d < 6: row j of
+/// table d holds C(j, k) / C(d, k) for k ≤ j.
+const BERNSTEIN: [[[f64; TERMS]; TERMS]; TERMS] = bernstein_table();
+
+const fn bernstein_table() -> [[[f64; TERMS]; TERMS]; TERMS] {
+    const fn binom(n: usize, k: usize) -> f64 {
+        let mut acc = 1.0;
+        let mut i = 0;
+        while i < k {
+            acc = acc * (n - i) as f64 / (i + 1) as f64;
+            i += 1;
+        }
+        acc
+    }
+    let mut t = [[[0.0; TERMS]; TERMS]; TERMS];
+    let mut d = 0;
+    while d < TERMS {
+        let mut j = 0;
+        while j <= d {
+            let mut k = 0;
+            while k <= j {
+                t[d][j][k] = binom(j, k) / binom(d, k);
+                k += 1;
+            }
+            j += 1;
+        }
+        d += 1;
+    }
+    t
 }

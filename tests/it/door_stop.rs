@@ -430,3 +430,74 @@ fn the_exact_stop_check_agrees_on_solved_motions() {
     }
     assert!(counts[0] >= 5 && counts[1] >= 50, "{counts:?}");
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(3000))]
+
+    /// The allocation-free roots are the original heap implementation's to
+    /// the bit, on polynomials of every degree up to 7, with roots placed
+    /// inside (0, 1) (clustered, double and at the ends) or not.
+    #[test]
+    fn stack_roots_equal_the_heap_ones_bit_for_bit(
+        roots in proptest::collection::vec(-0.5f64..1.5, 0..8),
+        snap in proptest::collection::vec(0usize..4, 8),
+        lead in -5.0f64..5.0,
+        noise in proptest::collection::vec(-1e-9f64..1e-9, 8),
+    ) {
+        // Π (s − r_i), with some roots snapped to 0, 1 or their neighbour.
+        let mut r = roots.clone();
+        for i in 0..r.len() {
+            match snap[i] {
+                1 => r[i] = 0.0,
+                2 if i > 0 => r[i] = r[i - 1],
+                3 if i > 0 => r[i] = r[i - 1] + 1e-9,
+                _ => {}
+            }
+        }
+        let mut e = vec![lead];
+        for ri in &r {
+            let mut next = vec![0.0; e.len() + 1];
+            for (k, c) in e.iter().enumerate() {
+                next[k + 1] += c;
+                next[k] -= ri * c;
+            }
+            e = next;
+        }
+        for (c, n) in e.iter_mut().zip(&noise) {
+            *c += n;
+        }
+        let got = roots_in_unit(&e);
+        let want = door::limits::roots::roots_heap(&e);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        prop_assert_eq!(bits(&got), bits(&want), "{:?}", e);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    /// The stop bounds' measure, which skips the pieces whose Bernstein
+    /// hull cannot reach the max, is the fold over every piece's exact
+    /// extremes to the bit, from motions far inside to far outside.
+    #[test]
+    fn the_stop_measure_equals_the_fold_over_every_piece(
+        dy in proptest::collection::vec(-1.0f64..1.0, 11),
+        log_amp in -8.0f64..0.0,
+        start_rest in any::<bool>(),
+        end_rest in any::<bool>(),
+    ) {
+        let map = SplineMap::new(&task());
+        let rest = RestEnds { start: start_rest, end: end_rest };
+        let sub = Subspace::new(&map, SplineKind::Quintic, rest).unwrap();
+        let y0 = sub.project(&map.scale(&map.initial_phi()));
+        let amp = 10f64.powf(log_amp);
+        let y: Vec<f64> = y0.iter().zip(&dy).map(|(a, b)| a + amp * b).collect();
+        for b in PathBound::door_stop(&map, &sub) {
+            let want = (0..b.map.pieces()).fold(f64::NEG_INFINITY, |m, i| {
+                let ((lo, _), (hi, _)) = b.map.extrema(i, &y);
+                m.max(b.lo - lo).max(hi - b.hi)
+            });
+            prop_assert_eq!(b.measure(&y).to_bits(), want.to_bits(), "{:?}", b.kind);
+        }
+    }
+}
