@@ -119,8 +119,11 @@ pub fn epigraph(
                 for r in 0..d {
                     g[r] += (w1 - w2) * aj[r];
                     let hr = &mut h[r * nv..(r + 1) * nv];
-                    for c in 0..d {
-                        hr[c] += yy * aj[r] * aj[c];
+                    // (yy a_r) a_c, as written out before: the same bits,
+                    // in a loop the compiler vectorises.
+                    let s = yy * aj[r];
+                    for (hc, ac) in hr[..d].iter_mut().zip(aj) {
+                        *hc += s * ac;
                     }
                     hr[d] += yz * aj[r];
                 }
@@ -136,8 +139,9 @@ pub fn epigraph(
                 for r in 0..d {
                     g[r] += (w1 - w2) * ah[r];
                     let hr = &mut h[r * nv..(r + 1) * nv];
-                    for c in 0..d {
-                        hr[c] += yy * ah[r] * ah[c];
+                    let s = yy * ah[r];
+                    for (hc, ac) in hr[..d].iter_mut().zip(ah) {
+                        *hc += s * ac;
                     }
                 }
             }
