@@ -18,7 +18,7 @@ use crate::motion::spline::{SplineMap, Trajectory};
 use crate::motion::Subspace;
 
 use super::constraint::{Barrier, PathConstraint, Probe, Row, EXCHANGE_TOL, WALL_SLACK};
-use super::path::{PathMap, Samples};
+use super::path::{piece_enclosure, piece_extrema, PathMap, Samples};
 
 /// What a bound is, for messages.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -153,10 +153,29 @@ impl PathBound {
         if self.centered() {
             return self.map.max_abs(y);
         }
-        (0..self.map.pieces()).fold(f64::NEG_INFINITY, |m, i| {
-            let ((lo, _), (hi, _)) = self.map.extrema(i, y);
+        // The exact extremes need each piece's critical points; a piece
+        // whose enclosure (its Bernstein hull) stays strictly below what
+        // the pieces' ends already reach cannot raise the max, so it is
+        // left out: the same fold over the pieces that can, so the same
+        // bits.
+        let pieces: Vec<Vec<f64>> = (0..self.map.pieces())
+            .map(|i| self.map.piece(i, y))
+            .collect();
+        let boxes: Vec<_> = pieces.iter().map(|a| piece_enclosure(a)).collect();
+        let reached = boxes.iter().fold(f64::NEG_INFINITY, |m, ((lo, hi), _)| {
             m.max(self.lo - lo).max(hi - self.hi)
-        })
+        });
+        pieces
+            .iter()
+            .zip(&boxes)
+            .fold(f64::NEG_INFINITY, |m, (a, (_, (lo, hi)))| {
+                let could = (self.lo - lo).max(hi - self.hi);
+                if could < reached {
+                    return m;
+                }
+                let ((lo, _), (hi, _)) = piece_extrema(a);
+                m.max(self.lo - lo).max(hi - self.hi)
+            })
     }
 
     /// The largest [`PathBound::measure`] that is inside with `margin` (a
@@ -203,14 +222,12 @@ impl PathBound {
 }
 
 /// The door stop on a concrete motion: Err(why) if φ leaves
-/// [−1e−9, φ_T + 1e−9] rad at any of `n` uniform instants or at a
-/// critical point of a piece.
-pub fn check_door_stop(
-    traj: &Trajectory,
-    duration: f64,
-    final_angle: f64,
-    n: usize,
-) -> Result<(), String> {
+/// [−1e−9, φ_T + 1e−9] rad anywhere on [0, T]. Exact: on each piece φ is
+/// a quintic in the local s ∈ [0, 1], so its extremes there lie at the
+/// piece's two ends or at a critical point inside (every real root of φ′
+/// in (0, 1), bracketed and bisected to full precision), and those are
+/// the only instants checked. The first violation in time is reported.
+pub fn check_door_stop(traj: &Trajectory, duration: f64, final_angle: f64) -> Result<(), String> {
     const TOL: f64 = 1e-9;
     let c = traj.coefficients();
     let h = duration / c.len() as f64;
@@ -229,21 +246,24 @@ pub fn check_door_stop(
         }
         None
     };
-    let n = n.max(2);
-    for k in 0..n {
-        let t = duration * k as f64 / (n - 1) as f64;
-        let i = ((t / h) as usize).min(c.len() - 1);
-        if let Some(why) = bad(t, eval(&c[i], t - h * i as f64)) {
-            return Err(why);
-        }
-    }
     for (i, p) in c.iter().enumerate() {
+        let t0 = h * i as f64;
+        let t1 = if i + 1 == c.len() {
+            duration
+        } else {
+            h * (i + 1) as f64
+        };
         let local: Vec<f64> = (0..6).map(|k| p[k] * h.powi(k as i32)).collect();
-        for s in super::path::critical_points(&local) {
-            let t = h * (i as f64 + s);
-            if let Some(why) = bad(t, eval(p, h * s)) {
-                return Err(why);
-            }
+        let mut crit = super::path::critical_points(&local);
+        crit.sort_by(f64::total_cmp);
+        let inner = crit
+            .into_iter()
+            .map(|s| (h * (i as f64 + s), eval(p, h * s)));
+        let mut points = std::iter::once((t0, p[0]))
+            .chain(inner)
+            .chain(std::iter::once((t1, eval(p, h))));
+        if let Some(why) = points.find_map(|(t, phi)| bad(t, phi)) {
+            return Err(why);
         }
     }
     Ok(())
