@@ -147,7 +147,7 @@ fn cost_grad_one<D: Dynamics>(c: &mut Criterion, name: &str, d: &D, p: &ParamsFi
         base: OPTIMUM,
         maps: &at.maps,
         window: at.window,
-        limit: None,
+        force_limit: None,
     };
     let mut grad = vec![0.0; at.y.len()];
     let mut g = c.benchmark_group("cost_grad");

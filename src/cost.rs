@@ -24,7 +24,7 @@ pub struct Cost<'a, K: Kernel> {
     /// that leaves it has no cost (the model would return garbage, not NaN).
     pub window: (f64, f64),
     /// The per-node force limit, if any.
-    pub limit: Option<&'a ForceLimit>,
+    pub force_limit: Option<&'a ForceLimit>,
 }
 
 impl<K: Kernel> Probe for Cost<'_, K> {
@@ -62,7 +62,7 @@ impl<K: Kernel> Cost<'_, K> {
             if !inside.fold(true, |ok, ((p, lo), hi)| ok & (p > lo) & (p < hi)) {
                 return None;
             }
-            match self.limit {
+            match self.force_limit {
                 None => f(b, &self.kernel.torque_grad_lanes(&s, &self.base)),
                 Some(limit) => {
                     let states = std::array::from_fn(|l| s.map(|c| c.0[l]));
@@ -142,7 +142,7 @@ impl<K: Kernel> Cost<'_, K> {
             if !self.admissible(&s) {
                 return None;
             }
-            let (tau, d_tau) = match self.limit {
+            let (tau, d_tau) = match self.force_limit {
                 None => {
                     let sg = self.kernel.sample_grad(&s, &self.base);
                     (sg.value.tau, sg.d_tau)

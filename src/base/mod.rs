@@ -186,7 +186,7 @@ pub struct BaseSolver<'a, D: Dynamics> {
     opts: Options,
     reach: Reachability,
     map: SplineMap,
-    free: Subspace,
+    subspace: Subspace,
     regular: NodeMaps,
     /// Rest at start, at end, at both.
     rest: [Result<Subspace, SplineError>; 3],
@@ -196,7 +196,7 @@ pub struct BaseSolver<'a, D: Dynamics> {
     /// No closer, no friction (the paper's door).
     free_door: bool,
     task: Task,
-    /// The path bounds of the free subspace and of each rest subspace.
+    /// The path bounds of the subspace without rest ends and of each rest subspace.
     bounds: Feasibility,
     rest_bounds: [Option<Feasibility>; 3],
     /// The limits of the base alone, checked in this order before any solve.
@@ -268,10 +268,10 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
 
     fn on_branch(dynamics: Held<'a, D>, mech: &Mechanism, task: &Task, opts: Options) -> Self {
         let map = SplineMap::new(task);
-        let free = Subspace::new(&map, opts.kind, RestEnds::NONE)
+        let subspace = Subspace::new(&map, opts.kind, RestEnds::NONE)
             .expect("no rest conditions: always feasible");
         let rule = Rule::uniform(map.duration(), map.segments(), opts.quad.nodes_per_segment);
-        let regular = NodeMaps::new(&map, &free, &rule);
+        let regular = NodeMaps::new(&map, &subspace, &rule);
         let rest = [(true, false), (false, true), (true, true)]
             .map(|(start, end)| Subspace::new(&map, opts.kind, RestEnds { start, end }));
         let mut reach = Reachability::new(mech, task);
@@ -281,7 +281,7 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
             .map(|fmax| ForceLimit::new(fmax, dynamics.lengths(), dynamics.hinge_inertia()));
         let feas =
             |sub: &Subspace| Feasibility::new(&map, sub, mech, force.as_ref(), opts.door_stop);
-        let bounds = feas(&free);
+        let bounds = feas(&subspace);
         let rest_bounds = std::array::from_fn(|k| rest[k].as_ref().ok().map(feas));
         // The limits of the base alone. A collision outranks a joint range:
         // where the door hits the robot, the arm's range does not matter.
@@ -305,7 +305,7 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
             opts,
             reach,
             map,
-            free,
+            subspace,
             regular,
             rest,
             force,
@@ -371,13 +371,13 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
         self.start_count() > 1
     }
 
-    /// Start `k` of a multi-start solve in the free subspace (y).
+    /// Start `k` of a multi-start solve in the subspace without rest ends (y).
     pub fn start_candidate(&self, k: usize) -> Vec<f64> {
-        starts::candidate(&self.map, &self.free, k).1
+        starts::candidate(&self.map, &self.subspace, k).1
     }
 
-    /// The free subspace's coordinates of Φ (physical units).
+    /// The coordinates of Φ (physical units) in the subspace without rest ends.
     pub fn coordinates_of(&self, phi: &[f64]) -> Vec<f64> {
-        self.free.project(&self.map.scale(phi))
+        self.subspace.project(&self.map.scale(phi))
     }
 }

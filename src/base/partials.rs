@@ -19,14 +19,14 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         if !std::ptr::eq(me, self) {
             return me.base_partials(base, report);
         }
-        if report.coords.len() != self.free.dim() {
+        if report.coords.len() != self.subspace.dim() {
             return None;
         }
         // The rule J was solved over: the report's graded one, if any.
         let own = match (self.own_rule(base)?, &report.rule) {
             (_, Some(p)) => Some(NodeMaps::new(
                 &self.map,
-                &self.free,
+                &self.subspace,
                 &Rule::from_parts(p.clone()),
             )),
             (own, None) => own,
@@ -34,10 +34,10 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         let maps = own.as_ref().unwrap_or(&self.regular);
         let window = self.reach.phi_window(&base);
         let coords = Coordinates {
-            n_knots: self.free.n_knots(),
+            n_knots: self.subspace.n_knots(),
             final_angle: self.map.final_angle(),
         };
-        let mut y = vec![0.0; self.free.dim()];
+        let mut y = vec![0.0; self.subspace.dim()];
         let mut s = vec![0.0; coords.n_knots + 1];
         coords.to_y(&report.coords, &mut y, &mut s);
         Cost {
@@ -45,7 +45,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
             base,
             maps,
             window,
-            limit: self.force.as_ref(),
+            force_limit: self.force.as_ref(),
         }
         .base_partials(&y)
     }

@@ -96,7 +96,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
             map: &self.map,
             sub,
             maps: &maps,
-            limit: self.force.as_ref(),
+            force_limit: self.force.as_ref(),
             cold: None,
         };
         let (rep, verdict) = self.run_solve(base, &setup, feas, None);

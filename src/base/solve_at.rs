@@ -26,7 +26,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
             return Ok(None);
         }
         match q.rule(self.map.duration(), self.map.segments(), margins, interior) {
-            Some(rule) => Ok(Some(NodeMaps::new(&self.map, &self.free, &rule))),
+            Some(rule) => Ok(Some(NodeMaps::new(&self.map, &self.subspace, &rule))),
             None => Err((q.interior_factor / interior).ceil()),
         }
     }
@@ -174,9 +174,9 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         let maps = own.as_ref().unwrap_or(&self.regular);
         let setup = Setup {
             map: &self.map,
-            sub: &self.free,
+            sub: &self.subspace,
             maps,
-            limit: self.force.as_ref(),
+            force_limit: self.force.as_ref(),
             cold: None,
         };
         let (rep, verdict) = match start {

@@ -114,7 +114,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
             base,
             maps: setup.maps,
             window,
-            limit: self.force.as_ref(),
+            force_limit: self.force.as_ref(),
         };
         let mut hard: Vec<&PathBound> = Vec::new();
         if let Some(f) = &feas.force {

@@ -39,7 +39,7 @@ pub struct Setup<'a> {
     pub sub: &'a Subspace,
     pub maps: &'a NodeMaps,
     /// The per-node force limit (Sec. VII), if any.
-    pub limit: Option<&'a ForceLimit>,
+    pub force_limit: Option<&'a ForceLimit>,
     /// The cold start (subspace coordinates y) of an unbounded solve;
     /// None: the single cubic.
     pub cold: Option<&'a [f64]>,
@@ -74,7 +74,7 @@ pub fn solve<K: Kernel>(
         base,
         maps: setup.maps,
         window,
-        limit: setup.limit,
+        force_limit: setup.force_limit,
     };
     let dim = setup.sub.dim();
     let y_of = |x: &[f64]| {

@@ -71,7 +71,7 @@ fn active_upper_bound_is_respected_and_kkt_holds() {
         map: &map,
         sub: &sub,
         maps: &maps,
-        limit: None,
+        force_limit: None,
         cold: None,
     };
     let toy = Overshoot {
@@ -104,7 +104,7 @@ fn active_upper_bound_is_respected_and_kkt_holds() {
         base: [0.0, 0.0],
         maps: &maps,
         window,
-        limit: None,
+        force_limit: None,
     };
     let mut g = vec![0.0; y.len()];
     let j = cost.value_grad(&y, &mut g).unwrap();
@@ -137,7 +137,7 @@ fn an_inactive_constraint_converges_normally() {
         map: &map,
         sub: &sub,
         maps: &maps,
-        limit: None,
+        force_limit: None,
         cold: None,
     };
     let toy = Overshoot {

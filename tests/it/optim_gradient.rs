@@ -45,7 +45,7 @@ fn check<D: Dynamics>(d: &D, base: [f64; 2], kind: SplineKind, rest: RestEnds) {
             base,
             maps: &maps,
             window,
-            limit: None,
+            force_limit: None,
         };
         let mut g = vec![0.0; y.len()];
         let j = cost.value_grad(&y, &mut g).unwrap();
@@ -76,7 +76,7 @@ fn check<D: Dynamics>(d: &D, base: [f64; 2], kind: SplineKind, rest: RestEnds) {
                     base: b,
                     maps: &maps,
                     window,
-                    limit: None,
+                    force_limit: None,
                 }
                 .value(&y)
                 .unwrap()

@@ -50,7 +50,7 @@ fn cost_converges_to_1e_minus_9_regular_and_near_s() {
                 base,
                 maps: &maps,
                 window,
-                limit: None,
+                force_limit: None,
             }
             .value(&y)
             .unwrap()
