@@ -80,15 +80,6 @@ fn solvers<'a, D: Dynamics>(models: &[&'a D], setups: &[Setup]) -> Vec<BaseSolve
         .collect()
 }
 
-fn values_json(s: &Scenario) -> Value {
-    Value::Object(
-        s.values
-            .iter()
-            .map(|(k, v)| (k.clone(), json!(v)))
-            .collect(),
-    )
-}
-
 /// The door line of a sweep: its scenarios' doors, not the base file's.
 fn door_line(sw: &Sweep) -> String {
     let lines: std::collections::BTreeSet<String> =
@@ -486,7 +477,7 @@ pub fn optimize(c: &Common, a: &OptimizeArgs, base: Base) -> CmdResult {
                     .zip(&sw.setups)
                     .map(|((sc, r), s)| {
                         let mut p = r.point_json();
-                        p["values"] = values_json(sc);
+                        p["values"] = sc.values_json();
                         p["evaluator"] = json!(s.evaluator_name());
                         p[door::params::RESOLVED_KEY] = s.options.resolved_table(&s.source);
                         p["phi"] = json!(r.report.as_ref().map(|rep| &rep.phi));

@@ -47,15 +47,6 @@ pub struct SweepJson<'a> {
     pub elapsed_s: f64,
 }
 
-fn values_json(s: &Scenario) -> Value {
-    Value::Object(
-        s.values
-            .iter()
-            .map(|(k, v)| (k.clone(), json!(v)))
-            .collect(),
-    )
-}
-
 fn counts_json(s: &GridSummary) -> Value {
     Value::Object(
         PointStatus::LABELS
@@ -74,7 +65,7 @@ impl SweepJson<'_> {
             .iter()
             .map(|s| {
                 let mut v = json!({
-                    "values": values_json(s.scenario),
+                    "values": s.scenario.values_json(),
                     "params": s.origin,
                     door_params::RESOLVED_KEY: s.resolved,
                     "evaluator": s.evaluator,

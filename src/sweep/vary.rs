@@ -110,6 +110,18 @@ pub struct Scenario {
     pub parent: Option<usize>,
 }
 
+impl Scenario {
+    /// The scenario's values as JSON: {key: value} in `--vary` order.
+    pub fn values_json(&self) -> serde_json::Value {
+        serde_json::Value::Object(
+            self.values
+                .iter()
+                .map(|(k, v)| (k.clone(), serde_json::json!(v)))
+                .collect(),
+        )
+    }
+}
+
 /// A varied value as its key spells it: the word of a word key, else the
 /// number.
 pub fn value_text(key: &str, v: f64) -> String {
