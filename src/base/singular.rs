@@ -99,7 +99,14 @@ impl<D: Dynamics> BaseSolver<'_, D> {
             force_limit: self.force.as_ref(),
             cold: None,
         };
-        let (rep, verdict) = self.run_solve(base, &setup, feas, None, &self.opts.solver);
+        let (rep, verdict) = self.run_solve(
+            base,
+            &setup,
+            feas,
+            None,
+            &self.opts.solver,
+            self.start_count(),
+        );
         let nodes = rep.check.as_ref().map_or(maps.len(), |c| c.nodes);
         let rest_cost = rep.cost.filter(|_| verdict.is_usable());
         match (verdict.reason(), rest_cost) {

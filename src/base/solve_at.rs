@@ -216,6 +216,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
             force_limit: self.force.as_ref(),
             cold: None,
         };
+        let n = self.start_count();
         let (rep, verdict) = match start {
             Start::From { cold, warm } => {
                 let solver = self.opts.solver;
@@ -223,25 +224,16 @@ impl<D: Dynamics> BaseSolver<'_, D> {
             }
             Start::Continued(warms) => self.run_continued(base, &setup, &self.bounds, warms),
             Start::Warm(x) => {
-                self.run_solve(base, &setup, &self.bounds, Some(x), &self.opts.solver)
+                self.run_solve(base, &setup, &self.bounds, Some(x), &self.opts.solver, n)
             }
-            Start::Cold => self.run_solve(base, &setup, &self.bounds, None, &self.opts.solver),
+            Start::Cold => self.run_solve(base, &setup, &self.bounds, None, &self.opts.solver, n),
         };
         // An end that ran out of iterations leaves a hole in a map: a
-        // neighbour's warm start far from this base's motion, or a closer's
-        // slow barrier stages. Once more from the cold starts with
-        // RETRY_ITERS times the budget; a base that converged is untouched.
+        // neighbour's warm start far from this base's motion, a free door's
+        // cubic start that wanders, or a closer's slow barrier stages. A base
+        // that converged is untouched.
         let (rep, verdict) = if retry == Retry::OnceMore && ran_out(&rep, &verdict) {
-            let more = SolverOptions {
-                max_iters: self.opts.solver.max_iters * RETRY_ITERS,
-                ..self.opts.solver
-            };
-            let again = self.run_solve(base, &setup, &self.bounds, None, &more);
-            if again.1.is_usable() {
-                again
-            } else {
-                (rep, verdict)
-            }
+            self.retried(base, &setup, n).unwrap_or((rep, verdict))
         } else {
             (rep, verdict)
         };
@@ -277,6 +269,25 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         r.torque = torque;
         r.locate_clearance(self);
         r
+    }
+}
+
+impl<D: Dynamics> BaseSolver<'_, D> {
+    /// The solve of a base whose `n`-start solve ran out of iterations,
+    /// from cold starts with RETRY_ITERS times the budget: the same `n`
+    /// first, then a closer's count where `n` was fewer (a free door's one
+    /// cubic start can wander); the first usable end, or None.
+    fn retried(&self, base: Base, setup: &Setup<'_>, n: usize) -> Option<(SolveReport, Verdict)> {
+        let more = SolverOptions {
+            max_iters: self.opts.solver.max_iters * RETRY_ITERS,
+            ..self.opts.solver
+        };
+        let wide = self.retry_start_count();
+        let tries = [Some(n), (wide > n).then_some(wide)];
+        tries.into_iter().flatten().find_map(|starts| {
+            let end = self.run_solve(base, setup, &self.bounds, None, &more, starts);
+            end.1.is_usable().then_some(end)
+        })
     }
 }
 

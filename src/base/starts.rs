@@ -83,11 +83,22 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         n.clamp(1, MAX_STARTS)
     }
 
+    /// How many cold starts the retry of a solve that ran out of
+    /// iterations runs: as many as a door with a closer takes by default,
+    /// for a free door too (its single cubic start is what ran out), unless
+    /// `--starts` fixed the count.
+    pub(super) fn retry_start_count(&self) -> usize {
+        match self.opts.starts {
+            Some(_) => self.start_count(),
+            None => self.start_count().max(AUTO_STARTS_WITH_CLOSER),
+        }
+    }
+
     /// The motion solve on one subspace, within its bounds: from the single
-    /// cubic (and `warm`, a neighbour's solution) for one start, else
-    /// screened over the candidates, each end checked against the dense
-    /// integral of its motion before the pick, each within the stopping
-    /// criteria `solver`. Returns the kept report with its verdict.
+    /// cubic (and `warm`, a neighbour's solution) for `n` = 1 start, else
+    /// screened over the first `n` candidates, each end checked against the
+    /// dense integral of its motion before the pick, each within the
+    /// stopping criteria `solver`. Returns the kept report with its verdict.
     pub(super) fn run_solve(
         &self,
         base: Base,
@@ -95,9 +106,9 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         feas: &Feasibility,
         warm: Option<&[f64]>,
         solver: &SolverOptions,
+        n: usize,
     ) -> (SolveReport, Verdict) {
         let solver = *solver;
-        let n = self.start_count();
         if n == 1 {
             return self.solve_checked(base, setup, feas, &feas.cubic, warm, &solver);
         }

@@ -6,7 +6,7 @@
 use door::base::{BaseSolver, Options, PointStatus, AUTO_STARTS_WITH_CLOSER};
 use door::dynamics::generated::GeneratedModel;
 
-use crate::support::params;
+use crate::support::{door_opt, params, stdout};
 
 /// Bases of the closer's coarse grid where the starts disagree most.
 const BASES: [[f64; 2]; 3] = [[-0.45, -0.4], [-0.5, -0.25], [-0.5, -0.15]];
@@ -82,5 +82,44 @@ fn the_multi_start_solve_keeps_the_best_local_minimum() {
     assert!(
         spread_seen > 1.2,
         "the starts' ends differ by only {spread_seen}×"
+    );
+}
+
+/// A free door's one cubic start can run out of iterations (the door's
+/// centre of mass at 0.2 m, 5 kg, a base 5 cm from the hinge line): the
+/// retry then runs a closer's starts, so the base is no hole in a map,
+/// and ends in the minimum that `--starts 8` finds.
+#[test]
+fn a_free_door_that_runs_out_is_retried_from_several_starts() {
+    let args = |extra: &[&str]| -> Vec<String> {
+        let mut a: Vec<String> = ["--set", "door.com=0.2", "--set", "door.mass=5", "optimize"]
+            .map(String::from)
+            .to_vec();
+        a.extend(extra.iter().map(|s| s.to_string()));
+        a.extend(["--base=-0.05,-0.5", "--json"].map(String::from));
+        a
+    };
+    let solve = |extra: &[&str]| -> serde_json::Value {
+        let a = args(extra);
+        let refs: Vec<&str> = a.iter().map(String::as_str).collect();
+        serde_json::from_str(&stdout(&door_opt(&refs))).expect("JSON")
+    };
+    // Teeth: the single start alone (the count fixed, so no retry from
+    // more) runs out.
+    let one = solve(&["--starts", "1"]);
+    assert_eq!(one["status"], "failed", "{one}");
+    assert!(one["reason"].as_str().unwrap().contains("iteration limit"));
+    let auto = solve(&[]);
+    let eight = solve(&["--starts", "8"]);
+    assert_eq!(auto["status"], "ok", "{}", auto["reason"]);
+    let (a, e) = (
+        auto["cost"].as_f64().unwrap(),
+        eight["cost"].as_f64().unwrap(),
+    );
+    // The same minimum, no higher (the retry's larger budget may take it
+    // further down).
+    assert!(
+        a <= e * (1.0 + 1e-9) && a >= e * (1.0 - 1e-6),
+        "retried {a}, eight starts {e}"
     );
 }
