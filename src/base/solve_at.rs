@@ -270,9 +270,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         r.locate_clearance(self);
         r
     }
-}
 
-impl<D: Dynamics> BaseSolver<'_, D> {
     /// The solve of a base whose `n`-start solve ran out of iterations,
     /// from cold starts with RETRY_ITERS times the budget: the same `n`
     /// first, then a closer's count where `n` was fewer (a free door's one
