@@ -141,13 +141,14 @@ pub fn refine_robust_sweep<D: Dynamics>(
 
 /// Every scenario refined from its own grid best (`bests[s]`), as
 /// `grid --vary --refine` and the Python sweep report them; None where a
-/// scenario has no best or its refinement fails.
+/// scenario has no best or its refinement fails. The scenarios are
+/// independent (each refinement is serial), so they run side by side.
 pub fn refine_each<D: Dynamics>(
     solvers: &[BaseSolver<'_, D>],
     bests: &[Option<&BaseResult>],
 ) -> Vec<Option<Refined>> {
     solvers
-        .iter()
+        .par_iter()
         .zip(bests)
         .map(|(opt, b)| b.and_then(|b| refine(opt, b, &RefineOptions::default()).ok()))
         .collect()
