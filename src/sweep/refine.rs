@@ -34,28 +34,46 @@ pub struct RobustRefined {
     pub evaluations: usize,
 }
 
+/// Every scenario's motion Φ at one trial base.
+type Motions = Vec<Option<Vec<f64>>>;
+
 struct Score<'s, 'a, D: Dynamics> {
     solvers: &'s [BaseSolver<'a, D>],
     kind: RobustKind,
     optima: &'s [f64],
     warms: &'s [Option<Vec<f64>>],
+    /// The best-scoring trial base so far, with its motions: the simplex
+    /// moves around it, so they start the next trial nearer than the
+    /// grid point's.
+    best: std::sync::Mutex<Option<(f64, Motions)>>,
     evaluations: std::sync::atomic::AtomicUsize,
 }
 
 impl<D: Dynamics> Score<'_, '_, D> {
-    /// Every scenario's J at `b`, or None where one does not work.
-    fn costs(&self, b: Base) -> Option<Vec<f64>> {
+    /// Every scenario's J at `b` and its motion, or None where one does
+    /// not work.
+    fn solve(&self, b: Base) -> Option<(Vec<f64>, Motions)> {
         self.evaluations
             .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        self.solvers
+        let best = self.best.lock().ok()?.as_ref().map(|(_, m)| m.clone());
+        let warms = best.as_deref().unwrap_or(self.warms);
+        let ends: Option<Vec<(f64, Option<Vec<f64>>)>> = self
+            .solvers
             .par_iter()
-            .zip(self.warms)
+            .zip(warms)
             .map(|(opt, w)| {
-                // Continued from the grid point's motion, as a sweep's solve.
+                // Continued from a nearby motion, as a sweep's solve.
                 let r = opt.refine_at_continued(b, w.as_deref());
-                r.cost.filter(|_| r.status.is_ok())
+                let phi = r.report.map(|rep| rep.phi);
+                r.cost.filter(|_| r.status.is_ok()).map(|c| (c, phi))
             })
-            .collect()
+            .collect();
+        Some(ends?.into_iter().unzip())
+    }
+
+    /// Every scenario's J at `b`, or None where one does not work.
+    fn costs(&self, b: Base) -> Option<Vec<f64>> {
+        self.solve(b).map(|(c, _)| c)
     }
 }
 
@@ -64,9 +82,16 @@ impl<D: Dynamics> CostFunction for Score<'_, '_, D> {
     type Output = f64;
     fn cost(&self, p: &Vec<f64>) -> Result<f64, Error> {
         // A base that fails any scenario is not robust: no finite score.
-        Ok(self
-            .costs([p[0], p[1]])
-            .map_or(f64::INFINITY, |c| self.kind.score(&c, self.optima)))
+        let Some((costs, motions)) = self.solve([p[0], p[1]]) else {
+            return Ok(f64::INFINITY);
+        };
+        let score = self.kind.score(&costs, self.optima);
+        if let Ok(mut best) = self.best.lock() {
+            if best.as_ref().is_none_or(|(s, _)| score < *s) {
+                *best = Some((score, motions));
+            }
+        }
+        Ok(score)
     }
 }
 
@@ -91,6 +116,7 @@ pub fn refine_robust<D: Dynamics>(
         kind,
         optima,
         warms,
+        best: std::sync::Mutex::new(None),
         evaluations: 0.into(),
     };
     let solver = NelderMead::new(simplex).with_sd_tolerance(SD_TOL).ok()?;
