@@ -170,14 +170,19 @@ impl<'a, D: Dynamics> Instants<'a, D> {
         let mut lane = 0;
         let mut which = [0usize; LANES];
         let mut states = [[0.0; 3]; LANES];
-        let mut flush = |n: usize, which: &[usize; LANES], states: &[DoorState; LANES]| {
+        let flush = |out: &mut [Option<[f64; 2]>],
+                     n: usize,
+                     which: &[usize; LANES],
+                     states: &[DoorState; LANES]| {
             let k = self.d.torque_force_states(states, &self.base);
             for l in 0..n {
                 out[which[l]] = finite(k[l].tau);
             }
         };
         for (i, &t) in ts.iter().enumerate() {
+            // The ends go through `at` (its rest rules there).
             if t == 0.0 || t == self.duration {
+                out[i] = self.at(t).tau;
                 continue;
             }
             let e = self.traj.eval(t);
@@ -185,7 +190,7 @@ impl<'a, D: Dynamics> Instants<'a, D> {
             states[lane] = [e[0], e[1], e[2]];
             lane += 1;
             if lane == LANES {
-                flush(LANES, &which, &states);
+                flush(&mut out, LANES, &which, &states);
                 lane = 0;
             }
         }
@@ -194,12 +199,7 @@ impl<'a, D: Dynamics> Instants<'a, D> {
             for l in lane..LANES {
                 states[l] = states[lane - 1];
             }
-            flush(lane, &which, &states);
-        }
-        for (i, &t) in ts.iter().enumerate() {
-            if t == 0.0 || t == self.duration {
-                out[i] = self.at(t).tau;
-            }
+            flush(&mut out, lane, &which, &states);
         }
         out
     }

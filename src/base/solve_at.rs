@@ -10,6 +10,7 @@ use crate::motion::NodeMaps;
 use crate::solve::{Setup, SolveReport, SolverOptions, StopReason};
 
 use super::check::Verdict;
+use super::starts::AUTO_STARTS_WITH_CLOSER;
 use super::torque::Unusable;
 use super::{BaseResult, BaseSolver, PointStatus};
 
@@ -274,13 +275,17 @@ impl<D: Dynamics> BaseSolver<'_, D> {
     /// The solve of a base whose `n`-start solve ran out of iterations,
     /// from cold starts with RETRY_ITERS times the budget: the same `n`
     /// first, then a closer's count where `n` was fewer (a free door's one
-    /// cubic start can wander); the first usable end, or None.
+    /// cubic start can wander) unless `--starts` fixed it; the first usable
+    /// end, or None.
     fn retried(&self, base: Base, setup: &Setup<'_>, n: usize) -> Option<(SolveReport, Verdict)> {
         let more = SolverOptions {
             max_iters: self.opts.solver.max_iters * RETRY_ITERS,
             ..self.opts.solver
         };
-        let wide = self.retry_start_count();
+        let wide = match self.opts.starts {
+            Some(_) => n,
+            None => n.max(AUTO_STARTS_WITH_CLOSER),
+        };
         let tries = [Some(n), (wide > n).then_some(wide)];
         tries.into_iter().flatten().find_map(|starts| {
             let end = self.run_solve(base, setup, &self.bounds, None, &more, starts);

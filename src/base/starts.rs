@@ -83,17 +83,6 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         n.clamp(1, MAX_STARTS)
     }
 
-    /// How many cold starts the retry of a solve that ran out of
-    /// iterations runs: as many as a door with a closer takes by default,
-    /// for a free door too (its single cubic start is what ran out), unless
-    /// `--starts` fixed the count.
-    pub(super) fn retry_start_count(&self) -> usize {
-        match self.opts.starts {
-            Some(_) => self.start_count(),
-            None => self.start_count().max(AUTO_STARTS_WITH_CLOSER),
-        }
-    }
-
     /// The motion solve on one subspace, within its bounds: from the single
     /// cubic (and `warm`, a neighbour's solution) for `n` = 1 start, else
     /// screened over the first `n` candidates, each end checked against the

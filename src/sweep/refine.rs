@@ -70,11 +70,6 @@ impl<D: Dynamics> Score<'_, '_, D> {
             .collect();
         Some(ends?.into_iter().unzip())
     }
-
-    /// Every scenario's J at `b`, or None where one does not work.
-    fn costs(&self, b: Base) -> Option<Vec<f64>> {
-        self.solve(b).map(|(c, _)| c)
-    }
 }
 
 impl<D: Dynamics> CostFunction for Score<'_, '_, D> {
@@ -129,7 +124,7 @@ pub fn refine_robust<D: Dynamics>(
     let iterations = state.get_iter();
     let problem = res.problem.problem.as_ref()?;
     let b = [best[0], best[1]];
-    let costs = problem.costs(b)?;
+    let (costs, _) = problem.solve(b)?;
     let score = kind.score(&costs, optima);
     Some(RobustRefined {
         x: b[0],
