@@ -7,6 +7,7 @@ use anyhow::anyhow;
 
 use door::base::{choices, Options};
 use door::dynamics::evaluator::{Evaluator, EvaluatorKind};
+use door::io::parent_of;
 use door::motion::SplineKind;
 use door::params::Source;
 
@@ -382,23 +383,62 @@ pub use door::text::num;
 
 /// An output file the user named: it must not be a folder, and its folder
 /// must exist (a missing one is refused, not created, so a typo in the path
-/// never makes a tree of folders). Checked before any computation.
+/// never makes a tree of folders). A symlink is checked where it points,
+/// since the output is written through it (src/io.rs); `-` is stdout, and
+/// a device or descriptor must exist. Checked before any computation.
 pub fn check_output_file(path: &Path, flag: &str) -> Result<(), Failure> {
-    if path.is_dir() {
+    let target =
+        door::io::target(path).map_err(|e| usage(anyhow!("--{flag} {}: {e}", path.display())))?;
+    let file = match target {
+        door::io::Target::Stdout => return Ok(()),
+        door::io::Target::InPlace(p) => {
+            // Not opened here: a FIFO's open blocks until it has a reader.
+            return std::fs::metadata(&p).map(drop).map_err(|e| {
+                usage(anyhow!(
+                    "--{flag} {}: cannot write {} ({e}); a path under /dev or /proc, \
+                     a device or a FIFO is written in place and must exist",
+                    path.display(),
+                    p.display()
+                ))
+            });
+        }
+        door::io::Target::Replace(p) => p,
+    };
+    if file.is_dir() {
         return Err(usage(anyhow!(
             "--{flag} {}: is a folder; give a file name in it",
             path.display()
         )));
     }
-    let parent = parent_of(path);
+    let parent = parent_of(&file);
     check_existing_dir(parent, path, flag)?;
     check_writable(parent, path, flag)
+}
+
+/// `--csv FILE`, checked; true when it is `-` (stdout), where the text
+/// report goes to stderr so that stdout is the CSV alone. With `--json`,
+/// `-` is refused: both would go to stdout.
+pub fn check_csv(csv: Option<&Path>, json: bool) -> Result<bool, Failure> {
+    let Some(path) = csv else { return Ok(false) };
+    let to_stdout = door::io::is_stdout(path);
+    if to_stdout && json {
+        return Err(usage(anyhow!(
+            "--csv - with --json: both would go to stdout; give the CSV a file name"
+        )));
+    }
+    check_output_file(path, "csv")?;
+    Ok(to_stdout)
 }
 
 /// An output folder the user named: it may be created, but only inside a
 /// folder that exists; where it exists, it must be writable, else its
 /// parent must be.
 pub fn check_output_dir(path: &Path, flag: &str) -> Result<(), Failure> {
+    if door::io::is_stdout(path) {
+        return Err(usage(anyhow!(
+            "--{flag} -: takes a folder, not stdout; give a folder's name"
+        )));
+    }
     if path.exists() {
         if path.is_dir() {
             return check_writable(path, path, flag);
@@ -421,13 +461,6 @@ pub fn check_output_tree(dir: &Path, flag: &str) -> Result<(), Failure> {
         check_output_dir(&dir.join("figures"), flag)?;
     }
     Ok(())
-}
-
-fn parent_of(path: &Path) -> &Path {
-    match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    }
 }
 
 /// Creates and removes a file in `dir`, as the output will be written

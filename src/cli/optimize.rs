@@ -7,7 +7,15 @@ use door::base::history::to_csv;
 use door::base::{merge_json as merge, BaseSolver, PointStatus, SolvedMotion};
 
 use super::args::{parse_point, Common, OptimizeArgs};
-use super::common::{check_output_file, num, phi_text, runtime, usage, CmdResult, Setup};
+use super::common::{check_csv, num, phi_text, runtime, usage, CmdResult, Setup};
+
+/// `writeln!` into a String, whose write cannot fail.
+macro_rules! say {
+    ($out:expr, $($t:tt)*) => {{
+        use std::fmt::Write as _;
+        let _ = writeln!($out, $($t)*);
+    }};
+}
 
 /// Samples a CSV may have without --yes (about 15 MB).
 pub const MAX_SAMPLES: usize = 100_001;
@@ -36,9 +44,7 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
             a.samples * 150 / 1_000_000
         )));
     }
-    if let Some(path) = &a.csv {
-        check_output_file(path, "csv")?;
-    }
+    let csv_to_stdout = check_csv(a.csv.as_deref(), a.json)?;
     let mut setup = Setup::new(c)?;
     setup.apply(&a.solve)?;
     setup.warn_if_degrees();
@@ -72,12 +78,13 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
             merge(&mut v, fields);
             println!("{v}");
         } else {
-            println!("base ({}, {}) m", num(base[0]), num(base[1]));
-            println!("{}", setup.describe());
-            println!("{}", setup.describe_door());
-            println!("{}", setup.describe_arm());
+            let mut out = String::new();
+            say!(out, "base ({}, {}) m", num(base[0]), num(base[1]));
+            say!(out, "{}", setup.describe());
+            say!(out, "{}", setup.describe_door());
+            say!(out, "{}", setup.describe_arm());
             if let Some(f) = fmax {
-                println!(
+                say!(out,
                     "force limit: |F| <= F_max = {} N (the smallest feasible F_max for these \
                      splines is {:.4} N)",
                     num(f),
@@ -86,9 +93,9 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
             }
             if let Some(iv) = &r.heading {
                 if iv.any() {
-                    println!("base heading: any keeps theta1 in range");
+                    say!(out, "base heading: any keeps theta1 in range");
                 } else {
-                    println!(
+                    say!(out,
                         "base heading: theta1 stays in range for headings in [{:.4}, {:.4}] rad (+ 2 pi k); using {:.4} rad",
                         iv.lo,
                         iv.hi,
@@ -97,37 +104,37 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
                 }
             }
             if let Some(t) = &r.torque {
-                println!("torque: {}", torque_text(t));
+                say!(out, "torque: {}", torque_text(t));
             }
-            println!("status: {}", r.status);
+            say!(out, "status: {}", r.status);
             if let Some(c) = &r.clearance {
                 let when = c.t.map_or(String::new(), |t| format!(" (t = {t:.4} s)"));
-                println!("clearance ({} elbow): {}{when}", r.elbow.name(), c.describe());
+                say!(out, "clearance ({} elbow): {}{when}", r.elbow.name(), c.describe());
             }
             if let Some(cost) = r.cost {
-                println!("cost J = {cost:.6} N^2 m^2 s");
+                say!(out, "cost J = {cost:.6} N^2 m^2 s");
             }
             if let Some(rc) = rest_cost {
-                println!(
+                say!(out,
                     "rest-enforced cost J = {rc:.6} N^2 m^2 s (phi'' = phi''' = 0 at the singular \
                      end(s): the only motion there without an impulse; never a candidate optimum)"
                 );
             }
             if let Some(rep) = report {
-                println!("Phi = {}", phi_text(&rep.phi, file.task.segments, setup.spline_name()));
-                println!(
+                say!(out, "Phi = {}", phi_text(&rep.phi, file.task.segments, setup.spline_name()));
+                say!(out,
                     "iterations: {} (cost and gradient evaluations {}); stop: {}",
                     rep.iterations, rep.cost_evals, rep.stop
                 );
                 if let Some(s) = &rep.starts {
-                    println!("starts: {}", starts_text(s));
+                    say!(out, "starts: {}", starts_text(s));
                 }
                 if let Some(c) = &rep.check {
                     let graded = match c.regraded {
                         0 => String::new(),
                         k => format!(", after grading the quadrature {k}x where it peaks"),
                     };
-                    println!(
+                    say!(out,
                         "checked: the dense integral of this motion's tau^2 is {:.6} N^2 m^2 s, \
                          {:.1e} from J ({} nodes{graded})",
                         c.dense, c.gap, c.nodes
@@ -136,20 +143,26 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
             }
             if let Some(p) = pk {
                 if let Some((f, t)) = p.force {
-                    println!("peak ||F|| = {f:.4} N at t = {t:.4} s");
+                    say!(out, "peak ||F|| = {f:.4} N at t = {t:.4} s");
                 }
                 for (k, j) in p.joints.iter().enumerate() {
                     if let Some((v, t)) = j {
-                        println!("peak |tau{}| = {v:.4} N m at t = {t:.4} s", k + 1);
+                        say!(out, "peak |tau{}| = {v:.4} N m at t = {t:.4} s", k + 1);
                     }
                 }
             }
             match (&a.csv, &csv, &no_motion) {
-                (Some(_), Some(path), _) => println!("time histories written to {path}"),
+                (Some(_), Some(_), _) if csv_to_stdout => say!(out, "time histories written to stdout"),
+                (Some(_), Some(path), _) => say!(out, "time histories written to {path}"),
                 (Some(path), None, Some(why)) => {
-                    println!("no time histories written to {}: {why}", path.display())
+                    say!(out, "no time histories written to {}: {why}", path.display())
                 }
                 _ => {}
+            }
+            if csv_to_stdout {
+                eprint!("{out}");
+            } else {
+                print!("{out}");
             }
         }
         match &r.status {

@@ -11,8 +11,7 @@ use door::three_link::{zoom, Grid3, Options3, Result3, RigidThree, Solver3, Stat
 
 use super::args::{parse_number, Common, GridArgs, OptimizeArgs, SolveArgs, SplineArg};
 use super::common::{
-    check_output_file, num, parse_sets, parse_torque_max_n, phi_text, runtime, usage, CmdResult,
-    Failure,
+    check_csv, num, parse_sets, parse_torque_max_n, phi_text, runtime, usage, CmdResult, Failure,
 };
 
 /// `--refine`'s finest grid step [m], as the two-link fine grid's.
@@ -307,9 +306,7 @@ pub fn optimize(c: &Common, a: &OptimizeArgs, base: [f64; 2], s: &SolvedArm) -> 
              with --set"
         )));
     }
-    if let Some(path) = &a.csv {
-        check_output_file(path, "csv")?;
-    }
+    let csv_to_stdout = check_csv(a.csv.as_deref(), a.json)?;
     let solver = solver(c, &a.solve, s)?;
     let r = solver.solve_at(base, None);
     let written = match (&a.csv, csv(&solver, &r, a.samples)) {
@@ -326,17 +323,28 @@ pub fn optimize(c: &Common, a: &OptimizeArgs, base: [f64; 2], s: &SolvedArm) -> 
         door::base::merge_json(&mut v, json_of(&r));
         println!("{v}");
     } else {
-        println!("base ({}, {}) m", num(base[0]), num(base[1]));
-        println!("params: {}", s.source.origin);
-        println!("door: {}", s.source.file.mechanism.door_model());
-        println!("{}", describe_arm(s, solver.options()));
-        for line in text(&r, solver.options(), s.source.file.task.segments) {
-            println!("{line}");
-        }
+        let mut lines = vec![
+            format!("base ({}, {}) m", num(base[0]), num(base[1])),
+            format!("params: {}", s.source.origin),
+            format!("door: {}", s.source.file.mechanism.door_model()),
+            describe_arm(s, solver.options()),
+        ];
+        lines.extend(text(&r, solver.options(), s.source.file.task.segments));
         match (&a.csv, written) {
-            (_, Some(p)) => println!("wrote {p}"),
-            (Some(p), None) => println!("no CSV written to {}: no solved motion", p.display()),
+            (_, Some(_)) if csv_to_stdout => lines.push("wrote the CSV to stdout".into()),
+            (_, Some(p)) => lines.push(format!("wrote {p}")),
+            (Some(p), None) => lines.push(format!(
+                "no CSV written to {}: no solved motion",
+                p.display()
+            )),
             _ => {}
+        }
+        for line in lines {
+            if csv_to_stdout {
+                eprintln!("{line}");
+            } else {
+                println!("{line}");
+            }
         }
     }
     Ok(())

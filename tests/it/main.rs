@@ -10,6 +10,7 @@ mod cli_errors;
 mod cli_grid;
 mod cli_newcomer;
 mod cli_output;
+mod cli_output_links;
 mod cli_reproduce;
 mod cost_check;
 mod degenerate_vi_a;
