@@ -8,14 +8,15 @@
 //! kernel's line of consistent torques. Both run [`LANES`] nodes per
 //! batched kernel call.
 
-use crate::dynamics::{Base, DoorState, Kernel, Lanes, TorqueGrad, TorqueGradLanes, LANES};
-use crate::limits::constraint::Probe;
-use crate::limits::ForceLimit;
+use crate::dynamics::arm::{ArmModel, TorqueGradLanes};
+use crate::dynamics::force_limit::ForceLimit;
+use crate::dynamics::{Base, DoorState, Lanes, LANES};
+use crate::limits::constraint::{NodeFn, Probe, Quantity};
 use crate::motion::NodeMaps;
 
-/// J at one base for one node set: generic over the model so the hot loop
+/// J at one base for one node set: generic over the arm so the hot loop
 /// is monomorphised.
-pub struct Cost<'a, K: Kernel> {
+pub struct Cost<'a, K: ArmModel<N>, const N: usize> {
     pub kernel: &'a K,
     pub base: Base,
     pub maps: &'a NodeMaps,
@@ -23,7 +24,8 @@ pub struct Cost<'a, K: Kernel> {
     /// ([`crate::dynamics::reach::Reachability::phi_window`]): a motion
     /// that leaves it has no cost (the model would return garbage, not NaN).
     pub window: (f64, f64),
-    /// The per-node force limit, if any.
+    /// The per-node force limit, if any (an arm with the transform,
+    /// [`ArmModel::force_transform`]).
     pub force_limit: Option<&'a ForceLimit>,
 }
 
@@ -39,7 +41,7 @@ pub trait MotionCost: Probe {
     fn gauss_newton(&self, y: &[f64]) -> Option<Vec<f64>>;
 }
 
-impl<K: Kernel> MotionCost for Cost<'_, K> {
+impl<K: ArmModel<N>, const N: usize> MotionCost for Cost<'_, K, N> {
     fn value(&self, y: &[f64]) -> Option<f64> {
         Cost::value(self, y)
     }
@@ -51,21 +53,50 @@ impl<K: Kernel> MotionCost for Cost<'_, K> {
     }
 }
 
-impl<K: Kernel> Probe for Cost<'_, K> {
-    fn torque_grads(
+impl<K: ArmModel<N>, const N: usize> Probe for Cost<'_, K, N> {
+    fn joints(&self) -> usize {
+        N
+    }
+
+    fn node_values(
         &self,
+        q: Quantity,
         maps: &NodeMaps,
         y: &[f64],
-        f: &mut dyn FnMut(usize, &TorqueGrad),
+        f: &mut NodeFn<'_>,
     ) -> Option<()> {
-        Cost { maps, ..*self }.torque_grads(y, f)
+        let at = Cost { maps, ..*self };
+        match q {
+            Quantity::Torque => at.torque_grads(y, |k, tau, d| f(k, tau, d)),
+            Quantity::JointRate => at.each_state(y, |k, s| {
+                let r = self.kernel.rate_grad(s, &self.base);
+                f(k, &r.rate, &r.d_rate);
+            }),
+            Quantity::ForceNorm => at.each_state(y, |k, s| {
+                let (v, d) = self.kernel.force_norm_grad(s, &self.base);
+                f(k, &[v], &[d]);
+            }),
+        }
     }
 }
 
-impl<K: Kernel> Cost<'_, K> {
+impl<K: ArmModel<N>, const N: usize> Cost<'_, K, N> {
     #[inline]
     fn admissible(&self, s: &DoorState) -> bool {
         s[0] > self.window.0 && s[0] < self.window.1
+    }
+
+    /// Calls `f(node, state)` at every node in order, None as soon as one
+    /// leaves the reachable window.
+    fn each_state(&self, y: &[f64], mut f: impl FnMut(usize, &DoorState)) -> Option<()> {
+        for q in 0..self.maps.len() {
+            let s = self.maps.state(q, y);
+            if !self.admissible(&s) {
+                return None;
+            }
+            f(q, &s);
+        }
+        Some(())
     }
 
     /// Calls `f(b, τ and ∂τ/∂state at block b's nodes)` for every block
@@ -77,7 +108,11 @@ impl<K: Kernel> Cost<'_, K> {
     /// feasibility at the end, so this only keeps the cost continuous for
     /// the line search between.
     #[inline]
-    fn for_each_block(&self, y: &[f64], mut f: impl FnMut(usize, &TorqueGradLanes)) -> Option<()> {
+    fn for_each_block(
+        &self,
+        y: &[f64],
+        mut f: impl FnMut(usize, &TorqueGradLanes<N>),
+    ) -> Option<()> {
         let (lo, hi) = (Lanes::splat(self.window.0), Lanes::splat(self.window.1));
         for b in 0..self.maps.blocks() {
             let s = self.maps.block_states(b, y);
@@ -88,17 +123,7 @@ impl<K: Kernel> Cost<'_, K> {
             }
             match self.force_limit {
                 None => f(b, &self.kernel.torque_grad_lanes(&s, &self.base)),
-                Some(limit) => {
-                    let states = std::array::from_fn(|l| s.map(|c| c.0[l]));
-                    let terms = self.kernel.limit_terms_states(&states, &self.base);
-                    let lim = terms.map(|t| limit.apply(&t));
-                    let lanes = |v: &dyn Fn(usize) -> f64| Lanes(std::array::from_fn(v));
-                    let g = TorqueGradLanes {
-                        tau: [0, 1].map(|i| lanes(&|l| lim[l].tau[i])),
-                        d_tau: [0, 1].map(|i| [0, 1, 2].map(|r| lanes(&|l| lim[l].d_tau[i][r]))),
-                    };
-                    f(b, &g);
-                }
+                Some(limit) => f(b, &self.kernel.limited_grad_lanes(&s, &self.base, limit)),
             }
         }
         Some(())
@@ -106,14 +131,16 @@ impl<K: Kernel> Cost<'_, K> {
 
     /// τ and ∂τ/∂(φ, φ̇, φ̈) at every node in order (force-limited under a
     /// limit), None as soon as a node leaves the reachable window.
-    pub fn torque_grads(&self, y: &[f64], mut f: impl FnMut(usize, &TorqueGrad)) -> Option<()> {
+    pub fn torque_grads(
+        &self,
+        y: &[f64],
+        mut f: impl FnMut(usize, &[f64; N], &[[f64; 3]; N]),
+    ) -> Option<()> {
         self.for_each_block(y, |b, g| {
             for l in 0..self.maps.block_len(b) {
-                let node = TorqueGrad {
-                    tau: g.tau.map(|v| v.0[l]),
-                    d_tau: g.d_tau.map(|row| row.map(|v| v.0[l])),
-                };
-                f(b * LANES + l, &node);
+                let tau = g.tau.map(|v| v.0[l]);
+                let d_tau = g.d_tau.map(|row| row.map(|v| v.0[l]));
+                f(b * LANES + l, &tau, &d_tau);
             }
         })
     }
@@ -126,12 +153,16 @@ impl<K: Kernel> Cost<'_, K> {
         j.is_finite().then_some(j)
     }
 
-    /// Adds w (τ1² + τ2²) of block b's nodes to `j`, node by node.
+    /// Adds w Σ τ_i² of block b's nodes to `j`, node by node.
     #[inline]
-    fn add_block_cost(&self, b: usize, g: &TorqueGradLanes, j: &mut f64) {
+    fn add_block_cost(&self, b: usize, g: &TorqueGradLanes<N>, j: &mut f64) {
         let (w, t) = (self.maps.block_weights(b), &g.tau);
         for l in 0..self.maps.block_len(b) {
-            *j += w.0[l] * (t[0].0[l] * t[0].0[l] + t[1].0[l] * t[1].0[l]);
+            let mut sq = t[0].0[l] * t[0].0[l];
+            for ti in &t[1..] {
+                sq += ti.0[l] * ti.0[l];
+            }
+            *j += w.0[l] * sq;
         }
     }
 
@@ -146,7 +177,13 @@ impl<K: Kernel> Cost<'_, K> {
             self.add_block_cost(b, g, &mut j);
             let (w, t) = (self.maps.block_weights(b), &g.tau);
             let w2 = Lanes::splat(2.0) * w;
-            let c = [0, 1, 2].map(|r| w2 * (t[0] * g.d_tau[0][r] + t[1] * g.d_tau[1][r]));
+            let c = [0, 1, 2].map(|r| {
+                let mut dot = t[0] * g.d_tau[0][r];
+                for (ti, di) in t.iter().zip(&g.d_tau).skip(1) {
+                    dot = dot + *ti * di[r];
+                }
+                w2 * dot
+            });
             self.maps.pull_back(b, &c, &mut acc);
         })?;
         grad.copy_from_slice(&acc[..grad.len()]);
@@ -166,22 +203,22 @@ impl<K: Kernel> Cost<'_, K> {
             if !self.admissible(&s) {
                 return None;
             }
-            let (tau, d_tau) = match self.force_limit {
-                None => {
-                    let sg = self.kernel.sample_grad(&s, &self.base);
-                    (sg.value.tau, sg.d_tau)
-                }
-                Some(limit) => {
-                    let lim = limit.apply(&self.kernel.limit_terms(&s, &self.base));
-                    if lim.excess > 0.0 {
-                        return None;
-                    }
-                    (lim.tau, lim.d_tau)
-                }
+            let t = match self.force_limit {
+                None => self.kernel.torque_base_grad(&s, &self.base),
+                Some(limit) => self.kernel.limited_base_grad(&s, &self.base, limit)?,
             };
-            j += wq * (tau[0] * tau[0] + tau[1] * tau[1]);
+            let (tau, d_tau) = (t.tau, t.d_tau);
+            let mut sq = tau[0] * tau[0];
+            for ti in &tau[1..] {
+                sq += ti * ti;
+            }
+            j += wq * sq;
             for (c, gc) in g.iter_mut().enumerate() {
-                *gc += 2.0 * wq * (tau[0] * d_tau[0][3 + c] + tau[1] * d_tau[1][3 + c]);
+                let mut dot = tau[0] * d_tau[0][3 + c];
+                for i in 1..N {
+                    dot += tau[i] * d_tau[i][3 + c];
+                }
+                *gc += 2.0 * wq * dot;
             }
         }
         (j.is_finite() && g.iter().all(|x| x.is_finite())).then_some((j, g))
@@ -193,20 +230,24 @@ impl<K: Kernel> Cost<'_, K> {
         let d = self.maps.dim();
         let w = self.maps.weights();
         let mut h = vec![0.0; d * d];
-        let mut jt = vec![0.0; 2 * d];
-        self.torque_grads(y, |q, sg| {
+        let mut jt = vec![0.0; N * d];
+        self.torque_grads(y, |q, _, d_tau| {
             jt.iter_mut().for_each(|v| *v = 0.0);
             for r in 0..3 {
                 for (c, l) in self.maps.row(q, r).enumerate() {
-                    jt[c] += sg.d_tau[0][r] * l;
-                    jt[d + c] += sg.d_tau[1][r] * l;
+                    for (i, row) in d_tau.iter().enumerate() {
+                        jt[i * d + c] += row[r] * l;
+                    }
                 }
             }
             let w2 = 2.0 * w[q];
             for a in 0..d {
-                let (ja, jb) = (jt[a], jt[d + a]);
                 for b in 0..d {
-                    h[a * d + b] += w2 * (ja * jt[b] + jb * jt[d + b]);
+                    let mut s = jt[a] * jt[b];
+                    for i in 1..N {
+                        s += jt[i * d + a] * jt[i * d + b];
+                    }
+                    h[a * d + b] += w2 * s;
                 }
             }
         })?;

@@ -20,8 +20,9 @@ use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 
 use door::base::{merge_json, BaseResult, BaseSolver, Options};
+use door::dynamics::arm::ArmModel;
 use door::dynamics::evaluator::Evaluator;
-use door::dynamics::{Dynamics, Kernel};
+use door::dynamics::Kernel;
 use door::params::Source;
 use door::search::{
     grid_json, solve_rows_watched, GridError, GridOptions, GridSpec, GridSummary, Watch, LARGE_GRID,
@@ -203,7 +204,7 @@ impl Setup {
     }
 
     pub fn evaluator_name(&self) -> String {
-        door::with_evaluator!(&self.evaluator, d => d.name())
+        door::with_evaluator!(&self.evaluator, d => Kernel::name(d))
     }
 }
 
@@ -292,7 +293,10 @@ impl Loaded {
 }
 
 /// Every scenario's solver.
-pub fn solvers<'a, D: Dynamics>(models: &[&'a D], setups: &'a [Setup]) -> Vec<BaseSolver<'a, D>> {
+pub fn solvers<'a, D: ArmModel<N>, const N: usize>(
+    models: &[&'a D],
+    setups: &'a [Setup],
+) -> Vec<BaseSolver<'a, D, N>> {
     models
         .iter()
         .zip(setups)
@@ -358,9 +362,9 @@ pub enum Memory {
 
 /// The rows `rows` of every scenario; with `keep`, the solves a finished
 /// run needs too.
-pub fn solve_rows_of<D: Dynamics>(
+pub fn solve_rows_of<D: ArmModel<N>, const N: usize>(
     l: &Loaded,
-    solvers: &[BaseSolver<'_, D>],
+    solvers: &[BaseSolver<'_, D, N>],
     rows: Range<usize>,
     watch: Watch<'_>,
     keep: bool,
@@ -416,9 +420,9 @@ pub fn solve_rows_of<D: Dynamics>(
 
 /// The solves at `wanted` (scenario, point index), from `memory` where it
 /// holds them, else by solving their rows again.
-fn lookup<D: Dynamics>(
+fn lookup<D: ArmModel<N>, const N: usize>(
     l: &Loaded,
-    solvers: &[BaseSolver<'_, D>],
+    solvers: &[BaseSolver<'_, D, N>],
     memory: &Memory,
     wanted: &[(usize, usize)],
     watch: Watch<'_>,
@@ -480,9 +484,9 @@ pub struct Finished {
 /// Refines and scores the run whose rows (all of them, in order) are
 /// `rows`, as the CLI does after its grid; `spent` is the time its rows
 /// took.
-pub fn finish<D: Dynamics>(
+pub fn finish<D: ArmModel<N>, const N: usize>(
     l: &Loaded,
-    solvers: &[BaseSolver<'_, D>],
+    solvers: &[BaseSolver<'_, D, N>],
     rows: Vec<Rows>,
     memory: &Memory,
     watch: Watch<'_>,

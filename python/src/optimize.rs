@@ -66,7 +66,7 @@ struct History {
 }
 
 impl History {
-    fn of(m: &SolvedMotion) -> History {
+    fn of(m: &SolvedMotion<2>) -> History {
         let h = &m.history;
         let nan2 = |v: Option<[f64; 2]>| v.unwrap_or([f64::NAN; 2]);
         History {
@@ -91,7 +91,7 @@ pub fn run(
         let opt = BaseSolver::new(d, &file.mechanism, &file.task, options);
         let r = opt.solve_at(base, None);
         let motion = SolvedMotion::of(&opt, &r, samples);
-        let peaks = motion.as_ref().ok().map(|m| m.peaks);
+        let peaks = motion.as_ref().ok().map(|m| m.peaks.clone());
         let mut json = options.run_json(&model.source, &d.name());
         merge_json(&mut json, r.optimize_json(opt.min_fmax(), peaks.as_ref()));
         // As `door-opt optimize --json` without --csv.

@@ -7,8 +7,9 @@
 //! where it stopped; after [`MAX_ROUNDS`] such rounds a start that still
 //! differs is a [`Verdict::CostGap`], never a reported J.
 
+use crate::dynamics::arm::ArmModel;
 use crate::dynamics::reach::Reach;
-use crate::dynamics::{Base, DoorState, Dynamics, LANES};
+use crate::dynamics::{Base, DoorState, LANES};
 use crate::motion::kronrod::{self, Integral, Target};
 use crate::motion::{NodeMaps, RestEnds, Rule, Trajectory};
 use crate::solve::{CostCheck, Setup, SolveReport, SolverOptions};
@@ -84,6 +85,15 @@ impl Verdict {
     }
 }
 
+/// Σ τ_i², summed in joint order.
+fn squares<const N: usize>(tau: &[f64; N]) -> f64 {
+    let mut s = tau[0] * tau[0];
+    for t in &tau[1..] {
+        s += t * t;
+    }
+    s
+}
+
 /// The relative gap between J and a dense value.
 fn gap(j: f64, dense: f64) -> f64 {
     let d = (j - dense).abs();
@@ -111,7 +121,7 @@ fn regrade(parts: &[(f64, f64, usize)], dense: &Integral) -> Vec<(f64, f64, usiz
         .collect()
 }
 
-impl<D: Dynamics> BaseSolver<'_, D> {
+impl<D: ArmModel<N>, const N: usize> BaseSolver<'_, D, N> {
     /// ∫ τ1² + τ2² dt of the motion Φ at `base` by adaptive Gauss–Kronrod
     /// on `parts` to `rel`, with τ as the cost has it (force-limited under a limit);
     /// None where the motion has no finite torque somewhere. At an end
@@ -139,20 +149,12 @@ impl<D: Dynamics> BaseSolver<'_, D> {
                 if !s.iter().all(|s| s[0] > window.0 && s[0] < window.1) {
                     return false;
                 }
-                match &self.force {
-                    None => {
-                        let tf = d.torque_force_states(&s, &base);
-                        for (o, v) in oc.iter_mut().zip(&tf) {
-                            *o = v.tau[0] * v.tau[0] + v.tau[1] * v.tau[1];
-                        }
-                    }
-                    Some(limit) => {
-                        let terms = d.limit_terms_states(&s, &base);
-                        for (o, v) in oc.iter_mut().zip(&terms) {
-                            let tau = limit.apply(v).tau;
-                            *o = tau[0] * tau[0] + tau[1] * tau[1];
-                        }
-                    }
+                let taus = match &self.force {
+                    None => d.torque_states(&s, &base),
+                    Some(limit) => d.limited_states(&s, &base, limit),
+                };
+                for (o, tau) in oc.iter_mut().zip(&taus) {
+                    *o = squares(tau);
                 }
             }
             true
@@ -202,7 +204,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
                 duration,
                 self.force.as_ref().map(|l| l.fmax),
             );
-            let sq = |t: f64| at.at(t).tau.map(|v| v[0] * v[0] + v[1] * v[1]);
+            let sq = |t: f64| at.at(t).tau.map(|v| squares(&v));
             for (end, delta) in layers.into_iter().flatten() {
                 let dir = if end == 0.0 { 1.0 } else { -1.0 };
                 let mut three = [0.0; 3];
@@ -284,9 +286,8 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         };
         let g = |t: f64| {
             let e = traj.eval(t);
-            let lt = self.dynamics().limit_terms(&[e[0], e[1], e[2]], &base);
-            let f0 = lt.door.abs() / limit.l3;
-            lt.along.abs() - (limit.fmax * limit.fmax - f0 * f0).max(0.0).sqrt()
+            self.dynamics()
+                .force_switch(&[e[0], e[1], e[2]], &base, limit)
         };
         let at = |k: usize| a + (b - a) * k as f64 / KINK_SCAN as f64;
         let mut kinks = Vec::new();

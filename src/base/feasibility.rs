@@ -3,10 +3,12 @@
 
 use door_params::Mechanism;
 
-use crate::dynamics::{Base, Dynamics};
+use crate::dynamics::arm::ArmModel;
+use crate::dynamics::force_limit::ForceLimit;
+use crate::dynamics::Base;
 use crate::limits::constraint::PathConstraint;
 use crate::limits::minmax::MinMax;
-use crate::limits::{ForceLimit, PathBound};
+use crate::limits::PathBound;
 use crate::motion::{SplineMap, Subspace};
 use crate::solve::{solve, Bounds, Setup, SolveReport, SolverOptions};
 
@@ -64,7 +66,7 @@ impl Feasibility {
     }
 }
 
-impl<D: Dynamics> BaseSolver<'_, D> {
+impl<D: ArmModel<N>, const N: usize> BaseSolver<'_, D, N> {
     /// One motion solve from the cold start `cold` (y, strictly within the
     /// door stop) or `warm`. A free door is solved without the stop and
     /// again within it only if its motion passes it (its optima are

@@ -100,7 +100,7 @@ impl BaseResult {
             "peak_force_norm_t": peaks.and_then(|p| p.force).map(|f| f.1),
             "peak_joint_torque": peaks.and_then(|p| p.torque).map(|f| f.0),
             "peak_joint_torque_t": peaks.and_then(|p| p.torque).map(|f| f.1),
-            "peak_torque": peaks.map(|p| p.joints.map(|j| j.map(|j| j.0))),
+            "peak_torque": peaks.map(|p| p.joints.iter().map(|j| j.map(|j| j.0)).collect::<Vec<_>>()),
         })
     }
 }

@@ -28,13 +28,14 @@ use door_params::{
     ArmLimits, Elbow, Geometry, Mechanism, ParamsFile, Task, ELBOW_NEGATIVE, ELBOW_POSITIVE,
 };
 
+use crate::dynamics::arm::ArmModel;
+use crate::dynamics::force_limit::ForceLimit;
 use crate::dynamics::reach::Reachability;
-use crate::dynamics::{Base, Dynamics};
+use crate::dynamics::Base;
 use crate::geometry::Scene;
 use crate::limits::base_check::{BaseCheck, ClearanceCheck, JointRanges, ReachCheck};
 use crate::limits::clearance::Clearance;
 use crate::limits::joints::HeadingInterval;
-use crate::limits::ForceLimit;
 use crate::motion::{
     NodeMaps, QuadOptions, RestEnds, Rule, SplineError, SplineKind, SplineMap, Subspace, Trajectory,
 };
@@ -161,7 +162,7 @@ impl BaseResult {
 
     /// Fills the instant of the least clearance from the solved motion: the
     /// first time it reaches that door angle.
-    fn locate_clearance<D: Dynamics>(&mut self, opt: &BaseSolver<'_, D>) {
+    fn locate_clearance<D: ArmModel<N>, const N: usize>(&mut self, opt: &BaseSolver<'_, D, N>) {
         let (Some(c), Some(rep)) = (self.clearance.as_mut(), self.report.as_ref()) else {
             return;
         };
@@ -182,7 +183,7 @@ impl BaseResult {
 /// Everything about one base location for one model, task and option
 /// set. Cheap to share across threads: it holds the model by reference and
 /// immutable tables.
-pub struct BaseSolver<'a, D: Dynamics> {
+pub struct BaseSolver<'a, D: ArmModel<N>, const N: usize> {
     dynamics: Held<'a, D>,
     opts: Options,
     reach: Reachability,
@@ -196,6 +197,8 @@ pub struct BaseSolver<'a, D: Dynamics> {
     coulomb: f64,
     /// No closer, no friction (the paper's door).
     free_door: bool,
+    /// The door's model (its arm fields are not read).
+    door: Mechanism,
     task: Task,
     /// The path bounds of the subspace without rest ends and of each rest subspace.
     bounds: Feasibility,
@@ -206,7 +209,7 @@ pub struct BaseSolver<'a, D: Dynamics> {
     elbow: f64,
     /// With `elbow = "best"`: the solver of the mirrored branch, whose
     /// results compete with this one's.
-    other: Option<Box<BaseSolver<'a, D>>>,
+    other: Option<Box<BaseSolver<'a, D, N>>>,
 }
 
 /// The evaluator a solver runs: the caller's, or its copy on another
@@ -229,11 +232,11 @@ impl<D> std::ops::Deref for Held<'_, D> {
 use feasibility::Feasibility;
 pub use verdict::{VERIFY_SAMPLES, VERIFY_SLACK};
 
-impl<'a, D: Dynamics> BaseSolver<'a, D> {
+impl<'a, D: ArmModel<N>, const N: usize> BaseSolver<'a, D, N> {
     /// The solver for `dynamics` on the elbow branch `opts.elbow` asks for
     /// (with "best", this branch, the paper's, and a second solver for the
     /// mirrored one).
-    pub fn new(dynamics: &'a D, mech: &Mechanism, task: &Task, opts: Options) -> Self {
+    pub fn new(dynamics: &'a D, door: &Mechanism, task: &Task, opts: Options) -> Self {
         let sign = match opts.elbow {
             Elbow::Negative => ELBOW_NEGATIVE,
             Elbow::Positive | Elbow::Best => ELBOW_POSITIVE,
@@ -243,31 +246,21 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
         } else {
             Held::Owned(dynamics.on_branch(sign))
         };
-        let mut solver = Self::on_branch(
-            held,
-            &Mechanism {
-                elbow: sign,
-                ..*mech
-            },
-            task,
-            opts,
-        );
+        let mut solver = Self::on_branch(held, door, task, opts);
         if opts.elbow == Elbow::Best {
             let mirrored = Options {
                 elbow: Elbow::Negative,
                 ..opts
             };
-            let mech = Mechanism {
-                elbow: ELBOW_NEGATIVE,
-                ..*mech
-            };
             let d = Held::Owned(dynamics.on_branch(ELBOW_NEGATIVE));
-            solver.other = Some(Box::new(Self::on_branch(d, &mech, task, mirrored)));
+            solver.other = Some(Box::new(Self::on_branch(d, door, task, mirrored)));
         }
         solver
     }
 
-    fn on_branch(dynamics: Held<'a, D>, mech: &Mechanism, task: &Task, opts: Options) -> Self {
+    /// The solver on the branch of `dynamics`; `door` gives the door's
+    /// model (its arm fields are not read: the arm is `dynamics`).
+    fn on_branch(dynamics: Held<'a, D>, door: &Mechanism, task: &Task, opts: Options) -> Self {
         let map = SplineMap::new(task);
         let subspace = Subspace::new(&map, opts.kind, RestEnds::NONE)
             .expect("no rest conditions: always feasible");
@@ -275,13 +268,18 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
         let regular = NodeMaps::new(&map, &subspace, &rule);
         let rest = [(true, false), (false, true), (true, true)]
             .map(|(start, end)| Subspace::new(&map, opts.kind, RestEnds { start, end }));
-        let mut reach = Reachability::new(mech, task);
+        let mut reach = dynamics.reach(task);
         reach.singular_tol = opts.singular_tol;
         let force = opts
             .fmax
-            .map(|fmax| ForceLimit::new(fmax, dynamics.lengths(), dynamics.hinge_inertia()));
+            .filter(|_| dynamics.force_transform())
+            .map(|fmax| ForceLimit {
+                fmax,
+                l3: dynamics.knob_distance(),
+                hinge_inertia: dynamics.hinge_inertia(),
+            });
         let feas =
-            |sub: &Subspace| Feasibility::new(&map, sub, mech, force.as_ref(), opts.door_stop);
+            |sub: &Subspace| Feasibility::new(&map, sub, door, force.as_ref(), opts.door_stop);
         let bounds = feas(&subspace);
         let rest_bounds = std::array::from_fn(|k| rest[k].as_ref().ok().map(feas));
         // The limits of the base alone. A collision outranks a joint range:
@@ -289,18 +287,19 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
         let mut checks: Vec<Box<dyn BaseCheck>> = vec![Box::new(ReachCheck(reach))];
         if let Some(g) = &opts.geometry {
             checks.push(Box::new(ClearanceCheck {
-                scene: Scene::new(mech, g),
-                final_angle: task.final_angle,
+                scene: Scene::new(door, g),
+                task: *task,
             }));
         }
         if opts.arm.has_joint_ranges() {
             checks.push(Box::new(JointRanges {
-                mech: *mech,
                 task: *task,
-                arm: opts.arm,
-                heading_any: opts.heading_any,
+                joint_min: opts.arm.joint_min.to_vec(),
+                joint_max: opts.arm.joint_max.to_vec(),
+                heading: (!opts.heading_any).then_some(opts.arm.base_heading),
             }));
         }
+        let elbow = dynamics.elbow();
         BaseSolver {
             dynamics,
             opts,
@@ -310,13 +309,14 @@ impl<'a, D: Dynamics> BaseSolver<'a, D> {
             regular,
             rest,
             force,
-            coulomb: mech.friction_coulomb,
-            free_door: mech.door_is_free(),
+            coulomb: door.friction_coulomb,
+            free_door: door.door_is_free(),
+            door: *door,
             task: *task,
             bounds,
             rest_bounds,
             checks,
-            elbow: mech.elbow,
+            elbow,
             other: None,
         }
     }

@@ -4,13 +4,14 @@
 use crate::cost::Cost;
 use door_params::Elbow;
 
-use crate::dynamics::{Base, Dynamics};
+use crate::dynamics::arm::ArmModel;
+use crate::dynamics::Base;
 use crate::motion::{NodeMaps, Rule};
 use crate::solve::{Coordinates, SolveReport};
 
 use super::BaseSolver;
 
-impl<D: Dynamics> BaseSolver<'_, D> {
+impl<D: ArmModel<N>, const N: usize> BaseSolver<'_, D, N> {
     /// J and ∂J/∂(x_b, y_b) at `base` for the motion of `report` (fixed Φ),
     /// with the rule the base itself would use. None where the base is not
     /// usable or the motion leaves the reachable window there.

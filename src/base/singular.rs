@@ -1,15 +1,16 @@
 //! A singular base: reported as such, with the rest-enforced optimum
 //! (φ̈ = φ⃛ = 0 at the singular end) beside it where that exists.
 
+use crate::dynamics::arm::ArmModel;
 use crate::dynamics::reach::{Limit, Where};
-use crate::dynamics::{Base, Dynamics};
+use crate::dynamics::Base;
 use crate::motion::{NodeMaps, RestEnds, Rule};
 use crate::solve::{Setup, SolveReport};
 
 use super::verdict::round_up;
 use super::{BaseResult, BaseSolver, PointStatus};
 
-impl<D: Dynamics> BaseSolver<'_, D> {
+impl<D: ArmModel<N>, const N: usize> BaseSolver<'_, D, N> {
     pub(super) fn singular(
         &self,
         base: Base,

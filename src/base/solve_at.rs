@@ -3,9 +3,10 @@
 
 use door_params::Elbow;
 
+use crate::dynamics::arm::ArmModel;
 use crate::dynamics::reach::Reach;
-use crate::dynamics::{Base, Dynamics};
-use crate::limits::base_check::{BaseFacts, Rejection};
+use crate::dynamics::Base;
+use crate::limits::base_check::{BaseFacts, PoseOf, Rejection};
 use crate::motion::NodeMaps;
 use crate::solve::{Setup, SolveReport, SolverOptions, StopReason};
 
@@ -14,7 +15,7 @@ use super::starts::AUTO_STARTS_WITH_CLOSER;
 use super::torque::Unusable;
 use super::{BaseResult, BaseSolver, PointStatus};
 
-impl<D: Dynamics> BaseSolver<'_, D> {
+impl<D: ArmModel<N>, const N: usize> BaseSolver<'_, D, N> {
     /// The quadrature nodes for a usable base: Ok(None) for the shared
     /// regular table, Err(nodes per piece needed) where no rule within the
     /// cap resolves the interior spike.
@@ -138,8 +139,9 @@ impl<D: Dynamics> BaseSolver<'_, D> {
     /// the status of the first that rules the base out.
     pub(super) fn pre_checks(&self, base: Base) -> Result<BaseFacts, PointStatus> {
         let mut facts = BaseFacts::default();
+        let pose = PoseOf(self.dynamics());
         for c in &self.checks {
-            c.check(base, self.elbow, &mut facts).map_err(rejected)?;
+            c.check(base, &pose, &mut facts).map_err(rejected)?;
         }
         Ok(facts)
     }

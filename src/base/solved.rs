@@ -1,28 +1,28 @@
 //! The motion a solve found, sampled for a report: its time histories
 //! (with θ) on a uniform grid and their true peaks.
 
-use crate::dynamics::{Dynamics, Joints};
+use crate::dynamics::arm::ArmModel;
 
 use super::history::{history, history_limited, sample_at, Instant, Instants, Peaks};
 use super::{BaseResult, BaseSolver, PointStatus};
 
 /// A solved motion's time histories and peaks.
-pub struct SolvedMotion {
-    pub history: Vec<Instant>,
+pub struct SolvedMotion<const N: usize> {
+    pub history: Vec<Instant<N>>,
     /// θ at each instant of `history` (None where not finite).
-    pub theta: Vec<Option<Joints>>,
+    pub theta: Vec<Option<[f64; N]>>,
     pub peaks: Peaks,
 }
 
-impl SolvedMotion {
+impl<const N: usize> SolvedMotion<N> {
     /// The motion of an `ok` solve, or of the rest-enforced solve at a
     /// singular base, at `samples` instants (with the solver's force limit,
     /// if any); else why there is none.
-    pub fn of<D: Dynamics>(
-        opt: &BaseSolver<'_, D>,
+    pub fn of<D: ArmModel<N>>(
+        opt: &BaseSolver<'_, D, N>,
         r: &BaseResult,
         samples: usize,
-    ) -> Result<SolvedMotion, String> {
+    ) -> Result<SolvedMotion<N>, String> {
         let solved = match &r.status {
             PointStatus::Ok => true,
             PointStatus::Singular { rest_cost, .. } => rest_cost.is_some(),
@@ -42,7 +42,7 @@ impl SolvedMotion {
             None => history(d, &traj, r.base(), t, samples),
         };
         let peaks = Instants::new(d, &traj, r.base(), t, fmax).refined_peaks(&history);
-        let mut theta: Vec<Option<Joints>> = history
+        let mut theta: Vec<Option<[f64; N]>> = history
             .iter()
             .map(|i| {
                 let th = sample_at(d, &traj, r.base(), t, i.t).theta;
@@ -61,12 +61,12 @@ impl SolvedMotion {
 /// Makes each joint's angle continuous along the samples: θ1 comes from an
 /// atan2 and jumps by 2π where the arm points along −x; each sample is
 /// moved by the multiple of 2π nearest the last finite one.
-pub fn unwrap_angles(theta: &mut [Option<Joints>]) {
+pub fn unwrap_angles<const N: usize>(theta: &mut [Option<[f64; N]>]) {
     let tau = std::f64::consts::TAU;
-    let mut last: Option<Joints> = None;
+    let mut last: Option<[f64; N]> = None;
     for th in theta.iter_mut().flatten() {
         if let Some(prev) = last {
-            for k in 0..2 {
+            for k in 0..N {
                 th[k] -= tau * ((th[k] - prev[k]) / tau).round();
             }
         }

@@ -10,7 +10,8 @@
 //!   and 16 starts end equal at every base (1 for the paper's free door,
 //!   whose motion problem showed one minimum).
 
-use crate::dynamics::{Base, Dynamics};
+use crate::dynamics::arm::ArmModel;
+use crate::dynamics::Base;
 use crate::motion::{SplineMap, Subspace};
 use crate::solve::{Setup, SolveReport, SolverOptions, StartSpread};
 
@@ -72,7 +73,7 @@ pub fn candidate(map: &SplineMap, sub: &Subspace, k: usize) -> (String, Vec<f64>
     )
 }
 
-impl<D: Dynamics> BaseSolver<'_, D> {
+impl<D: ArmModel<N>, const N: usize> BaseSolver<'_, D, N> {
     /// How many starts a solve runs.
     pub(super) fn start_count(&self) -> usize {
         let n = match self.opts.starts {

@@ -6,11 +6,12 @@
 use serde::Serialize;
 
 use crate::cost::Cost;
-use crate::dynamics::{Base, Dynamics};
+use crate::dynamics::arm::ArmModel;
+use crate::dynamics::Base;
 use crate::limits::constraint::PathConstraint;
-use crate::limits::torque::TorqueBound;
-use crate::limits::torque::{
-    local_maxima, peak, LocalMax, TorqueSamples, START_PER_PIECE, VERIFY_SLACK,
+use crate::limits::constraint::Quantity;
+use crate::limits::instant::{
+    local_maxima, peak, InstantBound, InstantSamples, LocalMax, START_PER_PIECE, VERIFY_SLACK,
 };
 use crate::limits::torque_scale::{min_scale, Scale};
 use crate::limits::PathBound;
@@ -76,7 +77,7 @@ pub enum Unusable {
     },
 }
 
-impl<D: Dynamics> BaseSolver<'_, D> {
+impl<D: ArmModel<N>, const N: usize> BaseSolver<'_, D, N> {
     /// The torque-limited outcome from the unlimited one (`rep`, with its
     /// `verdict`).
     pub(super) fn torque_limited(
@@ -106,7 +107,8 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         let maxima = |y: &[f64]| -> Option<Vec<LocalMax>> {
             let traj = traj_of(y);
             let at = Instants::new(self.dynamics(), &traj, base, duration, fmax);
-            local_maxima(&|t| at.at(t).tau, &|ts| at.taus(ts), duration, scan, max)
+            let values = |ts: &[f64], out: &mut [f64]| at.values(Quantity::Torque, ts, out);
+            local_maxima(&values, duration, scan, &max)
         };
         let window = self.reach.phi_window(&base);
         let cost = Cost {
@@ -123,7 +125,8 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         hard.extend(feas.stop.iter().flatten());
         // Uniform instants and the quadrature nodes, which are graded where
         // the arm nears its reach and the torque spikes.
-        let uniform = TorqueSamples::uniform(&self.map, sub, START_PER_PIECE, max).with(
+        let limits = (Quantity::Torque, max.as_slice());
+        let uniform = InstantSamples::uniform(&self.map, sub, START_PER_PIECE, limits).with(
             &self.map,
             sub,
             setup.maps.times(),
@@ -159,7 +162,8 @@ impl<D: Dynamics> BaseSolver<'_, D> {
         let verified = |r: &SolveReport| {
             let traj = self.map.trajectory(&r.phi);
             let at = Instants::new(self.dynamics(), &traj, base, duration, fmax);
-            peak(&|t| at.at(t).tau, &|ts| at.taus(ts), duration, max)
+            let values = |ts: &[f64], out: &mut [f64]| at.values(Quantity::Torque, ts, out);
+            peak(&values, duration, &max)
         };
         // The unlimited optimum within the limits: nothing to do.
         if verdict.is_usable() {
@@ -223,7 +227,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
             lo = 1.0;
         }
         let start = at(lo);
-        let torque = TorqueBound {
+        let torque = InstantBound {
             samples: least.samples.clone(),
             maxima: &maxima,
             map: &self.map,

@@ -2,9 +2,10 @@
 //! every limit on dense instants; the `infeasible` status where a limit
 //! rules out every motion.
 
-use crate::dynamics::{Base, Dynamics};
+use crate::dynamics::arm::ArmModel;
+use crate::dynamics::handwritten::door_load;
+use crate::dynamics::Base;
 use crate::limits::check_door_stop;
-use crate::limits::force::lever;
 use crate::limits::path::{accel_maxima, quantity_maxima};
 use crate::motion::SplineKind;
 use crate::solve::{SolveReport, StopReason};
@@ -21,7 +22,7 @@ pub const VERIFY_SLACK: f64 = 1e-9;
 /// the rounding floor of a converged solve.
 const ROUNDING_FLOOR_GRAD: f64 = 1e-6;
 
-impl<D: Dynamics> BaseSolver<'_, D> {
+impl<D: ArmModel<N>, const N: usize> BaseSolver<'_, D, N> {
     /// The exact check of the door stop: 0 ≤ φ ≤ φ_T (to 1e−9 rad) at
     /// every piece's ends and interior extremes, so on all of [0, T].
     pub fn door_stop_check(&self, phi: &[f64]) -> Result<(), String> {
@@ -51,9 +52,8 @@ impl<D: Dynamics> BaseSolver<'_, D> {
             let e = traj.eval(t);
             let s = [e[0], e[1], e[2]];
             let free = sample_at(self.dynamics(), &traj, base, duration, t);
-            let u = lever(&self.dynamics().jacobian(&free.theta), s[0]);
-            let k3 = self.dynamics().door_load(&s);
-            let (lim, _) = l.apply_value(s[0], &free, u, k3);
+            let (lim, _) = self.dynamics().limited(&free, &s, l);
+            let k3 = door_load(&self.door, s[0], s[1], s[2]);
             let f = lim.force[0].hypot(lim.force[1]);
             if !f.is_finite() {
                 return Some(Err(format!(

@@ -67,7 +67,7 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
         let m = motion.ok();
         let report = r.report.as_ref();
         let rest_cost = r.rest_cost();
-        let pk = m.as_ref().map(|m| m.peaks);
+        let pk = m.as_ref().map(|m| m.peaks.clone());
         if a.json {
             let mut v = setup.run_json();
             merge(&mut v, r.optimize_json(opt.min_fmax(), pk.as_ref()));

@@ -7,7 +7,7 @@ use std::time::Instant;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use door::base::BaseSolver;
-use door::dynamics::Dynamics;
+use door::dynamics::arm::ArmModel;
 use door::search::GridSpec;
 
 /// Grids estimated to run longer than this need `--yes`.
@@ -26,8 +26,8 @@ pub fn progress_bar(n: u64) -> ProgressBar {
 
 /// Seconds `solves` solves would take, from a few timed solves spread over
 /// the grid (no point list is built); 0 for up to 2000 solves.
-pub fn estimate_seconds<D: Dynamics>(
-    opt: &BaseSolver<'_, D>,
+pub fn estimate_seconds<D: ArmModel<N>, const N: usize>(
+    opt: &BaseSolver<'_, D, N>,
     spec: &GridSpec,
     solves: usize,
 ) -> f64 {

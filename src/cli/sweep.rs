@@ -8,7 +8,8 @@ use anyhow::{anyhow, Context};
 use serde_json::{json, Value};
 
 use door::base::{BaseResult, BaseSolver, PointStatus};
-use door::dynamics::{Base, Dynamics};
+use door::dynamics::arm::ArmModel;
+use door::dynamics::Base;
 use door::figures::FigureSet;
 use door::search::{GridSpec, GridSummary, Refined, LARGE_GRID};
 use door::sweep::figures::{robust_map, sweep_figure};
@@ -69,7 +70,10 @@ fn load(c: &Common, v: &VaryArgs, solve: &SolveArgs) -> Result<Sweep, Failure> {
     })
 }
 
-fn solvers<'a, D: Dynamics>(models: &[&'a D], setups: &[Setup]) -> Vec<BaseSolver<'a, D>> {
+fn solvers<'a, D: ArmModel<N>, const N: usize>(
+    models: &[&'a D],
+    setups: &[Setup],
+) -> Vec<BaseSolver<'a, D, N>> {
     models
         .iter()
         .zip(setups)

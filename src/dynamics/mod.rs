@@ -19,10 +19,14 @@
 //!   least-squares sense, F = (EᵀE)⁻¹Eᵀ([τ; 0] − K): exact, as that system
 //!   is consistent, and defined wherever τ is, even at det J = 0.
 
+pub mod arm;
 pub mod evaluator;
+pub mod force_limit;
 pub mod generated;
 pub mod handwritten;
+pub mod one_sided;
 pub mod reach;
+pub mod two_link;
 pub(crate) mod wide;
 
 /// Door state at one instant: [φ, φ̇, φ̈] in rad, rad/s, rad/s².

@@ -53,13 +53,20 @@ pub enum Reach {
     },
 }
 
-/// Reachability for one mechanism and task.
+/// Reachability for one mechanism and task: a two-link arm reaching a
+/// point that rides a circle of radius l3 about the hinge, at φ + δ.
+/// The paper's arm reaches the knob itself (δ = 0); a rigid grasp fixes
+/// the wrist on another circle (see [`super::rigid_three`]), which is the
+/// knob's circle of another radius, turned by δ: every base is read in
+/// that turned frame.
 #[derive(Clone, Copy, Debug)]
 pub struct Reachability {
     l3: f64,
     r_min: f64,
     r_max: f64,
     final_angle: f64,
+    /// cos δ and sin δ of the turn.
+    turn: (f64, f64),
     /// Relative margin below which a base counts as singular.
     pub singular_tol: f64,
 }
@@ -70,13 +77,36 @@ pub const SINGULAR_TOL: f64 = 1e-9;
 
 impl Reachability {
     pub fn new(m: &Mechanism, task: &Task) -> Self {
+        Self::from_lengths([m.l1, m.l2, m.l3], task)
+    }
+
+    /// Links of `[l1, l2]` reaching the knob at distance l3 from the hinge.
+    pub fn from_lengths([l1, l2, l3]: [f64; 3], task: &Task) -> Self {
         Reachability {
-            l3: m.l3,
-            r_min: (m.l1 - m.l2).abs(),
-            r_max: m.l1 + m.l2,
+            l3,
+            r_min: (l1 - l2).abs(),
+            r_max: l1 + l2,
             final_angle: task.final_angle,
+            turn: (1.0, 0.0),
             singular_tol: SINGULAR_TOL,
         }
+    }
+
+    /// The same with the reached point at φ + δ instead of φ.
+    pub fn turned(self, delta: f64) -> Self {
+        Reachability {
+            turn: (delta.cos(), delta.sin()),
+            ..self
+        }
+    }
+
+    /// A base in the frame where the reached point is at φ: R(−δ) b.
+    fn frame(&self, b: &Base) -> Base {
+        if self.turn == (1.0, 0.0) {
+            return *b;
+        }
+        let (c, s) = self.turn;
+        [c * b[0] + s * b[1], -s * b[0] + c * b[1]]
     }
 
     /// l1 + l2.
@@ -96,12 +126,18 @@ impl Reachability {
 
     /// Distance from the base to the knob at φ.
     pub fn distance(&self, b: &Base, phi: f64) -> f64 {
+        self.distance_in(&self.frame(b), phi)
+    }
+
+    /// [`Reachability::distance`] of a base already in the turned frame.
+    fn distance_in(&self, b: &Base, phi: f64) -> f64 {
         let p = self.knob(phi);
         (p[0] - b[0]).hypot(p[1] - b[1])
     }
 
     /// Nearest and farthest knob distance over φ ∈ [0, φ_T], with the φ of each.
     pub fn extremes(&self, b: &Base) -> ((f64, f64), (f64, f64)) {
+        let b = &self.frame(b);
         let rho = b[0].hypot(b[1]);
         let mut cands = vec![0.0, self.final_angle];
         if rho > 0.0 {
@@ -116,7 +152,7 @@ impl Reachability {
         let mut near = (f64::INFINITY, 0.0);
         let mut far = (f64::NEG_INFINITY, 0.0);
         for phi in cands {
-            let d = self.distance(b, phi);
+            let d = self.distance_in(b, phi);
             if d < near.0 {
                 near = (d, phi);
             }
@@ -125,6 +161,18 @@ impl Reachability {
             }
         }
         (near, far)
+    }
+
+    /// The angles in (0, φ_T) where the reached point is nearest to or
+    /// farthest from the base (the arm most folded or stretched there).
+    pub fn turns(&self, b: &Base) -> Vec<f64> {
+        let b = self.frame(b);
+        let alpha = b[1].atan2(b[0]);
+        [alpha, alpha + PI]
+            .into_iter()
+            .map(|c| c.rem_euclid(2.0 * PI))
+            .filter(|c| *c > 0.0 && *c < self.final_angle)
+            .collect()
     }
 
     /// Relative margin of a distance: how far inside the annulus, over l1 + l2.
@@ -193,6 +241,7 @@ impl Reachability {
     /// strictly reachable; a motion may overshoot the arc only inside it.
     /// Assumes the base is usable.
     pub fn phi_window(&self, b: &Base) -> (f64, f64) {
+        let b = &self.frame(b);
         let rho = b[0].hypot(b[1]);
         if rho == 0.0 {
             return (-PI, self.final_angle + PI);
@@ -246,10 +295,17 @@ impl Reachability {
             [mid[0] - off * nrm[0], mid[1] - off * nrm[1]],
         ];
         let r = |p: &Base| p[0].hypot(p[1]);
-        Some(if r(&cand[0]) >= r(&cand[1]) {
+        let s = if r(&cand[0]) >= r(&cand[1]) {
             cand[0]
         } else {
             cand[1]
+        };
+        // Back from the turned frame: R(δ) s.
+        let (c, sn) = self.turn;
+        Some(if self.turn == (1.0, 0.0) {
+            s
+        } else {
+            [c * s[0] - sn * s[1], sn * s[0] + c * s[1]]
         })
     }
 }

@@ -10,6 +10,7 @@ use door_params::{Geometry, Mechanism};
 use serde::Serialize;
 
 use super::segment::{Point, Segment};
+use crate::dynamics::two_link::Planar2;
 
 /// How far the wall's rays reach [m]: beyond any base a grid can hold.
 const WALL_REACH: f64 = 1e3;
@@ -111,51 +112,11 @@ impl Scene {
     /// the base to the knob); the nearest pose where the knob is out of
     /// reach.
     pub fn elbow_point(&self, base: [f64; 2], phi: f64, elbow: f64) -> Point {
-        let k = self.knob(phi);
-        let r = [k[0] - base[0], k[1] - base[1]];
-        let d = (r[0] * r[0] + r[1] * r[1]).sqrt().max(1e-300);
-        let (l1, l2) = (self.l1, self.l2);
-        let along = ((l1 * l1 - l2 * l2 + d * d) / (2.0 * d)).clamp(-l1, l1);
-        let across = (l1 * l1 - along * along).max(0.0).sqrt();
-        let (u, n) = ([r[0] / d, r[1] / d], [r[1] / d, -r[0] / d]);
-        [
-            base[0] + along * u[0] + elbow * across * n[0],
-            base[1] + along * u[1] + elbow * across * n[1],
-        ]
-    }
-
-    /// The robot's bodies at φ: the base disc, link 1, and link 2 up to
-    /// `hand_length` short of the knob.
-    pub fn bodies(&self, base: [f64; 2], phi: f64, elbow: f64) -> [(Body, Capsule); 3] {
-        let g = &self.geometry;
-        let e = self.elbow_point(base, phi, elbow);
-        let k = self.knob(phi);
-        // Link 2 from the elbow towards the knob, stopping hand_length short.
-        let keep = ((self.l2 - g.hand_length) / self.l2).clamp(0.0, 1.0);
-        let wrist = [e[0] + keep * (k[0] - e[0]), e[1] + keep * (k[1] - e[1])];
-        [
-            (
-                Body::Base,
-                Capsule {
-                    axis: Segment::new(base, base),
-                    radius: g.base_radius,
-                },
-            ),
-            (
-                Body::Link1,
-                Capsule {
-                    axis: Segment::new(base, e),
-                    radius: g.link_radius,
-                },
-            ),
-            (
-                Body::Link2,
-                Capsule {
-                    axis: Segment::new(e, wrist),
-                    radius: g.link_radius,
-                },
-            ),
-        ]
+        Planar2 {
+            lengths: [self.l1, self.l2, self.l3],
+            elbow,
+        }
+        .elbow_point(&base, phi)
     }
 
     /// The room at φ: the leaf, and the wall where it is on (a fixed
@@ -182,14 +143,26 @@ impl Scene {
         (all, if g.wall { 3 } else { 1 })
     }
 
-    /// The bodies of a three-link arm whose joints 1–3 and hand are at
-    /// `joints`: the base disc, links 1 and 2 whole, and link 3 up to
-    /// `hand_length` short of the hand.
-    pub fn bodies_of_three(&self, joints: [Point; 4]) -> [(Body, Capsule); 4] {
+    /// The bodies of an arm of up to three links whose joints are at
+    /// `joints` (joint 1 the base) with the hand at `hand`: the base disc,
+    /// every link whole but the last, and the last, of length `last`, up
+    /// to `hand_length` short of the hand. The array and how many count.
+    pub fn bodies_of_chain(
+        &self,
+        joints: &[Point],
+        hand: Point,
+        last: f64,
+    ) -> ([(Body, Capsule); 4], usize) {
+        const LINKS: [Body; 3] = [Body::Link1, Body::Link2, Body::Link3];
+        assert!(
+            (1..=LINKS.len()).contains(&joints.len()),
+            "one to three links"
+        );
         let g = &self.geometry;
-        let [base, elbow, wrist, hand] = joints;
-        let length = (hand[0] - wrist[0]).hypot(hand[1] - wrist[1]).max(1e-300);
-        let keep = ((length - g.hand_length) / length).clamp(0.0, 1.0);
+        let base = joints[0];
+        let wrist = joints[joints.len() - 1];
+        // The last link from its joint towards the hand, stopping hand_length short.
+        let keep = ((last - g.hand_length) / last).clamp(0.0, 1.0);
         let tip = [
             wrist[0] + keep * (hand[0] - wrist[0]),
             wrist[1] + keep * (hand[1] - wrist[1]),
@@ -198,23 +171,28 @@ impl Scene {
             axis: Segment::new(a, b),
             radius: g.link_radius,
         };
-        [
-            (
-                Body::Base,
-                Capsule {
-                    axis: Segment::new(base, base),
-                    radius: g.base_radius,
-                },
-            ),
-            (Body::Link1, link(base, elbow)),
-            (Body::Link2, link(elbow, wrist)),
-            (Body::Link3, link(wrist, tip)),
-        ]
+        let disc = Capsule {
+            axis: Segment::new(base, base),
+            radius: g.base_radius,
+        };
+        let mut out = [(Body::Base, disc); 4];
+        for k in 0..joints.len() {
+            let to = if k + 1 < joints.len() {
+                joints[k + 1]
+            } else {
+                tip
+            };
+            out[k + 1] = (LINKS[k], link(joints[k], to));
+        }
+        (out, joints.len() + 1)
     }
 
-    /// The nearest body–obstacle pair at φ.
+    /// The nearest body–obstacle pair at φ of the two-link arm: the base disc, link 1, and link 2 up to
+    /// `hand_length` short of the knob.
     pub fn contact(&self, base: [f64; 2], phi: f64, elbow: f64) -> Contact {
-        self.contact_of(&self.bodies(base, phi, elbow), phi)
+        let e = self.elbow_point(base, phi, elbow);
+        let (bodies, n) = self.bodies_of_chain(&[base, e], self.knob(phi), self.l2);
+        self.contact_of(&bodies[..n], phi)
     }
 
     /// The nearest pair of `bodies` and the room at φ.

@@ -6,8 +6,9 @@
 //! and the report, and the first that fails rules the base out with its
 //! [`Rejection`].
 
-use door_params::{ArmLimits, Mechanism, Task};
+use door_params::Task;
 
+use crate::dynamics::arm::ArmModel;
 use crate::dynamics::reach::{Limit, Reach, Reachability};
 use crate::dynamics::Base;
 use crate::geometry::Scene;
@@ -41,18 +42,66 @@ pub enum Rejection {
     },
 }
 
+/// What the checks of a base need of the arm: its pose along the arc,
+/// object-safe, so that the checks are written once for every arm.
+pub trait ArmPose: Sync {
+    /// Joint count N.
+    fn joints(&self) -> usize;
+    /// The elbow branch (the sign of θ2).
+    fn elbow(&self) -> f64;
+    /// Joints 1…N at φ (joint 1 is the base) into `out[..N]`.
+    fn chain(&self, phi: f64, base: &Base, out: &mut [[f64; 2]]);
+    /// The last link's length [m].
+    fn last_link(&self) -> f64;
+    /// Each joint's least and largest angle along the arc (θ1 world).
+    fn extremes(&self, task: &Task, base: &Base) -> Vec<[f64; 2]>;
+    /// The angles in (0, φ_T) where the reached point is nearest or
+    /// farthest from the base: where the arm is most nearly folded or
+    /// stretched.
+    fn turns(&self, task: &Task, base: &Base) -> Vec<f64>;
+}
+
+/// [`ArmPose`] of any [`ArmModel`].
+pub struct PoseOf<'a, D, const N: usize>(pub &'a D);
+
+impl<D: ArmModel<N>, const N: usize> ArmPose for PoseOf<'_, D, N> {
+    fn joints(&self) -> usize {
+        N
+    }
+    fn elbow(&self) -> f64 {
+        self.0.elbow()
+    }
+    fn chain(&self, phi: f64, base: &Base, out: &mut [[f64; 2]]) {
+        out[..N].copy_from_slice(&self.0.joint_points(phi, base));
+    }
+    fn last_link(&self) -> f64 {
+        self.0.link_lengths()[N - 1]
+    }
+    fn extremes(&self, task: &Task, base: &Base) -> Vec<[f64; 2]> {
+        self.0.joint_extremes(task, base).to_vec()
+    }
+    fn turns(&self, task: &Task, base: &Base) -> Vec<f64> {
+        self.0.reach(task).turns(base)
+    }
+}
+
 /// A limit of the base alone, checked before any solve.
 pub trait BaseCheck: Send + Sync {
-    /// Checks `base` with the arm on the elbow branch of sign `elbow`,
-    /// adding what it learns to `facts`.
-    fn check(&self, base: Base, elbow: f64, facts: &mut BaseFacts) -> Result<(), Rejection>;
+    /// Checks `base` with `arm` (on its elbow branch), adding what it
+    /// learns to `facts`.
+    fn check(&self, base: Base, arm: &dyn ArmPose, facts: &mut BaseFacts) -> Result<(), Rejection>;
 }
 
 /// The knob's whole arc within the arm's annulus.
 pub struct ReachCheck(pub Reachability);
 
 impl BaseCheck for ReachCheck {
-    fn check(&self, base: Base, _elbow: f64, facts: &mut BaseFacts) -> Result<(), Rejection> {
+    fn check(
+        &self,
+        base: Base,
+        _arm: &dyn ArmPose,
+        facts: &mut BaseFacts,
+    ) -> Result<(), Rejection> {
         if !(base[0].is_finite() && base[1].is_finite()) {
             let reason = "the base coordinates are not finite".to_owned();
             return Err(Rejection::Unreachable { reason });
@@ -78,28 +127,24 @@ impl BaseCheck for ReachCheck {
 /// The joint ranges along the arc, and the base headings that keep θ1 in
 /// range (any, or the given one).
 pub struct JointRanges {
-    pub mech: Mechanism,
     pub task: Task,
-    pub arm: ArmLimits,
-    /// Any heading that fits, its interval's middle reported.
-    pub heading_any: bool,
+    /// Each joint's least and largest angle [rad] (±∞ where open).
+    pub joint_min: Vec<f64>,
+    pub joint_max: Vec<f64>,
+    /// The base's heading [rad], or None for any heading that fits (its
+    /// interval's middle reported).
+    pub heading: Option<f64>,
 }
 
 impl BaseCheck for JointRanges {
-    fn check(&self, base: Base, elbow: f64, facts: &mut BaseFacts) -> Result<(), Rejection> {
-        let arm = &self.arm;
-        let fixed = (!self.heading_any).then_some(arm.base_heading);
-        let mech = Mechanism { elbow, ..self.mech };
-        let c =
-            joints::check(&mech, &self.task, &base, arm, fixed).map_err(Rejection::OutOfRange)?;
+    fn check(&self, base: Base, arm: &dyn ArmPose, facts: &mut BaseFacts) -> Result<(), Rejection> {
+        let ext = arm.extremes(&self.task, &base);
+        let c = joints::check_extremes(&ext, &self.joint_min, &self.joint_max, self.heading)
+            .map_err(Rejection::OutOfRange)?;
         facts.heading = c.heading;
-        facts.heading_used = c.heading.map(|iv| {
-            if self.heading_any {
-                iv.middle()
-            } else {
-                arm.base_heading
-            }
-        });
+        facts.heading_used = c
+            .heading
+            .map(|iv| self.heading.unwrap_or_else(|| iv.middle()));
         Ok(())
     }
 }
@@ -107,12 +152,23 @@ impl BaseCheck for JointRanges {
 /// The robot clear of the door leaf and the wall over the whole swing.
 pub struct ClearanceCheck {
     pub scene: Scene,
-    pub final_angle: f64,
+    pub task: Task,
 }
 
 impl BaseCheck for ClearanceCheck {
-    fn check(&self, base: Base, elbow: f64, facts: &mut BaseFacts) -> Result<(), Rejection> {
-        let c = clearance::least(&self.scene, base, elbow, self.final_angle);
+    fn check(&self, base: Base, arm: &dyn ArmPose, facts: &mut BaseFacts) -> Result<(), Rejection> {
+        let n = arm.joints();
+        let last = arm.last_link();
+        let contact = |phi: f64| {
+            let mut joints = [[0.0; 2]; 3];
+            arm.chain(phi, &base, &mut joints);
+            let (bodies, k) = self
+                .scene
+                .bodies_of_chain(&joints[..n], self.scene.knob(phi), last);
+            self.scene.contact_of(&bodies[..k], phi)
+        };
+        let turns = arm.turns(&self.task, &base);
+        let c = clearance::least_of(&contact, &turns, self.task.final_angle);
         facts.clearance = Some(c);
         if c.value < 0.0 {
             let reason = format!("the robot collides whatever the motion: {}", c.describe());

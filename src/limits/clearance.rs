@@ -11,7 +11,7 @@ use std::f64::consts::PI;
 use serde::Serialize;
 
 use crate::dynamics::Base;
-use crate::geometry::{Body, Obstacle, Scene};
+use crate::geometry::{Body, Contact, Obstacle, Scene};
 use crate::numerics::golden_max;
 
 /// Candidates in φ before refinement.
@@ -53,29 +53,36 @@ impl Clearance {
     }
 }
 
-/// The least clearance of the arm on branch `elbow` (±1, the sign of θ2)
-/// over φ ∈ [0, `final_angle`]: dense candidates, then a golden-section
-/// refinement at each local minimum among them. Away from where the arm
-/// is nearly stretched or folded (a candidate of its own), every pair's
-/// distance is smooth in φ between the switches of which end points are
-/// nearest, so a dip that falls between two candidates (a link that turns
-/// past perpendicular to the leaf and back) is shallow, ∝ the spacing
-/// squared (within 1e−9 m of a sweep 20 times denser in the tests).
+/// The least clearance of the two-link arm on branch `elbow` (±1, the
+/// sign of θ2) over φ ∈ [0, `final_angle`]: [`least_of`] with the angles
+/// where the knob is nearest or farthest from the base.
 pub fn least(scene: &Scene, base: Base, elbow: f64, final_angle: f64) -> Clearance {
-    let at = |phi: f64| scene.contact(base, phi, elbow);
+    let alpha = base[1].atan2(base[0]);
+    let turns: Vec<f64> = [alpha, alpha + PI]
+        .into_iter()
+        .map(|c| c.rem_euclid(2.0 * PI))
+        .filter(|c| *c > 0.0 && *c < final_angle)
+        .collect();
+    least_of(&|phi| scene.contact(base, phi, elbow), &turns, final_angle)
+}
+
+/// The least clearance of `contact` over φ ∈ [0, `final_angle`]: dense
+/// candidates, then a golden-section refinement at each local minimum
+/// among them. Away from where the arm is nearly stretched or folded,
+/// every pair's distance is smooth in φ between the switches of which end
+/// points are nearest, so a dip that falls between two candidates (a link
+/// that turns past perpendicular to the leaf and back) is shallow, ∝ the
+/// spacing squared (within 1e−9 m of a sweep 20 times denser in the
+/// tests). Where the reached point is nearest or farthest from the base
+/// (`turns`), the arm is most nearly folded or stretched and the elbow
+/// swings fastest in φ: a sharp dip there falls between any candidates,
+/// so each is one.
+pub fn least_of(contact: &dyn Fn(f64) -> Contact, turns: &[f64], final_angle: f64) -> Clearance {
+    let at = contact;
     let mut phis: Vec<f64> = (0..=CANDIDATES)
         .map(|k| final_angle * k as f64 / CANDIDATES as f64)
         .collect();
-    // Where the knob is nearest or farthest from the base the arm is most
-    // nearly folded or stretched, and the elbow swings fastest in φ: a
-    // sharp dip there falls between any candidates, so it is one.
-    let alpha = base[1].atan2(base[0]);
-    for c in [alpha, alpha + PI] {
-        let c = c.rem_euclid(2.0 * PI);
-        if c > 0.0 && c < final_angle {
-            phis.push(c);
-        }
-    }
+    phis.extend_from_slice(turns);
     phis.sort_by(f64::total_cmp);
     let values: Vec<f64> = phis.iter().map(|&p| at(p).clearance).collect();
     let mut best = (values[0], phis[0]);

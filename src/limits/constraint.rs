@@ -7,7 +7,6 @@
 //! that needs the model (τ at an instant) asks it through [`Probe`].
 //! Limits of the base alone are [`super::base_check::BaseCheck`]s.
 
-use crate::dynamics::TorqueGrad;
 use crate::motion::NodeMaps;
 
 /// A motion counts as within a constraint only WALL_SLACK of its unit
@@ -18,17 +17,46 @@ pub const WALL_SLACK: f64 = 1e-12;
 /// than this (of the constraint's unit) asks for another run.
 pub const EXCHANGE_TOL: f64 = 1e-8;
 
-/// What a constraint may ask of the model at the solve's base: τ and
-/// ∂τ/∂(φ, φ̇, φ̈) at the nodes of any node maps (instants with the motion
-/// as an affine map of y), as the cost has them.
+/// A quantity of the arm at each instant of the motion, as the solve's
+/// constraints ask for it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Quantity {
+    /// τ, one per joint [N m] (force-limited under a hinge's force limit).
+    Torque,
+    /// θ̇, one per joint [rad/s].
+    JointRate,
+    /// ‖F‖, the hand's force on the door [N]: one value.
+    ForceNorm,
+}
+
+impl Quantity {
+    /// How many values it has for an arm of `joints` joints.
+    pub fn len(self, joints: usize) -> usize {
+        match self {
+            Quantity::Torque | Quantity::JointRate => joints,
+            Quantity::ForceNorm => 1,
+        }
+    }
+}
+
+/// Called at each node with its index, the quantity's values and their
+/// partials ∂/∂(φ, φ̇, φ̈).
+pub type NodeFn<'a> = dyn FnMut(usize, &[f64], &[[f64; 3]]) + 'a;
+
+/// What a constraint may ask of the model at the solve's base: a
+/// [`Quantity`] and its partials ∂/∂(φ, φ̇, φ̈) at the nodes of any node
+/// maps (instants with the motion as an affine map of y).
 pub trait Probe {
-    /// Calls `f(node, τ and its partials)` at every node of `maps` in
-    /// order; None as soon as one leaves the reachable window.
-    fn torque_grads(
+    /// The arm's joint count.
+    fn joints(&self) -> usize;
+    /// Calls `f(node, values, partials)` at every node of `maps` in order;
+    /// None as soon as one leaves the reachable window.
+    fn node_values(
         &self,
+        q: Quantity,
         maps: &NodeMaps,
         y: &[f64],
-        f: &mut dyn FnMut(usize, &TorqueGrad),
+        f: &mut NodeFn<'_>,
     ) -> Option<()>;
 }
 

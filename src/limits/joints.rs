@@ -15,10 +15,8 @@
 use door_params::{ArmLimits, Mechanism, Task};
 use serde::Serialize;
 
+use crate::dynamics::two_link::Planar2;
 use crate::dynamics::Base;
-
-/// Samples of θ1 along the arc before refinement.
-const SAMPLES: usize = 512;
 
 /// The headings that keep θ1 in range: [lo, hi] (any when hi − lo ≥ 2π).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -75,114 +73,38 @@ pub struct OutOfRange {
 /// The joint-range verdict at a base that reaches the whole arc.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct JointCheck {
-    /// θ1's and θ2's extremes along the arc (θ1 in the world frame).
-    pub theta1: [f64; 2],
-    pub theta2: [f64; 2],
+    /// Each joint's extremes along the arc (θ1 in the world frame).
+    pub extremes: Vec<[f64; 2]>,
     /// The headings that keep θ1 in range (None without a θ1 range).
     pub heading: Option<HeadingInterval>,
 }
 
-/// θ = (θ1 world, θ2) at φ on the elbow branch `m.elbow` (+1: θ2 ≥ 0,
-/// −1: θ2 ≤ 0).
+/// θ = (θ1 world, θ2) of the two-link arm `m` at φ on its elbow branch
+/// (+1: θ2 ≥ 0, −1: θ2 ≤ 0).
 pub fn theta_at(m: &Mechanism, base: &Base, phi: f64) -> [f64; 2] {
-    let (l1, l2, l3) = (m.l1, m.l2, m.l3);
-    let r = [-l3 * phi.cos() - base[0], -l3 * phi.sin() - base[1]];
-    let d2 = r[0] * r[0] + r[1] * r[1];
-    let c2 = ((d2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)).clamp(-1.0, 1.0);
-    let t2 = m.elbow * c2.acos();
-    let t1 = r[1].atan2(r[0]) - (l2 * t2.sin()).atan2(l1 + l2 * c2);
-    [t1, t2]
+    planar(m).pose(base, phi)
 }
 
-/// θ2's least and largest value along the arc, in closed form (a
-/// monotone function of d(φ) on either branch, so extreme where d is).
+/// θ2's least and largest value along the arc of the two-link arm `m`.
 pub fn theta2_range(m: &Mechanism, task: &Task, base: &Base) -> [f64; 2] {
-    let mut phis = vec![0.0, task.final_angle];
-    // d(φ)² is extreme where b_y cos φ = b_x sin φ.
-    let star = base[1].atan2(base[0]);
-    for k in -2..=2 {
-        let p = star + k as f64 * std::f64::consts::PI;
-        if p > 0.0 && p < task.final_angle {
-            phis.push(p);
-        }
-    }
-    let v: Vec<f64> = phis.iter().map(|&p| theta_at(m, base, p)[1]).collect();
-    [
-        v.iter().copied().fold(f64::INFINITY, f64::min),
-        v.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-    ]
+    planar(m).theta2_range(task, base)
 }
 
-/// θ1's (world, unwrapped from its value at φ = 0) least and largest
-/// value along the arc.
+/// θ1's (world, unwrapped) least and largest value along the arc of the
+/// two-link arm `m`.
 pub fn theta1_range(m: &Mechanism, task: &Task, base: &Base) -> [f64; 2] {
-    let phi_t = task.final_angle;
-    let at = |p: f64| theta_at(m, base, p)[0];
-    // Unwrapped samples.
-    let mut prev = at(0.0);
-    let mut vals = vec![prev];
-    for k in 1..=SAMPLES {
-        let mut v = at(phi_t * k as f64 / SAMPLES as f64);
-        v -= std::f64::consts::TAU * ((v - prev) / std::f64::consts::TAU).round();
-        vals.push(v);
-        prev = v;
-    }
-    let unwrapped = |p: f64, near: f64| {
-        let v = at(p);
-        v - std::f64::consts::TAU * ((v - near) / std::f64::consts::TAU).round()
-    };
-    let dp = phi_t / SAMPLES as f64;
-    let mut lo = f64::INFINITY;
-    let mut hi = f64::NEG_INFINITY;
-    for (k, &v) in vals.iter().enumerate() {
-        lo = lo.min(v);
-        hi = hi.max(v);
-        let inner = k > 0 && k < SAMPLES;
-        if inner && v >= vals[k - 1] && v >= vals[k + 1] {
-            let p = k as f64 * dp;
-            hi = hi.max(golden(&|q| unwrapped(q, v), p - dp, p + dp, true));
-        }
-        if inner && v <= vals[k - 1] && v <= vals[k + 1] {
-            let p = k as f64 * dp;
-            lo = lo.min(golden(&|q| unwrapped(q, v), p - dp, p + dp, false));
-        }
-    }
-    [lo, hi]
+    planar(m).theta1_range(task, base)
 }
 
-/// The largest (or least) value of f on [a, b].
-fn golden(f: &dyn Fn(f64) -> f64, a: f64, b: f64, max: bool) -> f64 {
-    let g = |x: f64| if max { f(x) } else { -f(x) };
-    let r = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut a, mut b) = (a, b);
-    let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
-    let (mut fc, mut fd) = (g(c), g(d));
-    for _ in 0..60 {
-        if fc > fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - r * (b - a);
-            fc = g(c);
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + r * (b - a);
-            fd = g(d);
-        }
-    }
-    let best = fc.max(fd);
-    if max {
-        best
-    } else {
-        -best
+fn planar(m: &Mechanism) -> Planar2 {
+    Planar2 {
+        lengths: [m.l1, m.l2, m.l3],
+        elbow: m.elbow,
     }
 }
 
-/// Checks the joint ranges of `limits` at a base that reaches the whole
-/// arc. `heading`: the base's heading, or None for any heading that fits
-/// (then only θ2 and θ1's sweep can rule the base out).
+/// Checks the joint ranges of `limits` for the two-link arm `m` at a base
+/// that reaches the whole arc (see [`check_extremes`]).
 pub fn check(
     m: &Mechanism,
     task: &Task,
@@ -190,33 +112,46 @@ pub fn check(
     limits: &ArmLimits,
     heading: Option<f64>,
 ) -> Result<JointCheck, OutOfRange> {
-    let t2 = theta2_range(m, task, base);
-    let t1 = theta1_range(m, task, base);
-    let (lo, hi) = (limits.joint_min, limits.joint_max);
-    if t2[0] < lo[1] || t2[1] > hi[1] {
-        let (by, at, bound) = if lo[1] - t2[0] >= t2[1] - hi[1] {
-            (
-                lo[1] - t2[0],
-                t2[0],
-                format!("below its least {} rad", lo[1]),
-            )
-        } else {
-            (
-                t2[1] - hi[1],
-                t2[1],
-                format!("above its largest {} rad", hi[1]),
-            )
-        };
-        return Err(OutOfRange {
-            joint: 2,
-            by,
-            reason: format!(
-                "θ2 reaches {at:.4} rad along the knob's arc, {bound} by {by:.4} rad \
-                 (θ2 sweeps [{:.4}, {:.4}] rad here)",
-                t2[0], t2[1]
-            ),
-        });
+    let p = planar(m);
+    let ext = [p.theta1_range(task, base), p.theta2_range(task, base)];
+    check_extremes(&ext, &limits.joint_min, &limits.joint_max, heading)
+}
+
+/// Checks joint ranges [`lo`, `hi`] (one per joint, ±∞ where open) from
+/// each joint's extremes along the arc, joints 2 … N first, then θ1
+/// through the base heading: `heading` is the base's, or None for any
+/// heading that fits (then only θ1's sweep can rule the base out).
+pub fn check_extremes(
+    ext: &[[f64; 2]],
+    lo: &[f64],
+    hi: &[f64],
+    heading: Option<f64>,
+) -> Result<JointCheck, OutOfRange> {
+    for k in 1..ext.len() {
+        let t = ext[k];
+        if t[0] < lo[k] || t[1] > hi[k] {
+            let (by, at, bound) = if lo[k] - t[0] >= t[1] - hi[k] {
+                (lo[k] - t[0], t[0], format!("below its least {} rad", lo[k]))
+            } else {
+                (
+                    t[1] - hi[k],
+                    t[1],
+                    format!("above its largest {} rad", hi[k]),
+                )
+            };
+            let j = k + 1;
+            return Err(OutOfRange {
+                joint: j as u8,
+                by,
+                reason: format!(
+                    "θ{j} reaches {at:.4} rad along the knob's arc, {bound} by {by:.4} rad \
+                     (θ{j} sweeps [{:.4}, {:.4}] rad here)",
+                    t[0], t[1]
+                ),
+            });
+        }
     }
+    let t1 = ext[0];
     let heading_interval = (lo[0].is_finite() || hi[0].is_finite()).then(|| HeadingInterval {
         lo: t1[1] - hi[0],
         hi: t1[0] - lo[0],
@@ -251,8 +186,7 @@ pub fn check(
         }
     }
     Ok(JointCheck {
-        theta1: t1,
-        theta2: t2,
+        extremes: ext.to_vec(),
         heading: heading_interval,
     })
 }

@@ -1,7 +1,5 @@
 //! Limits on the motion and on the torque at each instant (Sec. VII).
 //!
-//! - [`force`]: the hand-force limit ‖F‖ ≤ F_max as a per-node transform
-//!   of the kernel's line of consistent torques (the cost uses it);
 //! - [`path`]: bounds on a quantity affine in the door state, held on all
 //!   of [0, T] — what the force limit asks of the motion, |K₃| ≤ F_max l3,
 //!   and the door stop 0 ≤ φ ≤ φ_T — with exact per-piece extremes (by
@@ -13,14 +11,12 @@ pub mod base_check;
 pub mod bound;
 pub mod clearance;
 pub mod constraint;
-pub mod force;
+pub mod instant;
 pub mod joints;
 pub mod lp;
 pub mod minmax;
 pub mod path;
 pub mod roots;
-pub mod torque;
 pub mod torque_scale;
 
 pub use bound::{check_door_stop, BoundKind, PathBound};
-pub use force::{ForceLimit, Limited};

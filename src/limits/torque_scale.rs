@@ -15,8 +15,8 @@ use crate::motion::{SplineMap, Subspace};
 
 use super::constraint::{PathConstraint, Probe};
 
+use super::instant::{InstantSamples, MaximaFn};
 use super::lp::{epigraph, HardRows};
-use super::torque::{MaximaFn, TorqueSamples};
 use super::PathBound;
 
 /// Linear programs at most, and the relative predicted gain below which
@@ -37,7 +37,7 @@ pub struct Scale {
     pub joint: usize,
     pub t: f64,
     /// The instants it ended with.
-    pub samples: TorqueSamples,
+    pub samples: InstantSamples,
     pub steps: usize,
 }
 
@@ -90,7 +90,7 @@ pub fn min_scale(
     map: &SplineMap,
     sub: &Subspace,
     hard: &[&PathBound],
-    start: TorqueSamples,
+    start: InstantSamples,
     y0: &[f64],
     maxima: MaximaFn<'_>,
 ) -> Option<Scale> {

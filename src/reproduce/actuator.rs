@@ -42,7 +42,7 @@ pub struct ActuatorLimits {
     /// The best feasible base's limited motion and, at the same base, the
     /// unlimited one.
     #[serde(skip)]
-    pub histories: Option<(Base, Vec<Instant>, Vec<Instant>)>,
+    pub histories: Option<(Base, Vec<Instant<2>>, Vec<Instant<2>>)>,
 }
 
 impl ActuatorLimits {

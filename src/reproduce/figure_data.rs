@@ -166,16 +166,16 @@ fn series(name: &str, axis: &str, unit: &str, values: Vec<f64>, t: Option<Vec<f6
     }
 }
 
-fn times(h: &[Instant]) -> Vec<f64> {
+fn times(h: &[Instant<2>]) -> Vec<f64> {
     h.iter().map(|i| i.t).collect()
 }
 
 /// One solved motion of a figure that compares several: its name in the
 /// legend (e.g. "without limit, base (−0.9110, −0.9110)") and its samples.
-pub type Case<'a> = (&'a str, &'a [Instant]);
+pub type Case<'a> = (&'a str, &'a [Instant<2>]);
 
 /// A plotted quantity: its name (also its panel's axis), unit and value at an instant.
-type Quantity = (&'static str, &'static str, fn(&Instant) -> f64);
+type Quantity = (&'static str, &'static str, fn(&Instant<2>) -> f64);
 
 /// `quantities` of every case, each quantity a (name, unit, value) triple;
 /// the first case's times are the history's. With several cases every
@@ -221,7 +221,7 @@ pub fn door_angle(title: &str, cases: &[Case<'_>]) -> TimeHistory {
 }
 
 /// τ₁ and τ₂ (Fig. 5).
-pub fn torques(title: &str, h: &[Instant]) -> TimeHistory {
+pub fn torques(title: &str, h: &[Instant<2>]) -> TimeHistory {
     let pick = |k: usize| h.iter().map(|i| i.tau.map_or(f64::NAN, |t| t[k])).collect();
     TimeHistory {
         title: title.to_owned(),
@@ -297,7 +297,7 @@ pub fn real_doors_sweep(title: &str, doors: &[super::RealDoor]) -> Option<TimeHi
     let cost = pick(&|d| d.refined.as_ref().map(|r| r.cost));
     let x = pick(&|d| d.refined.as_ref().map(|r| r.x));
     let y = pick(&|d| d.refined.as_ref().map(|r| r.y));
-    let force = pick(&|d| d.peaks.and_then(|p| p.force).map(|f| f.0));
+    let force = pick(&|d| d.peaks.as_ref().and_then(|p| p.force).map(|f| f.0));
     Some(TimeHistory {
         title: title.to_owned(),
         t: solved.iter().map(|d| d.preload).collect(),

@@ -82,7 +82,7 @@ impl Search {
     }
 }
 
-fn search<D: Dynamics>(opt: &BaseSolver<'_, D>, with_refine: bool) -> Search {
+fn search<D: Dynamics>(opt: &BaseSolver<'_, D, 2>, with_refine: bool) -> Search {
     let go = GridOptions::default();
     let (coarse, fine) = coarse_to_fine(opt, &COARSE, FINE_STEP, FINE_HALF_WIDTH, &go, None)
         .expect("valid coarse and fine grids");
@@ -119,7 +119,7 @@ impl ForceLimit {
     }
 }
 
-fn search_limited<D: Dynamics>(opt: &BaseSolver<'_, D>, fmax: f64) -> ForceLimit {
+fn search_limited<D: Dynamics>(opt: &BaseSolver<'_, D, 2>, fmax: f64) -> ForceLimit {
     let go = GridOptions::default();
     let coarse = solve_grid(opt, &COARSE, &go, None).expect("valid coarse grid");
     let around = |g: Option<&GridResult>, half: f64, step: f64| {
@@ -180,10 +180,10 @@ pub(crate) fn fmt_point(p: Base) -> String {
 
 /// Solved motion histories at a grid optimum.
 fn histories_at<D: Dynamics>(
-    opt: &BaseSolver<'_, D>,
+    opt: &BaseSolver<'_, D, 2>,
     b: &BaseResult,
     duration: f64,
-) -> Option<(Trajectory, Vec<Instant>)> {
+) -> Option<(Trajectory, Vec<Instant<2>>)> {
     let rep = b.report.as_ref()?;
     let traj = opt.trajectory(&rep.phi);
     let h = history(
@@ -366,7 +366,7 @@ fn run<D: Dynamics, L: Dynamics>(
     );
     let printed_j = printed.solve_at(PAPER_BASE, None).cost;
     let refined_peaks =
-        |opt: &BaseSolver<'_, D>, b: &BaseResult, fmax: Option<f64>| -> Option<Peaks> {
+        |opt: &BaseSolver<'_, D, 2>, b: &BaseResult, fmax: Option<f64>| -> Option<Peaks> {
             let rep = b.report.as_ref()?;
             let traj = opt.trajectory(&rep.phi);
             let h = match fmax {
@@ -615,7 +615,7 @@ fn actuator_figures(
     }
     if let Some((b, lim_h, free_h)) = &act.histories {
         let at = fmt_point(*b);
-        let cases: Vec<(&str, &[Instant])> = vec![
+        let cases: Vec<(&str, &[Instant<2>])> = vec![
             ("within the limits", lim_h.as_slice()),
             ("without limits", free_h.as_slice()),
         ];
@@ -683,7 +683,7 @@ fn body_figures(figures: &mut FigureSet, body: &[RealDoor], bare: &[RealDoor]) {
 fn real_door_figures(
     figures: &mut FigureSet,
     doors: &[RealDoor],
-    free: Option<(&BaseResult, &Vec<Instant>)>,
+    free: Option<(&BaseResult, &Vec<Instant<2>>)>,
 ) {
     if let Some(h) = real_doors_sweep(
         "Real doors: the best base and J* against the closer size (EN 1154 sizes 1–4)",
@@ -703,7 +703,7 @@ fn real_door_figures(
         shown.preload,
         fmt_point(b.base())
     );
-    let mut cases: Vec<(&str, &[Instant])> = vec![(name.as_str(), h.as_slice())];
+    let mut cases: Vec<(&str, &[Instant<2>])> = vec![(name.as_str(), h.as_slice())];
     let free_name = free.map(|(fb, _)| format!("free door, base {}", fmt_point(fb.base())));
     if let (Some(n), Some((_, fh))) = (&free_name, free) {
         cases.push((n.as_str(), fh.as_slice()));

@@ -45,7 +45,7 @@ pub struct RealDoor {
     #[serde(skip)]
     pub peaks: Option<Peaks>,
     #[serde(skip)]
-    pub history: Option<Vec<Instant>>,
+    pub history: Option<Vec<Instant<2>>>,
     /// With the body, the shown size's motion drawn with its solid shapes.
     #[serde(skip)]
     pub motion: Option<FigureMechanism>,

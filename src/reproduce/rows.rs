@@ -254,7 +254,7 @@ pub fn summary_rows(r: &Results<'_>) -> Vec<Row> {
     }
     if let Some(b) = r.force.best() {
         let cmd = optimize_command("", b.base(), &fsuffix);
-        if let Some((pk, t)) = r.limited_peaks.and_then(|p| p.force) {
+        if let Some((pk, t)) = r.limited_peaks.as_ref().and_then(|p| p.force) {
             rows.push(
                 Row::new(
                     sec7,
@@ -281,7 +281,8 @@ pub fn summary_rows(r: &Results<'_>) -> Vec<Row> {
             );
         }
     }
-    if let (Some(b), Some((fpk, t))) = (r.paper.best(), r.free_peaks.and_then(|p| p.force)) {
+    if let (Some(b), Some((fpk, t))) = (r.paper.best(), r.free_peaks.as_ref().and_then(|p| p.force))
+    {
         let cmd = optimize_command("", b.base(), "");
         rows.push(
             Row::new(
@@ -539,7 +540,7 @@ fn actuator_rows(rows: &mut Vec<Row>, r: &Results<'_>) {
     let sec = "Actuator limits";
     let a = r.actuator;
     let tau = format!(" --tau-max {},{}", a.torque_max[0], a.torque_max[1]);
-    if let Some(p) = r.free_peaks {
+    if let Some(p) = &r.free_peaks {
         if let (Some(t1), Some(t2), Some(b)) = (p.joints[0], p.joints[1], r.paper.best()) {
             let cmd = optimize_command("", b.base(), "");
             rows.push(
@@ -723,7 +724,7 @@ fn real_door_rows(rows: &mut Vec<Row>, doors: &[super::RealDoor]) {
             .values([rf.x, rf.y, rf.cost])
             .checked(&cmd, &["/refined/x", "/refined/y", "/refined/cost"]),
         );
-        let Some(p) = d.peaks else { continue };
+        let Some(p) = &d.peaks else { continue };
         let (Some(f), Some(t1), Some(t2)) = (p.force, p.joints[0], p.joints[1]) else {
             continue;
         };

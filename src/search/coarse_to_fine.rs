@@ -1,7 +1,8 @@
 //! The paper's search: a coarse grid, then a fine grid around its optimum.
 
 use crate::base::BaseSolver;
-use crate::dynamics::{Base, Dynamics};
+use crate::dynamics::arm::ArmModel;
+use crate::dynamics::Base;
 
 use super::grid::{solve_grid, GridError, GridOptions, GridResult, GridSpec, Progress};
 
@@ -24,8 +25,8 @@ pub const FOLLOW_MOVES: usize = 4;
 
 /// The fine grid of step `step` over ± `half_width` around `g`'s best
 /// point; None when `g` has no `ok` point.
-pub fn fine_around<D: Dynamics>(
-    opt: &BaseSolver<'_, D>,
+pub fn fine_around<D: ArmModel<N>, const N: usize>(
+    opt: &BaseSolver<'_, D, N>,
     g: &GridResult,
     half_width: f64,
     step: f64,
@@ -56,8 +57,8 @@ pub fn best_on_edge(g: &GridResult) -> bool {
 /// A fine optimum on the window's edge may not be the optimum, so the
 /// window moves onto it (up to [`FOLLOW_MOVES`] times) until it lies
 /// inside. The fine grid is None when no coarse point is `ok`.
-pub fn coarse_to_fine<D: Dynamics>(
-    opt: &BaseSolver<'_, D>,
+pub fn coarse_to_fine<D: ArmModel<N>, const N: usize>(
+    opt: &BaseSolver<'_, D, N>,
     coarse: &GridSpec,
     fine_step: f64,
     half_width: f64,

@@ -15,7 +15,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use rayon::prelude::*;
 
 use crate::base::{BaseResult, BaseSolver, PointStatus};
-use crate::dynamics::{Base, Dynamics};
+use crate::dynamics::arm::ArmModel;
+use crate::dynamics::Base;
 use crate::text::num;
 
 /// A rectangular grid [x_min, x_max] × [y_min, y_max] with step Δ.
@@ -258,8 +259,8 @@ fn motion(p: &BaseResult) -> Option<&[f64]> {
 /// (and, in a sweep, continued from the same point of `parent`, this row
 /// of a neighbouring scenario's grid). Every grid, row range and shard
 /// solves its rows here, so they cannot drift apart. None once stopped.
-fn solve_row<D: Dynamics>(
-    opt: &BaseSolver<'_, D>,
+fn solve_row<D: ArmModel<N>, const N: usize>(
+    opt: &BaseSolver<'_, D, N>,
     spec: &GridSpec,
     gopts: &GridOptions,
     watch: Watch<'_>,
@@ -299,8 +300,8 @@ fn check_rows(spec: &GridSpec, rows: &Range<usize>) -> Result<(usize, usize), Gr
 /// Solves the grid in chunks of rows (the rows of a chunk in parallel) and
 /// hands each row to `on_row(j, row)` in order, so memory holds one chunk
 /// whatever the grid's size. Results do not depend on the chunking.
-pub fn solve_rows<D: Dynamics>(
-    opt: &BaseSolver<'_, D>,
+pub fn solve_rows<D: ArmModel<N>, const N: usize>(
+    opt: &BaseSolver<'_, D, N>,
     spec: &GridSpec,
     gopts: &GridOptions,
     progress: Option<Progress<'_>>,
@@ -312,8 +313,8 @@ pub fn solve_rows<D: Dynamics>(
 
 /// [`solve_rows`] for the rows `rows` of the grid only (a shard: exactly
 /// those rows of the whole grid), watched by `watch`.
-pub fn solve_rows_watched<D: Dynamics>(
-    opt: &BaseSolver<'_, D>,
+pub fn solve_rows_watched<D: ArmModel<N>, const N: usize>(
+    opt: &BaseSolver<'_, D, N>,
     spec: &GridSpec,
     rows: Range<usize>,
     gopts: &GridOptions,
@@ -339,8 +340,8 @@ pub fn solve_rows_watched<D: Dynamics>(
 /// `parent` (the same rows of a neighbouring scenario's grid, row by row)
 /// each solve is continued from the parent's point (see
 /// [`BaseSolver::solve_at_continued`]).
-pub fn solve_row_range<D: Dynamics>(
-    opt: &BaseSolver<'_, D>,
+pub fn solve_row_range<D: ArmModel<N>, const N: usize>(
+    opt: &BaseSolver<'_, D, N>,
     spec: &GridSpec,
     rows: Range<usize>,
     parent: Option<&[BaseResult]>,
@@ -371,8 +372,8 @@ pub fn solve_row_range<D: Dynamics>(
 }
 
 /// Solves every point of the grid and keeps them all.
-pub fn solve_grid<D: Dynamics>(
-    opt: &BaseSolver<'_, D>,
+pub fn solve_grid<D: ArmModel<N>, const N: usize>(
+    opt: &BaseSolver<'_, D, N>,
     spec: &GridSpec,
     gopts: &GridOptions,
     progress: Option<Progress<'_>>,
@@ -390,8 +391,8 @@ pub fn solve_grid<D: Dynamics>(
 /// Solves every point of the grid by continuation from `parent`, the same
 /// grid solved for a neighbouring scenario (see
 /// [`BaseSolver::solve_at_continued`]).
-pub fn solve_grid_continued<D: Dynamics>(
-    opt: &BaseSolver<'_, D>,
+pub fn solve_grid_continued<D: ArmModel<N>, const N: usize>(
+    opt: &BaseSolver<'_, D, N>,
     spec: &GridSpec,
     parent: &GridResult,
     progress: Option<Progress<'_>>,

@@ -9,8 +9,8 @@
 //! inside.
 
 use crate::base::{BaseResult, BaseSolver};
+use crate::dynamics::arm::ArmModel;
 use crate::dynamics::reach::Reach;
-use crate::dynamics::Dynamics;
 use crate::solve::quasi_newton::{self, InitialHessian, Objective, Settings, Stop};
 
 /// Refinement settings.
@@ -92,15 +92,15 @@ pub struct Refined {
 
 /// V(b) for the quasi-Newton loop: each evaluation solves the motion at b,
 /// warm-started from the last accepted base.
-struct Placement<'a, 'b, D: Dynamics> {
-    opt: &'a BaseSolver<'b, D>,
+struct Placement<'a, 'b, D: ArmModel<N>, const N: usize> {
+    opt: &'a BaseSolver<'b, D, N>,
     min_margin: f64,
     current: BaseResult,
     trial: Option<BaseResult>,
     solves: usize,
 }
 
-impl<D: Dynamics> Objective for Placement<'_, '_, D> {
+impl<D: ArmModel<N>, const N: usize> Objective for Placement<'_, '_, D, N> {
     fn eval(&mut self, x: &[f64], g: &mut [f64]) -> Option<f64> {
         let b = [x[0], x[1]];
         self.trial = None;
@@ -126,8 +126,8 @@ impl<D: Dynamics> Objective for Placement<'_, '_, D> {
 }
 
 /// Refines from `start` (normally the best grid point).
-pub fn refine<D: Dynamics>(
-    opt: &BaseSolver<'_, D>,
+pub fn refine<D: ArmModel<N>, const N: usize>(
+    opt: &BaseSolver<'_, D, N>,
     start: &BaseResult,
     ro: &RefineOptions,
 ) -> Result<Refined, RefineStop> {
@@ -150,11 +150,11 @@ pub fn refine<D: Dynamics>(
         trial: None,
         solves: 0,
     };
-    struct Start<'p, 'a, 'b, D: Dynamics> {
-        inner: &'p mut Placement<'a, 'b, D>,
+    struct Start<'p, 'a, 'b, D: ArmModel<N>, const N: usize> {
+        inner: &'p mut Placement<'a, 'b, D, N>,
         first: &'p mut Option<(f64, [f64; 2])>,
     }
-    impl<D: Dynamics> Objective for Start<'_, '_, '_, D> {
+    impl<D: ArmModel<N>, const N: usize> Objective for Start<'_, '_, '_, D, N> {
         fn eval(&mut self, x: &[f64], g: &mut [f64]) -> Option<f64> {
             if let Some((c, g0)) = self.first.take() {
                 g.copy_from_slice(&g0);
@@ -219,8 +219,8 @@ const NEAR_LIMIT: f64 = 1e-3;
 /// leads out of the reachable set, or the torque spike at the limit left
 /// the gradient too steep to follow; either way the point is no interior
 /// optimum.
-fn against_reach_limit<D: Dynamics>(
-    opt: &BaseSolver<'_, D>,
+fn against_reach_limit<D: ArmModel<N>, const N: usize>(
+    opt: &BaseSolver<'_, D, N>,
     b: [f64; 2],
     grad: [f64; 2],
     cost: f64,

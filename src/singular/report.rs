@@ -9,7 +9,7 @@ use crate::dynamics::Mechanics;
 
 use super::degenerate::{degenerate_check, DegenerateCheck};
 use super::energy::{energy_table, EnergyRow, EnergySetting};
-use super::one_sided::stretched_limit;
+use crate::dynamics::one_sided::stretched_limit;
 
 /// Hand masses of the VI-B table [kg].
 pub const HAND_MASSES: [f64; 7] = [0.1, 1.0, 10.0, 32.1, 100.0, 1e3, 1e4];

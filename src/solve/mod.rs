@@ -21,8 +21,9 @@ mod report;
 use std::cell::Cell;
 
 use crate::cost::Cost;
-use crate::dynamics::{Base, Kernel};
-use crate::limits::ForceLimit;
+use crate::dynamics::arm::ArmModel;
+use crate::dynamics::force_limit::ForceLimit;
+use crate::dynamics::Base;
 use crate::motion::{NodeMaps, SplineMap, Subspace};
 
 pub use barrier::Bounds;
@@ -57,7 +58,7 @@ const MAX_RESTARTS: usize = 3;
 /// `bound.start`).
 /// The reported cost is J itself, without any barrier. Never panics; a
 /// failure is a [`StopReason`].
-pub fn solve<K: Kernel>(
+pub fn solve<K: ArmModel<N>, const N: usize>(
     kernel: &K,
     base: Base,
     window: (f64, f64),
@@ -192,8 +193,8 @@ pub fn solve<K: Kernel>(
 /// The start: the cold one (the single cubic, or the bound's feasible
 /// start), or `warm` where it is feasible and no worse. Returns it with
 /// its cost, None when even the cold start has no finite cost.
-fn start_point<K: Kernel>(
-    cost: &Cost<'_, K>,
+fn start_point<K: ArmModel<N>, const N: usize>(
+    cost: &Cost<'_, K, N>,
     coords: &Coordinates,
     setup: &Setup<'_>,
     warm: Option<&[f64]>,

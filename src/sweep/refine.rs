@@ -10,7 +10,8 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::base::{BaseResult, BaseSolver};
-use crate::dynamics::{Base, Dynamics};
+use crate::dynamics::arm::ArmModel;
+use crate::dynamics::Base;
 use crate::search::{refine, RefineOptions, Refined};
 
 use super::robust::RobustKind;
@@ -37,8 +38,8 @@ pub struct RobustRefined {
 /// Every scenario's motion Φ at one trial base.
 type Motions = Vec<Option<Vec<f64>>>;
 
-struct Score<'s, 'a, D: Dynamics> {
-    solvers: &'s [BaseSolver<'a, D>],
+struct Score<'s, 'a, D: ArmModel<N>, const N: usize> {
+    solvers: &'s [BaseSolver<'a, D, N>],
     kind: RobustKind,
     optima: &'s [f64],
     warms: &'s [Option<Vec<f64>>],
@@ -49,7 +50,7 @@ struct Score<'s, 'a, D: Dynamics> {
     evaluations: std::sync::atomic::AtomicUsize,
 }
 
-impl<D: Dynamics> Score<'_, '_, D> {
+impl<D: ArmModel<N>, const N: usize> Score<'_, '_, D, N> {
     /// Every scenario's J at `b` and its motion, or None where one does
     /// not work.
     fn solve(&self, b: Base) -> Option<(Vec<f64>, Motions)> {
@@ -72,7 +73,7 @@ impl<D: Dynamics> Score<'_, '_, D> {
     }
 }
 
-impl<D: Dynamics> CostFunction for Score<'_, '_, D> {
+impl<D: ArmModel<N>, const N: usize> CostFunction for Score<'_, '_, D, N> {
     type Param = Vec<f64>;
     type Output = f64;
     fn cost(&self, p: &Vec<f64>) -> Result<f64, Error> {
@@ -92,8 +93,8 @@ impl<D: Dynamics> CostFunction for Score<'_, '_, D> {
 
 /// Refines from the robust grid point `start`, with a first simplex of
 /// side `step / 2`; `warms[s]` is scenario s's motion Φ there.
-pub fn refine_robust<D: Dynamics>(
-    solvers: &[BaseSolver<'_, D>],
+pub fn refine_robust<D: ArmModel<N>, const N: usize>(
+    solvers: &[BaseSolver<'_, D, N>],
     kind: RobustKind,
     optima: &[f64],
     start: Base,
@@ -143,8 +144,8 @@ pub fn refine_robust<D: Dynamics>(
 /// one (`refined_optima[s]`, else its grid best), so that the refined
 /// ratios stay at least 1; `warms[s]` is scenario s's motion Φ at the
 /// robust grid point. None without a robust point.
-pub fn refine_robust_sweep<D: Dynamics>(
-    solvers: &[BaseSolver<'_, D>],
+pub fn refine_robust_sweep<D: ArmModel<N>, const N: usize>(
+    solvers: &[BaseSolver<'_, D, N>],
     robust: &super::Robust,
     refined_optima: &[Option<f64>],
     warms: &[Option<Vec<f64>>],
@@ -164,8 +165,8 @@ pub fn refine_robust_sweep<D: Dynamics>(
 /// `grid --vary --refine` and the Python sweep report them; None where a
 /// scenario has no best or its refinement fails. The scenarios are
 /// independent (each refinement is serial), so they run side by side.
-pub fn refine_each<D: Dynamics>(
-    solvers: &[BaseSolver<'_, D>],
+pub fn refine_each<D: ArmModel<N>, const N: usize>(
+    solvers: &[BaseSolver<'_, D, N>],
     bests: &[Option<&BaseResult>],
 ) -> Vec<Option<Refined>> {
     solvers
@@ -178,8 +179,8 @@ pub fn refine_each<D: Dynamics>(
 /// [`refine_robust_sweep`] from each scenario's result at the robust grid
 /// point (`at_robust[s]`, whose motion warm-starts it) and the scenarios'
 /// refined optima.
-pub fn refine_robust_from<D: Dynamics>(
-    solvers: &[BaseSolver<'_, D>],
+pub fn refine_robust_from<D: ArmModel<N>, const N: usize>(
+    solvers: &[BaseSolver<'_, D, N>],
     robust: &super::Robust,
     refined: &[Option<Refined>],
     at_robust: &[&BaseResult],
@@ -199,8 +200,8 @@ pub fn refine_robust_from<D: Dynamics>(
 /// The motion at one base in every scenario, each continued from its
 /// parent scenario's (when that solved ok on the same task), as `optimize
 /// --vary` reports them.
-pub fn optimize_continued<D: Dynamics>(
-    solvers: &[BaseSolver<'_, D>],
+pub fn optimize_continued<D: ArmModel<N>, const N: usize>(
+    solvers: &[BaseSolver<'_, D, N>],
     scenarios: &[Scenario],
     base: Base,
 ) -> Vec<BaseResult> {

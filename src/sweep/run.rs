@@ -9,7 +9,8 @@ use std::time::Instant;
 use door_params::{Set, Source};
 
 use crate::base::{BaseResult, BaseSolver, Options};
-use crate::dynamics::{Base, Dynamics};
+use crate::dynamics::arm::ArmModel;
+use crate::dynamics::Base;
 use crate::search::grid::{best_index, Progress};
 use crate::search::{solve_row_range, GridError, GridResult, GridSpec, Watch};
 
@@ -69,11 +70,11 @@ impl AsRef<GridResult> for ScenarioGrid {
 
 /// Every scenario's solver with `opts`, `models[k]` being the model of
 /// `loaded[k]`.
-pub fn scenario_solvers<'a, D: Dynamics>(
+pub fn scenario_solvers<'a, D: ArmModel<N>, const N: usize>(
     models: &'a [D],
     loaded: &[(Scenario, Source)],
     opts: Options,
-) -> Vec<BaseSolver<'a, D>> {
+) -> Vec<BaseSolver<'a, D, N>> {
     models
         .iter()
         .zip(loaded)
@@ -83,8 +84,8 @@ pub fn scenario_solvers<'a, D: Dynamics>(
 
 /// The scenario each continues from: its parent, where both have the same
 /// task (the motion coordinates match).
-fn continued_from<D: Dynamics>(
-    solvers: &[BaseSolver<'_, D>],
+fn continued_from<D: ArmModel<N>, const N: usize>(
+    solvers: &[BaseSolver<'_, D, N>],
     scenarios: &[Scenario],
 ) -> Vec<Option<usize>> {
     solvers
@@ -97,8 +98,8 @@ fn continued_from<D: Dynamics>(
 /// Solves `spec` for every scenario, `solvers[k]` being scenario k's, in
 /// order (a parent always comes first); a scenario continues from its
 /// parent where both have the same task (the motion coordinates match).
-pub fn sweep_grid<D: Dynamics>(
-    solvers: &[BaseSolver<'_, D>],
+pub fn sweep_grid<D: ArmModel<N>, const N: usize>(
+    solvers: &[BaseSolver<'_, D, N>],
     scenarios: &[Scenario],
     spec: &GridSpec,
     progress: Option<Progress<'_>>,
@@ -148,8 +149,8 @@ pub struct ScenarioRows {
 /// they continue from (None for the others). The continuation runs from a
 /// parent's point to the same point of its child, so it stays inside
 /// the rows.
-pub fn sweep_rows<D: Dynamics>(
-    solvers: &[BaseSolver<'_, D>],
+pub fn sweep_rows<D: ArmModel<N>, const N: usize>(
+    solvers: &[BaseSolver<'_, D, N>],
     scenarios: &[Scenario],
     spec: &GridSpec,
     rows: Range<usize>,

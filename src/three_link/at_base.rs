@@ -242,7 +242,8 @@ impl Solver3 {
                 elbow[1] + p.link2_length * a12.sin(),
             ];
             let hand = scene.knob(phi);
-            let c = scene.contact_of(&scene.bodies_of_three([*base, elbow, wrist, hand]), phi);
+            let (bodies, n) = scene.bodies_of_chain(&[*base, elbow, wrist], hand, p.link3_length);
+            let c = scene.contact_of(&bodies[..n], phi);
             if best.is_none_or(|(b, _)| c.clearance < b.clearance) {
                 best = Some((c, phi));
             }

@@ -4,7 +4,7 @@
 //! matrix: [`crate::cost::Cost`] with three torques.
 
 use crate::cost::MotionCost;
-use crate::dynamics::{Base, Lanes, TorqueGrad, LANES};
+use crate::dynamics::{Base, Lanes, LANES};
 use crate::limits::constraint::Probe;
 use crate::motion::NodeMaps;
 
@@ -128,14 +128,17 @@ impl MotionCost for Cost3<'_> {
     }
 }
 
-/// The two-torque probe is the two-link arm's: no three-link constraint
-/// asks it (the door stop needs no model), so it has no answer.
+/// No three-link constraint asks the model here (the door stop needs none).
 impl Probe for Cost3<'_> {
-    fn torque_grads(
+    fn joints(&self) -> usize {
+        3
+    }
+    fn node_values(
         &self,
+        _q: crate::limits::constraint::Quantity,
         _maps: &NodeMaps,
         _y: &[f64],
-        _f: &mut dyn FnMut(usize, &TorqueGrad),
+        _f: &mut crate::limits::constraint::NodeFn<'_>,
     ) -> Option<()> {
         None
     }

@@ -13,7 +13,7 @@ use proptest::prelude::*;
 /// `f` on the paper's solver with these torque limits.
 fn with_torque<R>(
     torque: Option<[f64; 2]>,
-    f: impl FnOnce(&BaseSolver<'_, GeneratedModel>) -> R,
+    f: impl FnOnce(&BaseSolver<'_, GeneratedModel, 2>) -> R,
 ) -> R {
     let src = Source::paper();
     let (m, t) = (&src.file.mechanism, &src.file.task);

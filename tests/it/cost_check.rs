@@ -19,7 +19,7 @@ use crate::support::{door_opt, params, params_path, scratch, stdout};
 /// ∫ τ1² + τ2² of the motion of `r` by composite Gauss–Legendre (10 nodes)
 /// on 2000 uniform pieces, the first and last graded geometrically down to
 /// 1e−12 s, through the scalar sample path of the time histories.
-fn independent<D: Dynamics>(opt: &BaseSolver<'_, D>, r: &BaseResult) -> f64 {
+fn independent<D: Dynamics>(opt: &BaseSolver<'_, D, 2>, r: &BaseResult) -> f64 {
     let rep = r.report.as_ref().expect("a solved motion");
     let duration = opt.spline().duration();
     let traj = opt.trajectory(&rep.phi);

@@ -1,8 +1,8 @@
 //! The closed-form force limit (Sec. VII) against its definition.
 
+use door::dynamics::force_limit::ForceLimit;
 use door::dynamics::handwritten::Handwritten;
 use door::dynamics::{Kernel, SampleGrad};
-use door::limits::ForceLimit;
 
 /// The model's numbers: what `ForceLimit::new` takes besides F_max.
 struct LimitModel {

@@ -39,7 +39,7 @@ fn with_opt(
 struct Solved {
     status: PointStatus,
     cost: Option<f64>,
-    dense: Option<Vec<door::base::history::Instant>>,
+    dense: Option<Vec<door::base::history::Instant<2>>>,
     min_fmax: Option<f64>,
     inertia: f64,
 }

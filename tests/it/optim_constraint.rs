@@ -5,7 +5,9 @@
 //! gradient that points out of the feasible set on the active knot.
 
 use door::cost::Cost;
-use door::dynamics::{Base, DoorState, Kernel, LimitTerms, Sample, SampleGrad};
+use door::dynamics::arm::{ArmModel, RateGrad, Sample, TorqueBaseGrad, TorqueGradLanes};
+use door::dynamics::reach::Reachability;
+use door::dynamics::{Base, DoorState, Lanes, LANES};
 use door::motion::quadrature::Rule;
 use door::motion::NodeMaps;
 use door::motion::{RestEnds, SplineKind, SplineMap, Subspace};
@@ -18,42 +20,70 @@ struct Overshoot {
     eps: f64,
 }
 
-impl Kernel for Overshoot {
+impl ArmModel<2> for Overshoot {
     fn name(&self) -> String {
         "toy: overshoot".into()
     }
-    fn lengths(&self) -> [f64; 3] {
-        [0.5; 3]
+    fn elbow(&self) -> f64 {
+        1.0
+    }
+    fn on_branch(&self, _elbow: f64) -> Self {
+        Overshoot { ..*self }
     }
     fn hinge_inertia(&self) -> f64 {
         1.0
     }
-    fn sample(&self, s: &DoorState, _b: &Base) -> Sample {
+    fn knob_distance(&self) -> f64 {
+        0.5
+    }
+    fn link_lengths(&self) -> [f64; 2] {
+        [0.5; 2]
+    }
+    fn reach(&self, task: &Task) -> Reachability {
+        Reachability::from_lengths([0.5; 3], task)
+    }
+    fn sample(&self, s: &DoorState, _b: &Base) -> Sample<2> {
         Sample {
+            theta: [0.0; 2],
+            theta_d: [0.0; 2],
+            theta_dd: [0.0; 2],
             tau: [s[0] - self.target, self.eps * s[2]],
-            ..Sample::default()
+            force: [0.0; 2],
+            moment: None,
         }
     }
-    fn sample_grad(&self, s: &DoorState, b: &Base) -> SampleGrad {
-        SampleGrad {
-            value: self.sample(s, b),
+    fn torque_states(&self, s: &[DoorState; LANES], b: &Base) -> [[f64; 2]; LANES] {
+        s.map(|s| self.sample(&s, b).tau)
+    }
+    fn torque_grad_lanes(&self, s: &[Lanes; 3], _b: &Base) -> TorqueGradLanes<2> {
+        let one = Lanes::splat(1.0);
+        let zero = Lanes::splat(0.0);
+        let eps = Lanes::splat(self.eps);
+        TorqueGradLanes {
+            tau: [s[0] - Lanes::splat(self.target), eps * s[2]],
+            d_tau: [[one, zero, zero], [zero, zero, eps]],
+        }
+    }
+    fn torque_base_grad(&self, s: &DoorState, b: &Base) -> TorqueBaseGrad<2> {
+        TorqueBaseGrad {
+            tau: self.sample(s, b).tau,
             d_tau: [[1.0, 0.0, 0.0, 0.0, 0.0], [0.0, 0.0, self.eps, 0.0, 0.0]],
-            d_force: [[0.0; 5]; 2],
         }
     }
-    /// No force limit is ever applied to the toy.
-    fn limit_terms(&self, s: &DoorState, b: &Base) -> LimitTerms<5> {
-        let g = self.sample_grad(s, b);
-        LimitTerms {
-            tau: g.value.tau,
-            d_tau: g.d_tau,
-            along: 0.0,
-            d_along: [0.0; 5],
-            lever: [0.0; 2],
-            d_lever: [[0.0; 5]; 2],
-            door: 0.0,
-            d_door: [0.0; 5],
+    fn rate_grad(&self, _s: &DoorState, _b: &Base) -> RateGrad<2> {
+        RateGrad {
+            rate: [0.0; 2],
+            d_rate: [[0.0; 3]; 2],
         }
+    }
+    fn force_grad(&self, _s: &DoorState, _b: &Base) -> ([f64; 2], [[f64; 3]; 2]) {
+        ([0.0; 2], [[0.0; 3]; 2])
+    }
+    fn pose(&self, _phi: f64, _b: &Base) -> [f64; 2] {
+        [0.0; 2]
+    }
+    fn joint_points(&self, _phi: f64, b: &Base) -> [[f64; 2]; 2] {
+        [*b; 2]
     }
 }
 

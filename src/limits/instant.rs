@@ -1,15 +1,16 @@
-//! The arm's torque limits |τ_i(t)| ≤ m_i on all of [0, T] (the real-arms
-//! issue). τ is the minimum-norm torque (force-limited under Sec. VII), a
+//! Limits on a quantity of the arm at each instant, |q_k(t)| ≤ m_k on all
+//! of [0, T]: the torques (the real-arms issue), the joint speeds, the
+//! hand's force where the grasp has no closed-form force limit. q is a
 //! nonlinear function of the motion at each instant, so the limit is held
 //! at chosen instants by a log barrier whose instants grow by exchange
-//! (each run adds the local maxima of |τ_i|/m_i between them), and a
+//! (each run adds the local maxima of |q_k|/m_k between them), and a
 //! solution is verified on [`VERIFY_SAMPLES`] uniform instants plus a
 //! local maximisation around each sampled peak.
 //!
-//! The torque scale of a motion is s = max_t max_i |τ_i(t)|/m_i; the
-//! smallest s any motion allows ([`min_scale`]) says how much torque the
-//! door needs from a base: below 1 the limits leave 1 − s to spare, above
-//! 1 no motion opens the door within them.
+//! The ratio of a motion is r = max_t max_k |q_k(t)|/m_k; the smallest r
+//! any motion allows ([`super::torque_scale::min_scale`]) says how much of
+//! the limits a base needs: below 1 they leave 1 − r to spare, above 1 no
+//! motion meets them. For the torques it is the torque scale.
 
 // Negated comparisons are deliberate: NaN must fail them.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -19,9 +20,13 @@ use serde::Serialize;
 use crate::motion::quadrature::Rule;
 use crate::motion::{NodeMaps, SplineMap, Subspace};
 
-use super::constraint::{Barrier, PathConstraint, Probe, EXCHANGE_TOL, WALL_SLACK};
+use super::constraint::{
+    Barrier, NodeFn, PathConstraint, Probe, Quantity, EXCHANGE_TOL, WALL_SLACK,
+};
 use crate::numerics::{first_holding, golden_max};
 
+/// The most values a quantity has at one instant (joints of an arm).
+pub const MAX_VALUES: usize = 8;
 /// Uniform instants of the final check (t = 0 and T included).
 pub const VERIFY_SAMPLES: usize = 20001;
 /// Relative slack of the final check.
@@ -29,54 +34,58 @@ pub const VERIFY_SLACK: f64 = 1e-9;
 /// Uniform barrier instants per piece at the start.
 pub const START_PER_PIECE: usize = 16;
 
-/// A local maximum of |τ_i(t)|/m_i: (t, joint index, ratio).
+/// A local maximum of |q_k(t)|/m_k: (t, value index, ratio).
 pub type LocalMax = (f64, usize, f64);
 /// The local maxima of y's motion, largest first; None where the model has
-/// no finite torque.
+/// no finite value.
 pub type MaximaFn<'a> = &'a dyn Fn(&[f64]) -> Option<Vec<LocalMax>>;
 
-/// The largest torque ratio of a motion, and where.
+/// The largest ratio of a motion, and where.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct TorquePeak {
-    /// max_t max_i |τ_i(t)|/m_i.
+pub struct Peak {
+    /// max_t max_k |q_k(t)|/m_k.
     pub ratio: f64,
-    /// The joint (1 or 2) and the instant [s].
+    /// The value (joint 1, 2, …: numbered, not indexed) and the instant [s].
     pub joint: u8,
     pub t: f64,
 }
 
-/// τ of a concrete motion at any instant [s], None where not finite.
-pub type TorqueAt<'a> = &'a dyn Fn(f64) -> Option<[f64; 2]>;
-/// The same at many instants at once (the same values).
-pub type TorquesAt<'a> = &'a dyn Fn(&[f64]) -> Vec<Option<[f64; 2]>>;
+/// A concrete motion's quantity at the instants `ts` [s]: its values, in
+/// order, instant by instant, into `out`; false where one is not finite.
+pub type ValuesAt<'a> = &'a dyn Fn(&[f64], &mut [f64]) -> bool;
 
-/// |τ_i(t)|/m_i of a concrete motion (`tau` at any instant) at the uniform
-/// samples and at the local maxima between them, refined by golden-section
-/// search: the local maxima (t, joint index, ratio), largest first. None
-/// where τ is not finite somewhere sampled.
+/// |q_k(t)|/m_k of a concrete motion (`values` at any instants) at the
+/// uniform samples and at the local maxima between them, refined by
+/// golden-section search: the local maxima (t, index, ratio), largest
+/// first. None where q is not finite somewhere sampled.
 pub fn local_maxima(
-    tau: TorqueAt<'_>,
-    many: TorquesAt<'_>,
+    values: ValuesAt<'_>,
     duration: f64,
     samples: usize,
-    max: [f64; 2],
+    max: &[f64],
 ) -> Option<Vec<LocalMax>> {
-    let n = samples.max(3);
+    let (n, len) = (samples.max(3), max.len());
+    assert!(len <= MAX_VALUES, "at most {MAX_VALUES} values per instant");
     let dt = duration / (n - 1) as f64;
-    let ratio = |t: f64, k: usize| tau(t).map(|tau| tau[k].abs() / max[k]);
+    let ratio = |t: f64, k: usize| {
+        let mut v = [0.0; MAX_VALUES];
+        values(&[t], &mut v[..len]).then(|| v[k].abs() / max[k])
+    };
     let times: Vec<f64> = (0..n).map(|j| j as f64 * dt).collect();
-    let mut vals = vec![[0.0; 2]; n];
-    for (v, tau) in vals.iter_mut().zip(many(&times)) {
-        let tau = tau?;
-        *v = [tau[0].abs() / max[0], tau[1].abs() / max[1]];
+    let mut vals = vec![0.0; n * len];
+    if !values(&times, &mut vals) {
+        return None;
     }
+    for (j, v) in vals.iter_mut().enumerate() {
+        *v = v.abs() / max[j % len];
+    }
+    let at = |j: usize, k: usize| vals[j * len + k];
     let mut out = Vec::new();
-    #[allow(clippy::needless_range_loop)]
-    for k in 0..2 {
+    for k in 0..len {
         for j in 0..n {
-            let v = vals[j][k];
-            let left = j == 0 || vals[j - 1][k] <= v;
-            let right = j + 1 == n || vals[j + 1][k] <= v;
+            let v = at(j, k);
+            let left = j == 0 || at(j - 1, k) <= v;
+            let right = j + 1 == n || at(j + 1, k) <= v;
             if !(left && right) {
                 continue;
             }
@@ -92,17 +101,12 @@ pub fn local_maxima(
     Some(out)
 }
 
-/// The verified peak of a concrete motion (`tau` at any instant):
+/// The verified peak of a concrete motion (`values` at any instants):
 /// [`VERIFY_SAMPLES`] uniform instants and a local maximisation around
 /// each sampled peak.
-pub fn peak(
-    tau: TorqueAt<'_>,
-    many: TorquesAt<'_>,
-    duration: f64,
-    max: [f64; 2],
-) -> Option<TorquePeak> {
-    let m = local_maxima(tau, many, duration, VERIFY_SAMPLES, max)?;
-    m.first().map(|&(t, k, ratio)| TorquePeak {
+pub fn peak(values: ValuesAt<'_>, duration: f64, max: &[f64]) -> Option<Peak> {
+    let m = local_maxima(values, duration, VERIFY_SAMPLES, max)?;
+    m.first().map(|&(t, k, ratio)| Peak {
         ratio,
         joint: k as u8 + 1,
         t,
@@ -110,36 +114,49 @@ pub fn peak(
 }
 
 /// The barrier's instants: the motion's state there as an affine map of
-/// y, so τ and ∂τ/∂y come from one batched kernel pass.
+/// y, so q and ∂q/∂y come from one batched kernel pass.
 #[derive(Clone, Debug)]
-pub struct TorqueSamples {
+pub struct InstantSamples {
     pub times: Vec<f64>,
     pub maps: NodeMaps,
-    pub max: [f64; 2],
+    /// The quantity and its limits m_k, one per value.
+    pub quantity: Quantity,
+    pub max: Vec<f64>,
 }
 
-impl TorqueSamples {
+impl InstantSamples {
     /// `per_piece` + 1 uniform instants on every piece.
-    pub fn uniform(map: &SplineMap, sub: &Subspace, per_piece: usize, max: [f64; 2]) -> Self {
+    pub fn uniform(
+        map: &SplineMap,
+        sub: &Subspace,
+        per_piece: usize,
+        (quantity, max): (Quantity, &[f64]),
+    ) -> Self {
         let n = map.segments();
         let k = per_piece.max(1);
         let times: Vec<f64> = (0..=n * k)
             .map(|j| map.duration() * j as f64 / (n * k) as f64)
             .collect();
-        Self::at(map, sub, times, max)
+        Self::at(map, sub, times, (quantity, max))
     }
 
     /// At the given instants.
-    pub fn at(map: &SplineMap, sub: &Subspace, times: Vec<f64>, max: [f64; 2]) -> Self {
+    pub fn at(
+        map: &SplineMap,
+        sub: &Subspace,
+        times: Vec<f64>,
+        (quantity, max): (Quantity, &[f64]),
+    ) -> Self {
         let rule = Rule {
             w: vec![0.0; times.len()],
             t: times.clone(),
             parts: Vec::new(),
         };
-        TorqueSamples {
+        InstantSamples {
             maps: NodeMaps::new(map, sub, &rule),
             times,
-            max,
+            quantity,
+            max: max.to_vec(),
         }
     }
 
@@ -151,7 +168,7 @@ impl TorqueSamples {
                 times.push(t);
             }
         }
-        Self::at(map, sub, times, self.max)
+        Self::at(map, sub, times, (self.quantity, &self.max))
     }
 
     pub fn len(&self) -> usize {
@@ -161,19 +178,24 @@ impl TorqueSamples {
         self.times.is_empty()
     }
 
-    /// max_j max_i |τ_i(t_j)|/m_i, None off the window.
+    /// max_j max_k |q_k(t_j)|/m_k, None off the window.
     pub fn ratio(&self, probe: &dyn Probe, y: &[f64]) -> Option<f64> {
         let mut r = 0.0f64;
-        probe.torque_grads(&self.maps, y, &mut |_, g| {
-            r = r
-                .max(g.tau[0].abs() / self.max[0])
-                .max(g.tau[1].abs() / self.max[1]);
+        self.each(probe, y, &mut |_, v, _| {
+            for (vk, m) in v.iter().zip(&self.max) {
+                r = r.max(vk.abs() / m);
+            }
         })?;
         r.is_finite().then_some(r)
     }
 
-    /// The barrier B = −Σ_j Σ_i ln((z m_i − τ_i)/(z m_i)) + ln((z m_i +
-    /// τ_i)/(z m_i)) at scale z, ∂B/∂y into `grad` (overwritten) and ∂B/∂z;
+    /// `f(instant, q, ∂q/∂s)` at every instant.
+    fn each(&self, probe: &dyn Probe, y: &[f64], f: &mut NodeFn<'_>) -> Option<()> {
+        probe.node_values(self.quantity, &self.maps, y, f)
+    }
+
+    /// The barrier B = −Σ_j Σ_i ln((z m_i − q_i)/(z m_i)) + ln((z m_i +
+    /// q_i)/(z m_i)) at scale z, ∂B/∂y into `grad` (overwritten) and ∂B/∂z;
     /// None unless every instant is strictly inside.
     pub fn barrier(
         &self,
@@ -185,20 +207,20 @@ impl TorqueSamples {
         grad.iter_mut().for_each(|g| *g = 0.0);
         let (mut b, mut bz) = (0.0, 0.0);
         let mut inside = true;
-        probe.torque_grads(&self.maps, y, &mut |q, g| {
-            for i in 0..2 {
+        self.each(probe, y, &mut |q, v, dv| {
+            for i in 0..self.max.len() {
                 let zm = z * self.max[i];
-                let (up, down) = (zm - g.tau[i], zm + g.tau[i]);
+                let (up, down) = (zm - v[i], zm + v[i]);
                 if !(up > 0.0 && down > 0.0) {
                     inside = false;
                     return;
                 }
                 b -= (up / zm).ln() + (down / zm).ln();
-                // ∂/∂z of −ln(zm − τ) − ln(zm + τ) + 2 ln(zm).
+                // ∂/∂z of −ln(zm − q) − ln(zm + q) + 2 ln(zm).
                 bz += -self.max[i] / up - self.max[i] / down + 2.0 / z;
                 let w = 1.0 / up - 1.0 / down;
-                for r in 0..3 {
-                    let f = w * g.d_tau[i][r];
+                for (r, dvr) in dv[i].iter().enumerate() {
+                    let f = w * dvr;
                     for (gy, l) in grad.iter_mut().zip(self.maps.row(q, r)) {
                         *gy += f * l;
                     }
@@ -209,25 +231,25 @@ impl TorqueSamples {
     }
 
     /// The Gauss–Newton Hessian of the barrier in y at scale 1,
-    /// Σ (1/(m − τ)² + 1/(m + τ)²) ∂τ/∂y ∂τ/∂yᵀ (row-major).
+    /// Σ (1/(m − q)² + 1/(m + q)²) ∂q/∂y ∂q/∂yᵀ (row-major).
     pub fn hessian(&self, probe: &dyn Probe, y: &[f64]) -> Option<Vec<f64>> {
         let d = self.maps.dim();
         let mut h = vec![0.0; d * d];
         let mut a = vec![0.0; d];
         let mut inside = true;
-        probe.torque_grads(&self.maps, y, &mut |q, g| {
-            for i in 0..2 {
+        self.each(probe, y, &mut |q, v, dv| {
+            for i in 0..self.max.len() {
                 let m = self.max[i];
-                let (up, down) = (m - g.tau[i], m + g.tau[i]);
+                let (up, down) = (m - v[i], m + v[i]);
                 if !(up > 0.0 && down > 0.0) {
                     inside = false;
                     return;
                 }
                 let w = 1.0 / (up * up) + 1.0 / (down * down);
                 a.iter_mut().for_each(|v| *v = 0.0);
-                for r in 0..3 {
+                for (r, dvr) in dv[i].iter().enumerate() {
                     for (v, l) in a.iter_mut().zip(self.maps.row(q, r)) {
-                        *v += g.d_tau[i][r] * l;
+                        *v += dvr * l;
                     }
                 }
                 for r in 0..d {
@@ -240,21 +262,21 @@ impl TorqueSamples {
         inside.then_some(h)
     }
 
-    /// Rows of the linearised min–max at y: |τ_i(t_j) + ∂τ_i/∂y (y′ − y)|
+    /// Rows of the linearised min–max at y: |q_i(t_j) + ∂q_i/∂y (y′ − y)|
     /// /m_i ≤ z as |a·y′ + b| ≤ z (rows of length dim).
     pub fn linearised(&self, probe: &dyn Probe, y: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
         let d = self.maps.dim();
         let (mut a, mut b) = (Vec::new(), Vec::new());
-        probe.torque_grads(&self.maps, y, &mut |q, g| {
-            for i in 0..2 {
+        self.each(probe, y, &mut |q, v, dv| {
+            for i in 0..self.max.len() {
                 let mut row = vec![0.0; d];
-                for r in 0..3 {
+                for (r, dvr) in dv[i].iter().enumerate() {
                     for (v, l) in row.iter_mut().zip(self.maps.row(q, r)) {
-                        *v += g.d_tau[i][r] * l / self.max[i];
+                        *v += dvr * l / self.max[i];
                     }
                 }
                 let at = crate::motion::spline::dot(&row, y);
-                b.push(g.tau[i] / self.max[i] - at);
+                b.push(v[i] / self.max[i] - at);
                 a.extend(row);
             }
         })?;
@@ -262,23 +284,23 @@ impl TorqueSamples {
     }
 }
 
-/// At most this many of the largest local maxima join the torque
-/// instants per exchange.
-const TORQUE_EXCHANGE: usize = 8;
+/// At most this many of the largest local maxima join the instants per
+/// exchange.
+const EXCHANGE: usize = 8;
 
-/// The torque limits as a path constraint: the barrier's first instants,
-/// and the motion's local maxima of |τ_i|/m_i (exactly, between any
+/// An instant limit as a path constraint: the barrier's first instants,
+/// and the motion's local maxima of |q_k|/m_k (exactly, between any
 /// instants) for the exchange and the restoration.
-pub struct TorqueBound<'a> {
-    pub samples: TorqueSamples,
-    /// (t, joint index, ratio) of y's motion, largest first; None where
-    /// the model has no finite torque.
+pub struct InstantBound<'a> {
+    pub samples: InstantSamples,
+    /// (t, value index, ratio) of y's motion, largest first; None where
+    /// the model has no finite value.
     pub maxima: MaximaFn<'a>,
     pub map: &'a SplineMap,
     pub sub: &'a Subspace,
 }
 
-impl PathConstraint for TorqueBound<'_> {
+impl PathConstraint for InstantBound<'_> {
     fn holds(&self, probe: &dyn Probe, y: &[f64]) -> bool {
         self.samples
             .ratio(probe, y)
@@ -289,24 +311,24 @@ impl PathConstraint for TorqueBound<'_> {
         let more: Vec<f64> = (self.maxima)(y0)
             .unwrap_or_default()
             .iter()
-            .take(TORQUE_EXCHANGE)
+            .take(EXCHANGE)
             .map(|m| m.0)
             .collect();
-        Box::new(TorqueBarrier {
+        Box::new(InstantBarrier {
             bound: self,
             samples: self.samples.with(self.map, self.sub, &more),
         })
     }
 }
 
-/// The torque limits' barrier: the instants, which grow by the motion's
+/// An instant limit's barrier: the instants, which grow by the motion's
 /// largest local maxima.
-struct TorqueBarrier<'s> {
-    bound: &'s TorqueBound<'s>,
-    samples: TorqueSamples,
+struct InstantBarrier<'s> {
+    bound: &'s InstantBound<'s>,
+    samples: InstantSamples,
 }
 
-impl Barrier for TorqueBarrier<'_> {
+impl Barrier for InstantBarrier<'_> {
     fn value_grad(&self, probe: &dyn Probe, y: &[f64], grad: &mut [f64]) -> Option<f64> {
         self.samples.barrier(probe, y, 1.0, grad).map(|(b, _)| b)
     }
@@ -329,7 +351,7 @@ impl Barrier for TorqueBarrier<'_> {
         let exact = maxima.first().map_or(0.0, |m| m.2);
         let sampled = self.samples.ratio(probe, y).unwrap_or(f64::INFINITY);
         let far = exact - sampled > EXCHANGE_TOL;
-        let times: Vec<f64> = maxima.iter().take(TORQUE_EXCHANGE).map(|m| m.0).collect();
+        let times: Vec<f64> = maxima.iter().take(EXCHANGE).map(|m| m.0).collect();
         self.samples = self.samples.with(b.map, b.sub, &times);
         let target = (sampled + 0.5 * (1.0 - sampled)).min(1.0 - WALL_SLACK);
         let ok = |y: &[f64]| self.samples.ratio(probe, y).is_some_and(|r| r <= target);
