@@ -12,15 +12,14 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::DVector;
 
 use door::cost::Cost;
+use door::dynamics::arm::ArmModel;
 use door::dynamics::generated::GeneratedModel;
 use door::dynamics::reach::{Reach, Reachability};
+use door::dynamics::rigid_three::RigidThree;
 use door::dynamics::{Base, DoorState};
 use door::motion::{NodeMaps, RestEnds, SplineKind, SplineMap, Subspace};
 use door::nlink::Arm as Baseline;
-use door::params::{Link, SolvedArm, Source};
-use door::reproduce::other_arms::solver_for;
-use door::three_link::cost::Cost3;
-use door::three_link::Status3;
+use door::params::{Link, Source};
 
 /// A mid-motion door state on the optimal motions' scale.
 const STATE: DoorState = [0.8, 1.1, -0.4];
@@ -33,9 +32,8 @@ fn nodes(c: &mut Criterion) {
     let folded = GeneratedModel::for_mechanism(&paper);
     let generic = GeneratedModel::generic(&paper);
     let x = [STATE[0], STATE[1], STATE[2], PAPER_BASE[0], PAPER_BASE[1]];
-    let ur5e = SolvedArm::ur5e_planar();
-    let solver = solver_for(&ur5e);
-    let k = solver.kernel();
+    let ur5e = Source::ur5e_planar().file;
+    let k = &RigidThree::new(&ur5e.arm, &ur5e.mechanism, ur5e.mechanism.elbow);
     let mut g = c.benchmark_group("nlink_node");
     g.bench_function("n2_folded", |b| {
         b.iter(|| folded.model().torque_grad_state(black_box(&x)))
@@ -124,23 +122,16 @@ fn cost_grads(c: &mut Criterion) {
     g.bench_function("n2_generic", |b| {
         b.iter(|| cost2.value_grad(black_box(&y), &mut grad))
     });
-    let ur5e = SolvedArm::ur5e_planar();
-    let solver = solver_for(&ur5e);
-    let r = solver.solve_at(UR5E_BASE, None);
-    assert_eq!(r.status, Status3::Ok);
-    let (vm, delta) = solver.kernel().virtual_arm();
-    let reach3 = Reachability::new(&vm, &ur5e.source.file.task);
-    let (s, c3) = (-delta).sin_cos();
-    let vb = [
-        c3 * UR5E_BASE[0] - s * UR5E_BASE[1],
-        s * UR5E_BASE[0] + c3 * UR5E_BASE[1],
-    ];
-    let maps3 = maps_at(&map, &sub, &reach3, &vb);
-    let cost3 = Cost3 {
-        kernel: solver.kernel(),
+    let ur5e = Source::ur5e_planar().file;
+    let arm = RigidThree::new(&ur5e.arm, &ur5e.mechanism, ur5e.mechanism.elbow);
+    let reach3 = arm.reach(&ur5e.task);
+    let maps3 = maps_at(&map, &sub, &reach3, &UR5E_BASE);
+    let cost3 = Cost {
+        kernel: &arm,
         base: UR5E_BASE,
         maps: &maps3,
-        window: reach3.phi_window(&vb),
+        window: reach3.phi_window(&UR5E_BASE),
+        force_limit: None,
     };
     eprintln!("nlink_cost_grad/n3_rigid: {} nodes", maps3.len());
     g.bench_function("n3_rigid", |b| {
@@ -156,9 +147,6 @@ fn links(n: usize) -> Vec<Link> {
             mass: 6.0 - k as f64,
             com: 0.15,
             inertia: 0.1 / (k + 1) as f64,
-            joint_min: f64::NEG_INFINITY,
-            joint_max: f64::INFINITY,
-            torque_max: None,
         })
         .collect()
 }

@@ -21,7 +21,7 @@
 //! 5. `cost`
 //! 6. `solve`
 //! 7. `base`
-//! 8. `search`, `three_link`
+//! 8. `search`
 //! 9. `sweep`
 //! 10. `reproduce`
 
@@ -41,6 +41,5 @@ pub mod singular;
 pub mod solve;
 pub mod sweep;
 pub mod text;
-pub mod three_link;
 
 pub use door_params as params;

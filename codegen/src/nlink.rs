@@ -223,6 +223,9 @@ struct Derived {
     /// The constraint Jacobian's null vector and τ, one-dof arms only.
     null_vector: Option<Vec<Id>>,
     min_norm: Option<Vec<Id>>,
+    /// The rigid grasp's wrench on the leaf (F_x, F_y, moment): the hand
+    /// pushes the door with −λ, where A_θᵀλ = K_θ − τ.
+    wrench: Option<Vec<Id>>,
 }
 
 fn symbols(a: &mut Arena, n: usize) -> Sym {
@@ -328,8 +331,8 @@ fn derive(d: &mut D) -> Derived {
         .collect();
     let rnea = rnea(d, &u);
 
-    let (null_vector, min_norm) = match one_dof_grasp(n) {
-        None => (None, None),
+    let (null_vector, min_norm, wrench) = match one_dof_grasp(n) {
+        None => (None, None, None),
         Some(grasp) => {
             // A = ∂Ψ/∂(θ, φ), m × (n+1): Ψ = hand − knob (knob =
             // −l3 (cos φ, sin φ)), and for the rigid grasp
@@ -378,8 +381,33 @@ fn derive(d: &mut D) -> Derived {
             let gk = d.dot(&g, &k);
             let gg = d.dot(&g[..n], &g[..n]);
             let scale = d.a.div(gk, gg);
-            let tau = g[..n].iter().map(|&gi| d.a.mul(scale, gi)).collect();
-            (Some(g), Some(tau))
+            let tau: Vec<Id> = g[..n].iter().map(|&gi| d.a.mul(scale, gi)).collect();
+            // λ by Cramer's rule on A_θᵀλ = K_θ − τ (square for the rigid
+            // grasp; A_θ is the hand's Jacobian, invertible off singularity).
+            let wrench = (grasp == "rigid").then(|| {
+                let at: Vec<Vec<Id>> = (0..n)
+                    .map(|i| (0..n).map(|j| rows[j][i]).collect())
+                    .collect();
+                let rhs: Vec<Id> = (0..n).map(|i| d.a.sub(closed[i], tau[i])).collect();
+                let det = d.det(&at);
+                (0..n)
+                    .map(|c| {
+                        let m: Vec<Vec<Id>> = at
+                            .iter()
+                            .enumerate()
+                            .map(|(i, row)| {
+                                let mut r = row.clone();
+                                r[c] = rhs[i];
+                                r
+                            })
+                            .collect();
+                        let num = d.det_raw(&m);
+                        let lam = d.a.div(num, det);
+                        d.a.neg(lam)
+                    })
+                    .collect()
+            });
+            (Some(g), Some(tau), wrench)
         }
     };
 
@@ -394,6 +422,7 @@ fn derive(d: &mut D) -> Derived {
         rnea,
         null_vector,
         min_norm,
+        wrench,
     }
 }
 
@@ -604,8 +633,8 @@ pub fn build(n: usize) -> NLink {
     // one root) instead of the inverse kinematics' atan2 chains.
     let phi_d = arena.var("phi_d");
     let phi_dd = arena.var("phi_dd");
-    let rigid_kernel: Option<Vec<Id>> = match &dv.min_norm {
-        Some(tau) if one_dof_grasp(n) == Some("rigid") && n == 3 => {
+    let rigid: Option<[Vec<Id>; 3]> = match (&dv.min_norm, &dv.wrench) {
+        (Some(tau), Some(wrench)) if n == 3 => {
             let a = &mut arena;
             let (l1, l2, last) = (s.link[0][0], s.link[1][0], s.link[2][0]);
             let beta = a.add(s.phi, s.grasp_angle);
@@ -736,15 +765,22 @@ pub fn build(n: usize) -> NLink {
                 map.insert(var(a, s.q[2][k]), d2);
             }
             let tau = a.substitute(tau, &map);
-            let cols: Vec<Vec<Id>> = [s.phi, phi_d, phi_dd, s.k_phi]
-                .iter()
-                .map(|&x| a.diff(&tau, x))
-                .collect();
-            Some(
-                (0..3)
-                    .flat_map(|i| std::iter::once(tau[i]).chain(cols.iter().map(move |c| c[i])))
-                    .collect(),
-            )
+            let wrench = a.substitute(wrench, &map);
+            // Rows (value, ∂/∂x for x in `by`) of each of `v`.
+            let rows = |a: &mut Arena, v: &[Id], by: &[Id]| -> Vec<Id> {
+                let cols: Vec<Vec<Id>> = by.iter().map(|&x| a.diff(v, x)).collect();
+                (0..v.len())
+                    .flat_map(|i| {
+                        std::iter::once(v[i]).chain(cols.iter().map(|c| c[i]).collect::<Vec<_>>())
+                    })
+                    .collect()
+            };
+            let state = [s.phi, phi_d, phi_dd, s.k_phi];
+            Some([
+                rows(a, &tau, &state),
+                rows(a, &tau, &s.base),
+                rows(a, &wrench, &state),
+            ])
         }
         _ => None,
     };
@@ -895,7 +931,7 @@ pub fn build(n: usize) -> NLink {
             ik,
         );
     }
-    if let Some(k) = rigid_kernel {
+    if let Some([k, base_grad, wrench]) = rigid {
         let state = |name: &'static str, ty: &'static str| Arg {
             name,
             ty,
@@ -924,6 +960,27 @@ pub fn build(n: usize) -> NLink {
             vec![p(), state("x", "&[math::Lanes; 7]")],
             vec![3, 5],
             k,
+        );
+        add(
+            "rigid_base_grad",
+            "The rigid grasp's torque with its partials in the base, x as for \
+             `rigid_kernel`: row i is (τ_i, ∂τ_i/∂x_b, ∂τ_i/∂y_b), what the base's \
+             refinement needs."
+                .into(),
+            vec![p(), state("x", "&[f64; 7]")],
+            vec![3, 3],
+            base_grad,
+        );
+        add(
+            "rigid_wrench",
+            "The wrench the hand applies to the leaf at the minimum-norm torque, x as for \
+             `rigid_kernel`: rows (F_x, F_y, moment) [N, N, N m], each (value, ∂/∂φ, ∂/∂φ̇, \
+             ∂/∂φ̈, ∂/∂K_φ); the constraint forces λ solve A_θᵀλ = K_θ − τ, and the hand \
+             pushes the door with −λ."
+                .into(),
+            vec![p(), state("x", "&[f64; 7]")],
+            vec![3, 5],
+            wrench,
         );
     }
     if let Some(grad) = min_norm_grad {

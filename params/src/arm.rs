@@ -24,11 +24,14 @@
 //! `"rigid"` (the hand held at `grasp_angle` from the leaf, 3 constraints),
 //! so the closed chain keeps N − 1 or N − 2 degrees of freedom.
 
+use std::collections::BTreeMap;
+
 use crate::error::Fault;
 use crate::ranges::{num, range_of};
-use crate::schema;
+use crate::schema::{self, JointList};
 
-/// One link: joint k to joint k+1 (the last: to the hand).
+/// One link's body: joint k to joint k+1 (the last: to the hand). Its
+/// joint's limits are the file's per-joint lists (`crate::ArmLimits`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Link {
     /// Joint to the next joint (or the hand) [m].
@@ -39,12 +42,6 @@ pub struct Link {
     pub com: f64,
     /// Inertia about the centre of mass [kg m²].
     pub inertia: f64,
-    /// Joint range [rad] (relative angle; joint 1 in the base frame);
-    /// ±∞ when absent.
-    pub joint_min: f64,
-    pub joint_max: f64,
-    /// |τ_k| bound [N m], if any.
-    pub torque_max: Option<f64>,
 }
 
 /// How the hand holds the knob.
@@ -100,29 +97,27 @@ impl Arm {
     }
 
     /// Three links holding the knob rigidly: the other one-degree-of-freedom
-    /// chain, which `door-opt optimize` and `grid` solve.
+    /// chain.
     pub fn is_three_rigid(&self) -> bool {
         self.n() == 3 && matches!(self.grasp, Grasp::Rigid { .. })
     }
 
-    /// Why the runtime's two-link commands cannot solve this arm (it solves the two-link
-    /// hinge arm), or `None`. The message says what the arm would need.
+    /// Why the runtime cannot solve this arm (it solves the one-degree-of-
+    /// freedom chains: two links with a hinge grasp, three with a rigid
+    /// one), or `None`. The message says what the arm would need.
     pub fn unsupported(&self) -> Option<String> {
         let (n, g, dof) = (self.n(), self.grasp.name(), self.dof());
         match (n, self.grasp) {
-            (2, Grasp::Hinge) => None,
-            (3, Grasp::Rigid { .. }) => Some(format!(
-                "{n} links with a {g} grasp leave the closed chain 1 degree of freedom, as the \
-                 paper's arm; the generator derives its dynamics, inverse kinematics and \
-                 minimum-norm torque (generated::nlink3), and `door-opt optimize` and \
-                 `door-opt grid` solve it (docs/nlink.md); this command takes the two-link \
-                 arm only"
+            (2, Grasp::Hinge) | (3, Grasp::Rigid { .. }) => None,
+            _ if dof < 1 => Some(format!(
+                "{n} links with a {g} grasp leave the door no motion ({dof} degrees of \
+                 freedom); the runtime solves 2 links with a hinge grasp and 3 with a rigid one"
             )),
             _ => Some(format!(
                 "{n} links with a {g} grasp leave the closed chain {dof} degrees of freedom \
                  (self-motion): the runtime would also have to plan {} joint coordinate{} \
                  beside the door's motion, which is the step after issue 22; the runtime \
-                 solves 2 links with a hinge grasp (and, once built, 3 links with a rigid one)",
+                 solves 2 links with a hinge grasp and 3 with a rigid one",
                 dof - 1,
                 if dof == 2 { "" } else { "s" }
             )),
@@ -140,29 +135,19 @@ pub(crate) fn read(a: &schema::Arm) -> Result<Arm, Fault> {
     let paper = [a.l1, a.l2, a.m1, a.m2, a.c1, a.c2, a.i1, a.i2];
     let (links, link_form) = match &a.link {
         Some(list) => {
-            let mut mixed: Vec<String> = PAPER_KEYS
+            let mixed: Vec<String> = PAPER_KEYS
                 .iter()
                 .zip(paper)
                 .filter(|(_, v)| v.is_some())
                 .map(|(k, _)| format!("arm.{k}"))
                 .collect();
-            for (k, given) in [
-                ("arm.torque_max", a.torque_max.is_some()),
-                ("arm.joint_min", a.joint_min.is_some()),
-                ("arm.joint_max", a.joint_max.is_some()),
-            ] {
-                if given {
-                    mixed.push(k.to_owned());
-                }
-            }
             if !mixed.is_empty() {
                 return Err(Fault::value(
                     "arm.link",
                     format!("{} link table(s)", list.len()),
                     format!(
                         "the file mixes the two forms of the arm: `[[arm.link]]` tables and the \
-                         paper's keys {}; give the arm one way (the paper's keys mean two links; \
-                         per-link limits go in each `[[arm.link]]`)",
+                         paper's keys {}; give the arm one way (the paper's keys mean two links)",
                         mixed
                             .iter()
                             .map(|k| format!("`{k}`"))
@@ -178,16 +163,12 @@ pub(crate) fn read(a: &schema::Arm) -> Result<Arm, Fault> {
             for ((slot, key), given) in v.iter_mut().zip(PAPER_KEYS).zip(paper) {
                 *slot = given.ok_or_else(|| Fault::Missing(format!("arm.{key}")))?;
             }
-            let pair = |p: Option<[f64; 2]>, k: usize| p.map(|p| p[k]);
             let links = (0..2)
                 .map(|k| Link {
                     length: v[k],
                     mass: v[2 + k],
                     com: v[4 + k],
                     inertia: v[6 + k],
-                    joint_min: pair(a.joint_min, k).unwrap_or(f64::NEG_INFINITY),
-                    joint_max: pair(a.joint_max, k).unwrap_or(f64::INFINITY),
-                    torque_max: pair(a.torque_max, k),
                 })
                 .collect();
             (links, false)
@@ -235,8 +216,7 @@ pub(crate) fn read(a: &schema::Arm) -> Result<Arm, Fault> {
 }
 
 /// The `[[arm.link]]` tables, checked: at least two, every value in its
-/// range, each centre of mass on its link, each optional limit given for
-/// every link or for none.
+/// range, each centre of mass on its link.
 fn links_of(list: &[schema::Link]) -> Result<Vec<Link>, Fault> {
     if list.len() < 2 {
         return Err(Fault::value(
@@ -245,39 +225,6 @@ fn links_of(list: &[schema::Link]) -> Result<Vec<Link>, Fault> {
             "an arm needs at least 2 `[[arm.link]]` tables (the hand cannot reach a \
              moving knob with fewer)",
         ));
-    }
-    for (key, given) in [
-        (
-            "joint_min",
-            list.iter().filter(|l| l.joint_min.is_some()).count(),
-        ),
-        (
-            "joint_max",
-            list.iter().filter(|l| l.joint_max.is_some()).count(),
-        ),
-        (
-            "torque_max",
-            list.iter().filter(|l| l.torque_max.is_some()).count(),
-        ),
-    ] {
-        if given != 0 && given != list.len() {
-            let missing = list
-                .iter()
-                .position(|l| match key {
-                    "joint_min" => l.joint_min.is_none(),
-                    "joint_max" => l.joint_max.is_none(),
-                    _ => l.torque_max.is_none(),
-                })
-                .unwrap_or(0);
-            return Err(Fault::value(
-                &format!("arm.link[{missing}].{key}"),
-                "absent",
-                format!(
-                    "{given} of the {} links give `{key}`: give it for every link or for none",
-                    list.len()
-                ),
-            ));
-        }
     }
     let mut out = Vec::with_capacity(list.len());
     for (k, l) in list.iter().enumerate() {
@@ -296,37 +243,70 @@ fn links_of(list: &[schema::Link]) -> Result<Vec<Link>, Fault> {
                 ),
             ));
         }
-        let opt = |key: &str, range: &str, v: Option<f64>| -> Result<Option<f64>, Fault> {
-            v.map(|v| in_range_as(&f(key), range, v)).transpose()
-        };
-        let joint_min = opt("joint_min", "arm.joint_min", l.joint_min)?;
-        let joint_max = opt("joint_max", "arm.joint_max", l.joint_max)?;
-        let torque_max = opt("torque_max", "arm.torque_max", l.torque_max)?;
-        if let (Some(lo), Some(hi)) = (joint_min, joint_max) {
-            if lo >= hi {
-                return Err(Fault::value(
-                    &f("joint_max"),
-                    num(hi),
-                    format!("must be above arm.link[{k}].joint_min = {}", num(lo)),
-                ));
-            }
-        }
         out.push(Link {
             length,
             mass,
             com,
             inertia,
-            joint_min: joint_min.unwrap_or(f64::NEG_INFINITY),
-            joint_max: joint_max.unwrap_or(f64::INFINITY),
-            torque_max,
         });
     }
     Ok(out)
 }
 
-/// Writes a two-link hinge arm given as `[[arm.link]]` into the paper's
-/// keys, so that the rest of the validation (and every result) sees
-/// exactly the file it would have seen in the paper's form.
+/// The per-joint list `key` for an arm of `n` joints: the `[arm]` list
+/// (of exactly `n` values), else the links' values (given for every link
+/// or for none), each in the key's range; None where the file gives none.
+pub(crate) fn joint_list(
+    lists: &BTreeMap<&'static str, JointList>,
+    key: &str,
+    n: usize,
+) -> Result<Option<Vec<f64>>, Fault> {
+    let Some(l) = lists.get(key) else {
+        return Ok(None);
+    };
+    let short = key.strip_prefix("arm.").unwrap_or(key);
+    let values = match &l.arm {
+        Some(v) if v.len() != n => {
+            return Err(Fault::value(
+                key,
+                format!("{} value{}", v.len(), if v.len() == 1 { "" } else { "s" }),
+                format!("takes {n} values, one per joint"),
+            ))
+        }
+        Some(v) => v.clone(),
+        None => {
+            let given = l.links.iter().filter(|v| v.is_some()).count();
+            if given == 0 {
+                return Ok(None);
+            }
+            if let Some(missing) = l.links.iter().position(Option::is_none) {
+                return Err(Fault::value(
+                    &format!("arm.link[{missing}].{short}"),
+                    "absent",
+                    format!(
+                        "{given} of the {} links give `{short}`: give it for every link or for \
+                         none",
+                        l.links.len()
+                    ),
+                ));
+            }
+            l.links.iter().flatten().copied().collect()
+        }
+    };
+    for (k, v) in values.iter().enumerate() {
+        let field = match &l.arm {
+            Some(_) => format!("{key}[{k}]"),
+            None => format!("arm.link[{k}].{short}"),
+        };
+        in_range_as(&field, key, *v)?;
+    }
+    Ok(Some(values))
+}
+
+/// Writes an arm given as `[[arm.link]]` into the paper's keys (links 1
+/// and 2), so that a two-link hinge arm's validation (and every result)
+/// sees exactly the file it would have seen in the paper's form; for more
+/// links those keys hold links 1 and 2, as `Mechanism` does.
 pub(crate) fn as_paper_form(a: &mut schema::Arm, arm: &Arm) {
     if !arm.link_form {
         return;
@@ -340,10 +320,6 @@ pub(crate) fn as_paper_form(a: &mut schema::Arm, arm: &Arm) {
     a.c2 = Some(q.com);
     a.i1 = Some(p.inertia);
     a.i2 = Some(q.inertia);
-    a.torque_max = p.torque_max.zip(q.torque_max).map(|(x, y)| [x, y]);
-    let finite = |x: f64, y: f64| (x.is_finite() && y.is_finite()).then_some([x, y]);
-    a.joint_min = finite(p.joint_min, q.joint_min);
-    a.joint_max = finite(p.joint_max, q.joint_max);
     a.link = None;
 }
 
@@ -394,7 +370,7 @@ mod tests {
         let limits = "joint_min = -3.0\njoint_max = 3.0\ntorque_max = 40.0";
         let text = with_arm(&format!("{}{}", link(0.5, limits), link(0.4, limits)));
         let f = parse(&text, Path::new("x.toml")).unwrap();
-        assert_eq!(f.limits.torque_max, Some([40.0, 40.0]));
+        assert_eq!(f.limits.torque_max, Some(vec![40.0, 40.0]));
         assert_eq!(f.limits.joint_min, [-3.0, -3.0]);
         assert_eq!((f.mechanism.l2, f.mechanism.c2), (0.4, 0.2));
         // And its table reads back as the same file.
@@ -408,8 +384,17 @@ mod tests {
         let e = err(&text);
         assert!(e.contains("`arm.link`"), "{e}");
         assert!(e.contains("`arm.l1`") && e.contains("`arm.m2`"), "{e}");
+        // A per-joint list in `[arm]` is one value per link, whatever the
+        // form: the links' own values are overridden by it.
         let text = with_arm(&format!("torque_max = [1.0, 2.0]\n{PAPER_LINKS}"));
-        assert!(err(&text).contains("`arm.torque_max`"), "{}", err(&text));
+        let f = parse(&text, Path::new("x.toml")).unwrap();
+        assert_eq!(f.limits.torque_max, Some(vec![1.0, 2.0]));
+        let text = with_arm(&format!("torque_max = [1.0, 2.0, 3.0]\n{PAPER_LINKS}"));
+        assert!(
+            err(&text).contains("takes 2 values, one per joint"),
+            "{}",
+            err(&text)
+        );
     }
 
     #[test]
@@ -423,15 +408,10 @@ mod tests {
         );
         assert!(e.contains("self-motion"), "{e}");
         let rigid3 = with_arm(&format!("grasp = \"rigid\"\ngrasp_angle = 1.0\n{three}"));
-        // The two-link path refuses it, naming the commands that solve it;
-        // SolvedArm takes it.
-        let e = err(&rigid3);
-        assert!(
-            e.contains("1 degree of freedom") && e.contains("`door-opt optimize`"),
-            "{e}"
-        );
-        let three = crate::SolvedArm::builtin(&rigid3, "x.toml");
-        assert!(three.is_three_rigid());
+        // The runtime solves it.
+        let three = parse(&rigid3, Path::new("x.toml")).unwrap();
+        assert!(three.arm.is_three_rigid());
+        assert_eq!(three.limits.joints(), 3);
         // parse_arm reads both for the generator.
         let a = parse_arm(&rigid3, Path::new("x.toml")).unwrap();
         assert_eq!(

@@ -13,11 +13,12 @@ mod schema;
 mod table;
 mod validate;
 
+use std::collections::BTreeMap;
 use std::path::Path;
 
 pub use arm::{Arm, Grasp, Link};
 pub use error::ParamsError;
-pub use ranges::{num, range_of, Range, RANGES};
+pub use ranges::{num, range_of, Range, JOINT_LISTS, RANGES};
 pub use record::{sha256, RESOLVED_KEY};
 pub use table::{parse_table, parse_table_with};
 /// The TOML crate the tables of [`parse_table`] and
@@ -88,6 +89,8 @@ pub struct ParamsFile {
     /// `[codegen] runtime`: mechanism parameters the generator keeps as
     /// runtime inputs, as "section.key" (empty when the section is absent).
     pub runtime: Vec<String>,
+    /// The arm: its links and its grasp.
+    pub arm: Arm,
     /// The arm's actuator and joint limits and the base's heading (none of
     /// them enters the dynamics).
     pub limits: ArmLimits,
@@ -161,38 +164,53 @@ pub struct Geometry {
     pub wall: bool,
 }
 
-/// `arm.torque_max`, `arm.joint_min`, `arm.joint_max` and
-/// `task.base_heading`: all optional; absent means unlimited, as in the
-/// paper.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// The arm's per-joint lists ([`JOINT_LISTS`]) and `task.base_heading`:
+/// all optional; absent means unlimited, as in the paper. Each list has
+/// one value per joint, from the base.
+#[derive(Clone, Debug, PartialEq)]
 pub struct ArmLimits {
-    /// |τ1(t)| and |τ2(t)| bounds [N m].
-    pub torque_max: Option<[f64; 2]>,
-    /// θ1 (in the base frame) and θ2 ranges [rad]; ±∞ when absent.
-    pub joint_min: [f64; 2],
-    pub joint_max: [f64; 2],
+    /// |τ_k(t)| bounds [N m].
+    pub torque_max: Option<Vec<f64>>,
+    /// θ_k ranges [rad] (θ1 in the base frame); ±∞ where absent.
+    pub joint_min: Vec<f64>,
+    pub joint_max: Vec<f64>,
+    /// Further bounds |q_k(t)| ≤ m_k on the motion, by their params key
+    /// (each registered by `door::limits`): the joint speeds.
+    pub motion: BTreeMap<String, Vec<f64>>,
     /// The base's yaw [rad]: θ1 in the base frame is the world θ1 minus it.
     pub base_heading: f64,
 }
 
 impl Default for ArmLimits {
+    /// No limits on the paper's two joints.
     fn default() -> Self {
-        ArmLimits {
-            torque_max: None,
-            joint_min: [f64::NEG_INFINITY; 2],
-            joint_max: [f64::INFINITY; 2],
-            base_heading: 0.0,
-        }
+        ArmLimits::unlimited(2)
     }
 }
 
 impl ArmLimits {
+    /// No limits on an arm of `n` joints.
+    pub fn unlimited(n: usize) -> Self {
+        ArmLimits {
+            torque_max: None,
+            joint_min: vec![f64::NEG_INFINITY; n],
+            joint_max: vec![f64::INFINITY; n],
+            motion: BTreeMap::new(),
+            base_heading: 0.0,
+        }
+    }
+
     /// Whether any joint range is given.
     pub fn has_joint_ranges(&self) -> bool {
         self.joint_min
             .iter()
             .chain(&self.joint_max)
             .any(|v| v.is_finite())
+    }
+
+    /// The number of joints the lists are for.
+    pub fn joints(&self) -> usize {
+        self.joint_min.len()
     }
 }
 
@@ -237,6 +255,17 @@ impl Source {
         Self::builtin(DOOR_CLOSER_TOML, "params/door-closer.toml")
     }
 
+    /// params/ur5e-planar.toml: a UR5e's joints 2–4, rigid grasp, on the
+    /// paper's door.
+    pub fn ur5e_planar() -> Self {
+        Self::builtin(UR5E_PLANAR_TOML, "params/ur5e-planar.toml")
+    }
+
+    /// params/ur5e-planar-closer.toml: the same on the size 2 closer door.
+    pub fn ur5e_planar_closer() -> Self {
+        Self::builtin(UR5E_PLANAR_CLOSER_TOML, "params/ur5e-planar-closer.toml")
+    }
+
     /// Loads `path` (or the built-in paper model) with `sets` over it.
     pub fn load_with(path: Option<&Path>, sets: &[Set]) -> Result<Self, ParamsError> {
         if sets.is_empty() {
@@ -271,7 +300,11 @@ impl Source {
         src
     }
 
-    fn builtin(text: &str, name: &str) -> Self {
+    /// A built-in file.
+    ///
+    /// # Panics
+    /// If it does not load.
+    pub fn builtin(text: &str, name: &str) -> Self {
         let file = parse(text, Path::new(name)).expect("built-in params file is valid");
         Source {
             file,
@@ -650,16 +683,17 @@ fn expects(key: &str) -> String {
                               put: --set takes numbers; edit the file"
             .to_owned(),
         "task.segments" => format!("`task.segments` takes a whole number from 1 to {MAX_SEGMENTS}"),
-        "arm.torque_max" | "arm.joint_min" | "arm.joint_max" => {
+        k if JOINT_LISTS.contains(&k) => {
             let r = range_of(key)
                 .map(|r| format!(" in {}", r.text()))
                 .unwrap_or_default();
             let e = match key {
                 "arm.torque_max" => "1.8,3.5",
                 "arm.joint_min" => "-3.14,0",
-                _ => "3.14,3.14",
+                "arm.joint_max" => "3.14,3.14",
+                _ => "3,2",
             };
-            format!("`{key}` takes 2 numbers{r}, one per joint, e.g. {key}={e}")
+            format!("`{key}` takes one number per joint{r}, e.g. {key}={e} for two joints")
         }
         _ => match range_of(key) {
             Some(r) => format!("`{key}` takes a number in {}", r.text()),
@@ -670,16 +704,6 @@ fn expects(key: &str) -> String {
 
 /// A params path's contents with `sets` put over them, validated.
 fn parse_input(input: record::Input, path: &Path, sets: &[Set]) -> Result<ParamsFile, ParamsError> {
-    parse_input_arm(input, path, sets, false).map(|(file, _)| file)
-}
-
-/// [`parse_input`], also accepting the three-link rigid arm when `three`.
-fn parse_input_arm(
-    input: record::Input,
-    path: &Path,
-    sets: &[Set],
-    three: bool,
-) -> Result<(ParamsFile, Arm), ParamsError> {
     let values: Vec<(String, toml::Value)> =
         sets.iter().map(|s| (s.key.clone(), s.toml())).collect();
     let raw = match input {
@@ -692,78 +716,7 @@ fn parse_input_arm(
         }
     }
     .map_err(|e| e.at(path))?;
-    validate::validate_arm(raw, three).map_err(|e| e.at(path))
-}
-
-/// A params file with the arm that the runtime solves: the paper's two
-/// links with the hinge grasp, or three links with a rigid one.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SolvedArm {
-    /// The file. For three links its two-link fields (`mechanism.l1` …
-    /// `i2`, `limits`) hold links 1 and 2; only the door, the task, the
-    /// heading and the elbow mean anything there.
-    pub source: Source,
-    /// The arm as the file gives it.
-    pub arm: Arm,
-}
-
-impl SolvedArm {
-    /// Loads `path` (or the built-in paper model) with `sets`, accepting
-    /// the three-link rigid arm too.
-    pub fn load_with(path: Option<&Path>, sets: &[Set]) -> Result<Self, ParamsError> {
-        let Some(p) = path else {
-            let source = Source::load_with(None, sets)?;
-            let arm = parse_arm(PAPER_TOML, Path::new("params/paper.toml"))?;
-            return Ok(SolvedArm { source, arm });
-        };
-        let (input, sha) = record::read(p)?;
-        let (file, arm) = parse_input_arm(input, p, sets, true)?;
-        let mut origin = p.display().to_string();
-        if !sets.is_empty() {
-            let list: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-            origin = format!("{origin} with {}", list.join(", "));
-        }
-        let source = Source {
-            file,
-            origin,
-            sha256: Some(sha),
-        };
-        Ok(SolvedArm { source, arm })
-    }
-
-    /// A built-in file (any arm the runtime solves).
-    ///
-    /// # Panics
-    /// If the built-in file does not load.
-    pub fn builtin(text: &str, name: &str) -> Self {
-        let input = record::Input::Toml(text.to_owned());
-        let (file, arm) =
-            parse_input_arm(input, Path::new(name), &[], true).expect("built-in params file");
-        SolvedArm {
-            source: Source {
-                file,
-                origin: format!("built-in {name}"),
-                sha256: Some(sha256(text.as_bytes())),
-            },
-            arm,
-        }
-    }
-
-    /// params/ur5e-planar.toml: a UR5e's joints 2–4, rigid grasp, on the
-    /// paper's door.
-    pub fn ur5e_planar() -> Self {
-        Self::builtin(UR5E_PLANAR_TOML, "params/ur5e-planar.toml")
-    }
-
-    /// params/ur5e-planar-closer.toml: the same on the size 2 closer door.
-    pub fn ur5e_planar_closer() -> Self {
-        Self::builtin(UR5E_PLANAR_CLOSER_TOML, "params/ur5e-planar-closer.toml")
-    }
-
-    /// Whether the arm is three links with a rigid grasp.
-    pub fn is_three_rigid(&self) -> bool {
-        self.arm.is_three_rigid()
-    }
+    validate::validate(raw).map_err(|e| e.at(path))
 }
 
 /// Parses params text with `sets` put over it, validated as a whole.

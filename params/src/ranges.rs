@@ -87,6 +87,14 @@ pub const RANGES: &[Range] = &[
     closed("task.base_heading", -1000.0, 1000.0, "rad"),
 ];
 
+/// The per-joint lists of a params file, by key: `[arm] key = [v1, …, vN]`
+/// for an arm of N joints (what `--set key=v1,…,vN` puts), or per link,
+/// `key = v` in every `[[arm.link]]` (the `[arm]` list wins where both
+/// are given). Each value is in the key's range. Beside the torque limits
+/// and the joint ranges, each key is a limit on the motion that
+/// `door::limits` registers.
+pub const JOINT_LISTS: &[&str] = &["arm.torque_max", "arm.joint_min", "arm.joint_max"];
+
 /// The range of `key` ("section.key", or an array element "arm.joint_min[1]").
 pub fn range_of(key: &str) -> Option<&'static Range> {
     let base = key.split('[').next().unwrap_or(key);

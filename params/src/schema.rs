@@ -1,9 +1,12 @@
 //! The params file as serde reads it: every table and key, nothing else
 //! (`deny_unknown_fields`). Ranges are checked by [`crate::validate`].
 
+use std::collections::BTreeMap;
+
 use serde::Deserialize;
 
 use crate::error::Fault;
+use crate::ranges::JOINT_LISTS;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -17,6 +20,18 @@ pub(crate) struct Raw {
     pub robot: Option<Robot>,
     #[serde(default)]
     pub room: Option<Room>,
+    /// The per-joint lists ([`JOINT_LISTS`]), taken out of the table before
+    /// serde reads the rest.
+    #[serde(skip)]
+    pub lists: BTreeMap<&'static str, JointList>,
+}
+
+/// One per-joint list as the file gives it: `[arm] key = [...]`, and each
+/// `[[arm.link]]`'s `key = v` (None where a link leaves it out).
+#[derive(Default, Debug)]
+pub(crate) struct JointList {
+    pub arm: Option<Vec<f64>>,
+    pub links: Vec<Option<f64>>,
 }
 
 /// `[robot]`: the mobile base's footprint.
@@ -64,12 +79,6 @@ pub(crate) struct Arm {
     #[serde(default)]
     pub grasp_angle: Option<f64>,
     #[serde(default)]
-    pub torque_max: Option<[f64; 2]>,
-    #[serde(default)]
-    pub joint_min: Option<[f64; 2]>,
-    #[serde(default)]
-    pub joint_max: Option<[f64; 2]>,
-    #[serde(default)]
     pub link_radius: Option<f64>,
     #[serde(default)]
     pub hand_length: Option<f64>,
@@ -85,12 +94,6 @@ pub(crate) struct Link {
     pub mass: f64,
     pub com: f64,
     pub inertia: f64,
-    #[serde(default)]
-    pub joint_min: Option<f64>,
-    #[serde(default)]
-    pub joint_max: Option<f64>,
-    #[serde(default)]
-    pub torque_max: Option<f64>,
 }
 
 #[derive(Deserialize)]
@@ -197,19 +200,76 @@ pub(crate) fn put_sets(
 
 /// Reads an already parsed table (a file's, or one a front end built).
 pub(crate) fn read_table(table: toml::Table) -> Result<Raw, Fault> {
-    serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
-        let path = e.path().to_string();
-        fault(&path, e.inner().message())
-    })
+    let mut table = table;
+    let lists = take_lists(&mut table)?;
+    let mut raw: Raw =
+        serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
+            let path = e.path().to_string();
+            fault(&path, e.inner().message())
+        })?;
+    raw.lists = lists;
+    Ok(raw)
 }
 
 /// Parses the text; serde's messages become faults naming the field.
 pub(crate) fn read(text: &str) -> Result<Raw, Fault> {
-    let de = toml::Deserializer::parse(text).map_err(|e| Fault::Toml(e.message().to_owned()))?;
-    serde_path_to_error::deserialize(de).map_err(|e| {
-        let path = e.path().to_string();
-        fault(&path, e.inner().message())
-    })
+    let table: toml::Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| Fault::Toml(e.message().to_owned()))?;
+    read_table(table)
+}
+
+/// Takes every per-joint list out of `[arm]` and its `[[arm.link]]` tables.
+fn take_lists(table: &mut toml::Table) -> Result<BTreeMap<&'static str, JointList>, Fault> {
+    let mut out = BTreeMap::new();
+    let Some(toml::Value::Table(arm)) = table.get_mut("arm") else {
+        return Ok(out);
+    };
+    let number = |field: &str, v: &toml::Value| match v {
+        toml::Value::Float(x) => Ok(*x),
+        toml::Value::Integer(i) => Ok(*i as f64),
+        _ => Err(Fault::Type {
+            field: field.to_owned(),
+            expected: "a number".to_owned(),
+        }),
+    };
+    for &key in JOINT_LISTS {
+        let short = key.strip_prefix("arm.").expect("an arm key");
+        let mut list = JointList::default();
+        if let Some(v) = arm.remove(short) {
+            // A bare number is a list of one (one joint's worth).
+            let items = match v {
+                toml::Value::Array(items) => items,
+                v @ (toml::Value::Float(_) | toml::Value::Integer(_)) => vec![v],
+                _ => {
+                    return Err(Fault::Type {
+                        field: key.to_owned(),
+                        expected: "numbers, one per joint".to_owned(),
+                    })
+                }
+            };
+            let values = items
+                .iter()
+                .enumerate()
+                .map(|(k, x)| number(&format!("{key}[{k}]"), x))
+                .collect::<Result<Vec<f64>, Fault>>()?;
+            list.arm = Some(values);
+        }
+        if let Some(toml::Value::Array(links)) = arm.get_mut("link") {
+            for (k, link) in links.iter_mut().enumerate() {
+                let v = match link {
+                    toml::Value::Table(t) => t.remove(short),
+                    _ => None,
+                };
+                let field = format!("arm.link[{k}].{short}");
+                list.links.push(v.map(|v| number(&field, &v)).transpose()?);
+            }
+        }
+        if list.arm.is_some() || list.links.iter().any(Option::is_some) {
+            out.insert(key, list);
+        }
+    }
+    Ok(out)
 }
 
 /// Classifies one of serde's standard messages at `path` ("." is the root).

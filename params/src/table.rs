@@ -36,7 +36,7 @@ impl ParamsFile {
         let m = &self.mechanism;
         let l = &self.limits;
         let num = |v: f64| Value::Float(v);
-        let pair = |v: [f64; 2]| Value::Array(v.iter().map(|x| Value::Float(*x)).collect());
+        let list = |v: &[f64]| Value::Array(v.iter().map(|x| Value::Float(*x)).collect());
         let table = |entries: Vec<(&str, Value)>| {
             Value::Table(
                 entries
@@ -45,25 +45,49 @@ impl ParamsFile {
                     .collect(),
             )
         };
-        let mut arm = vec![
-            ("l1", num(m.l1)),
-            ("l2", num(m.l2)),
-            ("m1", num(m.m1)),
-            ("m2", num(m.m2)),
-            ("c1", num(m.c1)),
-            ("c2", num(m.c2)),
-            ("i1", num(m.i1)),
-            ("i2", num(m.i2)),
-        ];
-        if let Some(t) = l.torque_max {
-            arm.push(("torque_max", pair(t)));
+        let mut arm = if self.arm.link_form {
+            let links = self
+                .arm
+                .links
+                .iter()
+                .map(|k| {
+                    table(vec![
+                        ("length", num(k.length)),
+                        ("mass", num(k.mass)),
+                        ("com", num(k.com)),
+                        ("inertia", num(k.inertia)),
+                    ])
+                })
+                .collect();
+            vec![("link", Value::Array(links))]
+        } else {
+            vec![
+                ("l1", num(m.l1)),
+                ("l2", num(m.l2)),
+                ("m1", num(m.m1)),
+                ("m2", num(m.m2)),
+                ("c1", num(m.c1)),
+                ("c2", num(m.c2)),
+                ("i1", num(m.i1)),
+                ("i2", num(m.i2)),
+            ]
+        };
+        if let crate::Grasp::Rigid { angle } = self.arm.grasp {
+            arm.push(("grasp", Value::String("rigid".to_owned())));
+            arm.push(("grasp_angle", num(angle)));
         }
-        // A range given is finite at both joints; an absent one is ±∞.
+        if let Some(t) = &l.torque_max {
+            arm.push(("torque_max", list(t)));
+        }
+        // A range given is finite at every joint; an absent one is ±∞.
         if l.joint_min.iter().all(|v| v.is_finite()) {
-            arm.push(("joint_min", pair(l.joint_min)));
+            arm.push(("joint_min", list(&l.joint_min)));
         }
         if l.joint_max.iter().all(|v| v.is_finite()) {
-            arm.push(("joint_max", pair(l.joint_max)));
+            arm.push(("joint_max", list(&l.joint_max)));
+        }
+        for (key, v) in &l.motion {
+            arm.push((key.strip_prefix("arm.").unwrap_or(key), list(v)));
         }
         if self.elbow != crate::Elbow::Positive {
             arm.push(("elbow", Value::String(self.elbow.name().to_owned())));

@@ -10,16 +10,10 @@ use crate::{
 };
 
 /// Checks every field of `raw`; the first problem found is the error.
+/// For three links the file's two-link fields (`mechanism.l1` … `i2`)
+/// hold links 1 and 2: only the door, the task and the elbow mean anything
+/// there, and `arm` is the arm.
 pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
-    validate_arm(raw, false).map(|(file, _)| file)
-}
-
-/// [`validate`], also accepting the three-link rigid arm when `three`
-/// (see [`crate::Arm::is_three_rigid`]); returns the arm beside the file.
-/// For three links the file's two-link fields (`mechanism.l1` … `i2` and
-/// `limits`) hold links 1 and 2: only the door, the task and the elbow
-/// mean anything there.
-pub(crate) fn validate_arm(raw: Raw, three: bool) -> Result<(ParamsFile, crate::Arm), Fault> {
     if let Some(name) = &raw.name {
         if !is_identifier(name) {
             return Err(Fault::value(
@@ -32,9 +26,8 @@ pub(crate) fn validate_arm(raw: Raw, three: bool) -> Result<(ParamsFile, crate::
     // The arm in either form; the runtime solves the two-link hinge arm,
     // which the `[[arm.link]]` form then gives as the paper's keys.
     let mut raw = raw;
-    let arm = crate::arm::read(&raw.arm)?;
-    let solved_three = three && arm.is_three_rigid();
-    if let Some(why) = arm.unsupported().filter(|_| !solved_three) {
+    let mut arm = crate::arm::read(&raw.arm)?;
+    if let Some(why) = arm.unsupported() {
         let (field, value) = if arm.link_form {
             ("arm.link", format!("{} links", arm.n()))
         } else {
@@ -43,6 +36,11 @@ pub(crate) fn validate_arm(raw: Raw, three: bool) -> Result<(ParamsFile, crate::
         return Err(Fault::value(field, value, why));
     }
     crate::arm::as_paper_form(&mut raw.arm, &arm);
+    // Two links as tables are the paper's keys exactly.
+    let arm_form = arm.link_form;
+    if arm.n() == 2 {
+        arm.link_form = false;
+    }
     let (a, d) = (&raw.arm, &raw.door);
     let c = &d.closer;
     let given = |v: Option<f64>| v.expect("crate::arm::read checked the paper's keys");
@@ -125,10 +123,12 @@ pub(crate) fn validate_arm(raw: Raw, three: bool) -> Result<(ParamsFile, crate::
         ));
     }
 
-    let limits = arm_limits(&raw.arm, t.base_heading)?;
+    let limits = arm_limits(&raw.lists, arm.n(), t.base_heading)?;
     // The hand is part of the last link.
-    let last = if solved_three {
-        (arm.links[2].length, "arm.link[2].length")
+    let n = arm.n();
+    let last_name = format!("arm.link[{}].length", n - 1);
+    let last = if arm_form && n != 2 {
+        (arm.links[n - 1].length, last_name.as_str())
     } else {
         (mechanism.l2, "arm.l2")
     };
@@ -178,11 +178,12 @@ pub(crate) fn validate_arm(raw: Raw, three: bool) -> Result<(ParamsFile, crate::
             segments: t.segments as usize,
         },
         runtime,
+        arm,
         limits,
         geometry,
         elbow,
     };
-    Ok((file, arm))
+    Ok(file)
 }
 
 /// The solid shapes, where the file gives any of their keys; checked so
@@ -254,33 +255,42 @@ fn geometry(raw: &Raw, m: &Mechanism, last: (f64, &str)) -> Result<Option<Geomet
     Ok(Some(g))
 }
 
-/// The optional actuator and joint limits and the heading, checked.
-fn arm_limits(a: &crate::schema::Arm, heading: Option<f64>) -> Result<ArmLimits, Fault> {
-    let mut l = ArmLimits::default();
-    if let Some(tm) = a.torque_max {
-        for (k, v) in tm.iter().enumerate() {
-            in_range(&format!("arm.torque_max[{k}]"), *v)?;
+/// The optional per-joint lists of an arm of `n` joints and the heading,
+/// checked.
+fn arm_limits(
+    lists: &std::collections::BTreeMap<&'static str, crate::schema::JointList>,
+    n: usize,
+    heading: Option<f64>,
+) -> Result<ArmLimits, Fault> {
+    let mut l = ArmLimits::unlimited(n);
+    for &key in crate::JOINT_LISTS {
+        let Some(values) = crate::arm::joint_list(lists, key, n)? else {
+            continue;
+        };
+        match key {
+            "arm.torque_max" => l.torque_max = Some(values),
+            "arm.joint_min" => l.joint_min = values,
+            "arm.joint_max" => l.joint_max = values,
+            _ => {
+                l.motion.insert(key.to_owned(), values);
+            }
         }
-        l.torque_max = Some(tm);
     }
-    if let Some(lo) = a.joint_min {
-        for (k, v) in lo.iter().enumerate() {
-            in_range(&format!("arm.joint_min[{k}]"), *v)?;
-        }
-        l.joint_min = lo;
-    }
-    if let Some(hi) = a.joint_max {
-        for (k, v) in hi.iter().enumerate() {
-            in_range(&format!("arm.joint_max[{k}]"), *v)?;
-        }
-        l.joint_max = hi;
-    }
-    for k in 0..2 {
+    // Named as the file gives them: per link, or as `[arm]` lists.
+    let field = |key: &str, k: usize| match lists.get(key) {
+        Some(g) if g.arm.is_none() => format!("arm.link[{k}].{}", &key[4..]),
+        _ => format!("{key}[{k}]"),
+    };
+    for k in 0..n {
         if l.joint_min[k] >= l.joint_max[k] {
             return Err(Fault::value(
-                &format!("arm.joint_max[{k}]"),
+                &field("arm.joint_max", k),
                 num(l.joint_max[k]),
-                format!("must be above arm.joint_min[{k}] = {}", num(l.joint_min[k])),
+                format!(
+                    "must be above {} = {}",
+                    field("arm.joint_min", k),
+                    num(l.joint_min[k])
+                ),
             ));
         }
     }

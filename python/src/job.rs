@@ -22,7 +22,6 @@ use serde_json::{json, Value};
 use door::base::{merge_json, BaseResult, BaseSolver, Options};
 use door::dynamics::arm::ArmModel;
 use door::dynamics::evaluator::Evaluator;
-use door::dynamics::Kernel;
 use door::params::Source;
 use door::search::{
     grid_json, solve_rows_watched, GridError, GridOptions, GridSpec, GridSummary, Watch, LARGE_GRID,
@@ -195,16 +194,16 @@ pub struct Setup {
 }
 
 impl Setup {
-    fn new(spec: &ModelSpec, source: Source, limits: &LimitArgs) -> Setup {
-        Setup {
-            evaluator: spec.evaluator_for(&source.file.mechanism),
-            options: limits.options(&source.file),
+    fn new(spec: &ModelSpec, source: Source, limits: &LimitArgs) -> PyResult<Setup> {
+        Ok(Setup {
+            evaluator: spec.evaluator_for(&source.file)?,
+            options: limits.options(&source.file)?,
             source,
-        }
+        })
     }
 
     pub fn evaluator_name(&self) -> String {
-        door::with_evaluator!(&self.evaluator, d => Kernel::name(d))
+        self.evaluator.name()
     }
 }
 
@@ -229,7 +228,7 @@ impl Loaded {
         let spec = job.spec();
         let (nx, ny) = spec.shape().map_err(value_error)?;
         let source = job.model.source_with(&[]).map_err(|e| params_error(&e))?;
-        let nominal = Setup::new(&job.model, source, &job.limits);
+        let nominal = Setup::new(&job.model, source, &job.limits)?;
         let (varies, scenarios, setups, nominal_at, robust) = match &job.sweep {
             None => {
                 let only = Scenario {
@@ -237,7 +236,7 @@ impl Loaded {
                     sets: Vec::new(),
                     parent: None,
                 };
-                let s = Setup::new(&job.model, nominal.source.clone(), &job.limits);
+                let s = Setup::new(&job.model, nominal.source.clone(), &job.limits)?;
                 (Vec::new(), vec![only], vec![s], None, None)
             }
             Some(sw) => {
@@ -257,10 +256,12 @@ impl Loaded {
                     loaded.push((s, src));
                 }
                 let at = nominal_index(&nominal.source, &loaded);
-                let (scen, setups) = loaded
-                    .into_iter()
-                    .map(|(s, src)| (s, Setup::new(&job.model, src, &job.limits)))
-                    .unzip();
+                let mut scen = Vec::with_capacity(loaded.len());
+                let mut setups = Vec::with_capacity(loaded.len());
+                for (s, src) in loaded {
+                    setups.push(Setup::new(&job.model, src, &job.limits)?);
+                    scen.push(s);
+                }
                 let robust = match &sw.robust {
                     Some(r) => Some(RobustKind::parse(r).map_err(|e| value_error(pythonic(&e)))?),
                     None => None,
@@ -302,7 +303,7 @@ pub fn solvers<'a, D: ArmModel<N>, const N: usize>(
         .zip(setups)
         .map(|(d, s)| {
             let f = &s.source.file;
-            BaseSolver::new(*d, &f.mechanism, &f.task, s.options)
+            BaseSolver::new(*d, &f.mechanism, &f.task, s.options.clone())
         })
         .collect()
 }

@@ -13,7 +13,7 @@ use serde_json::json;
 use door::dynamics::evaluator::{Evaluator, EvaluatorKind};
 use door::dynamics::generated::GeneratedModel;
 use door::dynamics::reach::{Reach, Reachability};
-use door::dynamics::{Kernel, Mechanics};
+use door::dynamics::Mechanics;
 use door::params::toml::Table;
 use door::params::{parse_table, parse_table_with, ParamsFile, Set, Source};
 
@@ -97,13 +97,21 @@ impl ModelSpec {
         })
     }
 
-    /// The evaluator this model asks for, for `m`.
-    pub fn evaluator_for(&self, m: &door::params::Mechanism) -> Evaluator {
-        match self.evaluator.as_str() {
-            "generic" => Evaluator::Generated(GeneratedModel::generic(m)),
-            "handwritten" => Evaluator::new(EvaluatorKind::Handwritten, m),
-            _ => Evaluator::new(EvaluatorKind::Generated, m),
-        }
+    /// The evaluator this model asks for, for the file `f` (the
+    /// three-link arm's is always generated with runtime parameters).
+    pub fn evaluator_for(&self, f: &ParamsFile) -> PyResult<Evaluator> {
+        let kind = match self.evaluator.as_str() {
+            "handwritten" => EvaluatorKind::Handwritten,
+            _ => EvaluatorKind::Generated,
+        };
+        let e = Evaluator::new(kind, f)
+            .map_err(|why| value_error(format!("evaluator=\"handwritten\": {why}")))?;
+        Ok(match e {
+            Evaluator::Generated(_) if self.evaluator == "generic" => {
+                Evaluator::Generated(GeneratedModel::generic(&f.mechanism))
+            }
+            e => e,
+        })
     }
 }
 
@@ -136,7 +144,7 @@ impl Model {
             )));
         }
         let source = spec.source_with(&[]).map_err(|e| params_error(&e))?;
-        let evaluator = spec.evaluator_for(&source.file.mechanism);
+        let evaluator = spec.evaluator_for(&source.file)?;
         Ok(Model {
             spec,
             source,
@@ -161,7 +169,18 @@ impl Model {
 
     /// The evaluator's name, as the CLI reports it.
     pub fn evaluator_name(&self) -> String {
-        door::with_evaluator!(&self.evaluator, d => d.name())
+        self.evaluator.name()
+    }
+
+    /// The error of an array evaluator that only the paper's two-link
+    /// arm has.
+    fn two_link_only(&self, what: &str) -> PyErr {
+        value_error(format!(
+            "{what} is the two-link arm's ({} has {} links); optimize, grid and the sweeps \
+             take any arm",
+            self.source.origin,
+            self.source.file.arm.n()
+        ))
     }
 }
 
@@ -267,7 +286,7 @@ impl Model {
             door::params::ParamsError::Read { .. } => params_error(&e),
             _ => value_error(format!("with_set: {e}")),
         })?;
-        let evaluator = spec.evaluator_for(&source.file.mechanism);
+        let evaluator = spec.evaluator_for(&source.file)?;
         Ok(Model {
             spec,
             source,
@@ -282,6 +301,7 @@ impl Model {
             Evaluator::Generated(g) if g.model().is_folded() => "folded",
             Evaluator::Generated(_) => "generic",
             Evaluator::Handwritten(_) => "handwritten",
+            Evaluator::RigidThree(_) => "generic",
         }
     }
 
@@ -330,8 +350,8 @@ impl Model {
         ];
         let out = py.detach(|| {
             guarded("torque_force", || {
-                door::with_evaluator!(&self.evaluator, d =>
-                    arrays::torque_force(d, base, &inputs))
+                door::with_two_link!(&self.evaluator, d =>
+                    arrays::torque_force(d, base, &inputs), _ => Err(self.two_link_only("torque_force")))
             })
         })??;
         arrays::pair(py, out)
@@ -359,8 +379,8 @@ impl Model {
         ];
         let out = py.detach(|| {
             guarded("torque_grad", || {
-                door::with_evaluator!(&self.evaluator, d =>
-                    arrays::torque_grad(d, base, &inputs))
+                door::with_two_link!(&self.evaluator, d =>
+                    arrays::torque_grad(d, base, &inputs), _ => Err(self.two_link_only("torque_grad")))
             })
         })??;
         arrays::tuple(py, out)
@@ -375,11 +395,11 @@ impl Model {
         let inputs = [("theta", theta.as_array(), 2)];
         let out = py.detach(|| {
             guarded("mass_matrix", || {
-                door::with_evaluator!(&self.evaluator, d => arrays::mechanics(
+                door::with_two_link!(&self.evaluator, d => arrays::mechanics(
                 "mass_matrix", &inputs, &[2, 2], |x, o| {
                     let m = d.mass_matrix(&[x[0], x[1]]);
                     o.copy_from_slice(&[m[0][0], m[0][1], m[1][0], m[1][1]]);
-                }))
+                }), _ => Err(self.two_link_only("mass_matrix")))
             })
         })??;
         arrays::single(py, out)
@@ -398,10 +418,10 @@ impl Model {
         ];
         let out = py.detach(|| {
             guarded("bias", || {
-                door::with_evaluator!(&self.evaluator, d => arrays::mechanics(
+                door::with_two_link!(&self.evaluator, d => arrays::mechanics(
                 "bias", &inputs, &[2], |x, o| {
                     o.copy_from_slice(&d.bias(&[x[0], x[1]], &[x[2], x[3]]));
-                }))
+                }), _ => Err(self.two_link_only("bias")))
             })
         })??;
         arrays::single(py, out)
@@ -418,10 +438,10 @@ impl Model {
         let inputs = [("theta", theta.as_array(), 2), ("phi", phi.as_array(), 0)];
         let out = py.detach(|| {
             guarded("null_vector", || {
-                door::with_evaluator!(&self.evaluator, d => arrays::mechanics(
+                door::with_two_link!(&self.evaluator, d => arrays::mechanics(
                 "null_vector", &inputs, &[3], |x, o| {
                     o.copy_from_slice(&d.null_vector(&[x[0], x[1]], x[2]));
-                }))
+                }), _ => Err(self.two_link_only("null_vector")))
             })
         })??;
         arrays::single(py, out)
@@ -486,10 +506,10 @@ impl Model {
     ) -> PyResult<optimize::OptimizeResult> {
         let base = base_arg("base", base)?;
         let limits = LimitArgs::new(spline, fmax, tau_max, heading, starts, door_stop)?;
-        if let Some(why) = limits.options(&self.source.file).conflict() {
+        let options = limits.options(&self.source.file)?;
+        if let Some(why) = options.conflict() {
             return Err(value_error(format!("door_stop=False: {why}")));
         }
-        let options = limits.options(&self.source.file);
         let samples = match samples.filter(|s| !s.is_none()) {
             None => 201,
             Some(s) => match whole(s) {
@@ -695,7 +715,7 @@ impl Model {
         yes: bool,
     ) -> PyResult<Job> {
         let limits = LimitArgs::new(spline, fmax, tau_max, heading, starts, door_stop)?;
-        if let Some(why) = limits.options(&self.source.file).conflict() {
+        if let Some(why) = limits.options(&self.source.file)?.conflict() {
             return Err(value_error(format!("door_stop=False: {why}")));
         }
         let step = match step.filter(|s| !s.is_none()) {

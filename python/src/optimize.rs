@@ -7,7 +7,7 @@ use pyo3::types::PyDict;
 use serde_json::{json, Value};
 
 use door::base::{merge_json, BaseSolver, SolvedMotion};
-use door::dynamics::{Base, Kernel};
+use door::dynamics::Base;
 
 use crate::grid::json_to_py;
 use crate::guard::value_error;
@@ -60,20 +60,24 @@ pub struct OptimizeResult {
 struct History {
     t: Vec<f64>,
     phi: [Vec<f64>; 3],
+    /// Joints per sample (the arm's N).
+    joints: usize,
     theta: Vec<f64>,
     tau: Vec<f64>,
     force: Vec<f64>,
 }
 
 impl History {
-    fn of(m: &SolvedMotion<2>) -> History {
+    fn of<const N: usize>(m: &SolvedMotion<N>) -> History {
         let h = &m.history;
+        let nan = |v: Option<[f64; N]>| v.unwrap_or([f64::NAN; N]);
         let nan2 = |v: Option<[f64; 2]>| v.unwrap_or([f64::NAN; 2]);
         History {
             t: h.iter().map(|i| i.t).collect(),
             phi: std::array::from_fn(|k| h.iter().map(|i| i.phi[k]).collect()),
-            theta: m.theta.iter().flat_map(|t| nan2(*t)).collect(),
-            tau: h.iter().flat_map(|i| nan2(i.tau)).collect(),
+            joints: N,
+            theta: m.theta.iter().flat_map(|t| nan(*t)).collect(),
+            tau: h.iter().flat_map(|i| nan(i.tau)).collect(),
             force: h.iter().flat_map(|i| nan2(i.force)).collect(),
         }
     }
@@ -88,11 +92,11 @@ pub fn run(
 ) -> OptimizeResult {
     let file = &model.source.file;
     door::with_evaluator!(&model.evaluator, d => {
-        let opt = BaseSolver::new(d, &file.mechanism, &file.task, options);
+        let opt = BaseSolver::new(d, &file.mechanism, &file.task, options.clone());
         let r = opt.solve_at(base, None);
         let motion = SolvedMotion::of(&opt, &r, samples);
         let peaks = motion.as_ref().ok().map(|m| m.peaks.clone());
-        let mut json = options.run_json(&model.source, &d.name());
+        let mut json = options.run_json(&model.source, &model.evaluator.name());
         merge_json(&mut json, r.optimize_json(opt.min_fmax(), peaks.as_ref()));
         // As `door-opt optimize --json` without --csv.
         merge_json(&mut json, json!({"csv": null, "csv_note": null}));
@@ -119,7 +123,7 @@ pub fn run(
 impl OptimizeResult {
     /// The time histories of the solved motion (of the rest-enforced one
     /// at a singular base): a dict of numpy arrays `t` (k,), `phi`,
-    /// `phi_d`, `phi_dd` (k,), `theta`, `tau`, `F` (k, 2); NaN where the
+    /// `phi_d`, `phi_dd` (k,), `theta`, `tau` (k, N) for N joints, `F` (k, 2); NaN where the
     /// dynamics have no finite value. ValueError when there is no motion.
     fn history<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let h = self.history.as_ref().map_err(value_error)?;
@@ -127,12 +131,13 @@ impl OptimizeResult {
         let d = PyDict::new(py);
         let col = |v: &Vec<f64>| v.clone().into_pyarray(py);
         let pairs = |v: &Vec<f64>| col(v).reshape([k, 2]);
+        let joints = |v: &Vec<f64>| col(v).reshape([k, h.joints]);
         d.set_item("t", col(&h.t))?;
         d.set_item("phi", col(&h.phi[0]))?;
         d.set_item("phi_d", col(&h.phi[1]))?;
         d.set_item("phi_dd", col(&h.phi[2]))?;
-        d.set_item("theta", pairs(&h.theta)?)?;
-        d.set_item("tau", pairs(&h.tau)?)?;
+        d.set_item("theta", joints(&h.theta)?)?;
+        d.set_item("tau", joints(&h.tau)?)?;
         d.set_item("F", pairs(&h.force)?)?;
         Ok(d)
     }

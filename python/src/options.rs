@@ -11,7 +11,7 @@ use door::dynamics::Base;
 use door::motion::SplineKind;
 use door::params::ParamsFile;
 
-use crate::args::{number, pair, repr, whole};
+use crate::args::{number, numbers, pair, repr, whole};
 use crate::guard::value_error;
 
 /// A base heading: an angle [rad], or any that fits the θ1 range.
@@ -26,7 +26,7 @@ pub enum Heading {
 pub struct LimitArgs {
     pub spline: SplineName,
     pub fmax: Option<f64>,
-    pub tau_max: Option<[f64; 2]>,
+    pub tau_max: Option<Vec<f64>>,
     pub heading: Option<Heading>,
     pub starts: Option<usize>,
     pub door_stop: bool,
@@ -70,11 +70,13 @@ impl LimitArgs {
                 Some(v)
             }
         };
-        let need_tau = "need two positive numbers (A, B) [N m], e.g. tau_max=(1.8, 3.5)";
+        let need_tau = "need positive numbers [N m], one per joint, e.g. tau_max=(1.8, 3.5)";
         let tau_max = match tau_max.filter(|t| !t.is_none()) {
             None => None,
             Some(t) => {
-                let ab = pair("tau_max", t, need_tau)?;
+                let ab = numbers(t).map_err(|what| {
+                    value_error(format!("tau_max={}: {need_tau}; got {what}", repr(t)))
+                })?;
                 if let Some(why) = choices::torque_max_problem(&ab) {
                     return Err(value_error(format!(
                         "tau_max={}: {need_tau}; {why}, each in {}",
@@ -124,8 +126,9 @@ impl LimitArgs {
     }
 
     /// The options a run on `file` uses: its arm limits, geometry and
-    /// elbow, with these over them (as the CLI's `Setup::apply`).
-    pub fn options(&self, file: &ParamsFile) -> Options {
+    /// elbow, with these over them (as the CLI's `Setup::apply`); Err
+    /// where a list does not have one value per joint of the file's arm.
+    pub fn options(&self, file: &ParamsFile) -> PyResult<Options> {
         let mut o = Options {
             kind: match self.spline {
                 SplineName::Quintic => SplineKind::Quintic,
@@ -136,15 +139,23 @@ impl LimitArgs {
             starts: self.starts,
             ..Options::for_file(file)
         };
-        if let Some(t) = self.tau_max {
-            o.arm.torque_max = Some(t);
+        if let Some(t) = &self.tau_max {
+            let n = file.arm.n();
+            if t.len() != n {
+                return Err(value_error(format!(
+                    "tau_max has {} value{} for an arm of {n} joints: need one per joint",
+                    t.len(),
+                    if t.len() == 1 { "" } else { "s" }
+                )));
+            }
+            o.arm.torque_max = Some(t.clone());
         }
         match self.heading {
             Some(Heading::Angle(v)) => o.arm.base_heading = v,
             Some(Heading::Any) => o.heading_any = true,
             None => {}
         }
-        o
+        Ok(o)
     }
 }
 

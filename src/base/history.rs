@@ -338,10 +338,10 @@ pub fn peaks<const N: usize>(h: &[Instant<N>]) -> Peaks {
     }
 }
 
-/// CSV text: t, φ, φ̇, φ̈, τ1 … τN, F1, F2, then the joints θ1 … θN,
-/// θ̇1 … θ̇N, θ̈1 … θ̈N (θ1 unwrapped along the history, so it has no 2π
-/// jumps), then the grasp's moment M where the grasp has one; an empty
-/// field where no finite value exists.
+/// CSV text: t, φ, φ̇, φ̈, τ1 … τN, F1, F2 (and the grasp's moment where
+/// the grasp has one), then the joints θ1 … θN, θ̇1 … θ̇N, θ̈1 … θ̈N (θ1
+/// unwrapped along the history, so it has no 2π jumps); an empty field
+/// where no finite value exists.
 pub fn to_csv<const N: usize>(h: &[Instant<N>]) -> String {
     let with_moment = h.iter().any(|i| i.moment.is_some());
     let names = |stem: &str| -> String {
@@ -357,12 +357,12 @@ pub fn to_csv<const N: usize>(h: &[Instant<N>]) -> String {
             .join(",")
     };
     let mut out = format!(
-        "t,phi,phi_d,phi_dd,{},F1,F2,{},{},{}{}\n",
+        "t,phi,phi_d,phi_dd,{},F1,F2{},{},{},{}\n",
         names("tau"),
+        if with_moment { ",moment" } else { "" },
         joint_names(""),
         joint_names("_d"),
         joint_names("_dd"),
-        if with_moment { ",M" } else { "" }
     );
     let list = |v: Option<&[f64]>, n: usize| match v {
         Some(v) => v
@@ -392,7 +392,7 @@ pub fn to_csv<const N: usize>(h: &[Instant<N>]) -> String {
             (true, None) => ",".to_owned(),
         };
         out.push_str(&format!(
-            "{:.12e},{:.12e},{:.12e},{:.12e},{},{},{},{},{}{moment}\n",
+            "{:.12e},{:.12e},{:.12e},{:.12e},{},{}{moment},{},{},{}\n",
             i.t,
             i.phi[0],
             i.phi[1],

@@ -101,6 +101,8 @@ impl BaseResult {
             "peak_joint_torque": peaks.and_then(|p| p.torque).map(|f| f.0),
             "peak_joint_torque_t": peaks.and_then(|p| p.torque).map(|f| f.1),
             "peak_torque": peaks.map(|p| p.joints.iter().map(|j| j.map(|j| j.0)).collect::<Vec<_>>()),
+            "peak_grasp_moment": peaks.and_then(|p| p.moment).map(|m| m.0),
+            "limits": self.limits,
         })
     }
 }

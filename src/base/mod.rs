@@ -13,6 +13,7 @@ mod check;
 pub mod choices;
 mod feasibility;
 pub mod history;
+mod instant;
 mod json;
 mod partials;
 mod run_json;
@@ -21,7 +22,6 @@ mod solve_at;
 pub mod solved;
 mod starts;
 pub mod status;
-mod torque;
 mod verdict;
 
 use door_params::{
@@ -36,6 +36,7 @@ use crate::geometry::Scene;
 use crate::limits::base_check::{BaseCheck, ClearanceCheck, JointRanges, ReachCheck};
 use crate::limits::clearance::Clearance;
 use crate::limits::joints::HeadingInterval;
+use crate::limits::{instant_limits, InstantLimit};
 use crate::motion::{
     NodeMaps, QuadOptions, RestEnds, Rule, SplineError, SplineKind, SplineMap, Subspace, Trajectory,
 };
@@ -44,14 +45,14 @@ use crate::solve::{SolveReport, SolverOptions};
 
 pub use check::{Verdict, CHECK_REL, DENSE_REL, MAX_ROUNDS};
 pub use feasibility::pull_inside;
+pub use instant::{LimitInfo, TorqueInfo};
 pub use run_json::merge_json;
 pub use solved::SolvedMotion;
 pub use starts::{candidate, AUTO_STARTS_WITH_CLOSER, MAX_STARTS, WARPS};
 pub use status::{CostGap, PointStatus};
-pub use torque::TorqueInfo;
 
 /// Everything that can be chosen about the optimisation.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Options {
     pub kind: SplineKind,
     pub quad: QuadOptions,
@@ -116,7 +117,7 @@ impl Options {
     /// The defaults with the params file's arm limits, geometry and elbow.
     pub fn for_file(file: &ParamsFile) -> Self {
         Options {
-            arm: file.limits,
+            arm: file.limits.clone(),
             geometry: file.geometry,
             elbow: file.elbow,
             ..Options::default()
@@ -147,6 +148,10 @@ pub struct BaseResult {
     /// With torque limits: how much of them the base needs.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub torque: Option<TorqueInfo>,
+    /// How much of each instant limit the base needs (the torque limits'
+    /// entry among them), in the problem's order.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub limits: Vec<LimitInfo>,
     /// The elbow branch the result is for.
     pub elbow: Elbow,
     /// With geometry: the least clearance over the motion, where, and
@@ -205,6 +210,8 @@ pub struct BaseSolver<'a, D: ArmModel<N>, const N: usize> {
     rest_bounds: [Option<Feasibility>; 3],
     /// The limits of the base alone, checked in this order before any solve.
     checks: Vec<Box<dyn BaseCheck>>,
+    /// The limits on the motion at every instant, held by the solve.
+    limits: Vec<InstantLimit>,
     /// The sign of θ2 on the branch solved.
     elbow: f64,
     /// With `elbow = "best"`: the solver of the mirrored branch, whose
@@ -246,7 +253,7 @@ impl<'a, D: ArmModel<N>, const N: usize> BaseSolver<'a, D, N> {
         } else {
             Held::Owned(dynamics.on_branch(sign))
         };
-        let mut solver = Self::on_branch(held, door, task, opts);
+        let mut solver = Self::on_branch(held, door, task, opts.clone());
         if opts.elbow == Elbow::Best {
             let mirrored = Options {
                 elbow: Elbow::Negative,
@@ -300,6 +307,7 @@ impl<'a, D: ArmModel<N>, const N: usize> BaseSolver<'a, D, N> {
             }));
         }
         let elbow = dynamics.elbow();
+        let limits = instant_limits(&opts.arm, opts.fmax, dynamics.force_transform());
         BaseSolver {
             dynamics,
             opts,
@@ -316,6 +324,7 @@ impl<'a, D: ArmModel<N>, const N: usize> BaseSolver<'a, D, N> {
             bounds,
             rest_bounds,
             checks,
+            limits,
             elbow,
             other: None,
         }

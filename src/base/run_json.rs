@@ -35,7 +35,7 @@ impl Options {
     /// the file's, so that `door-opt --params` on the JSON re-runs it.
     pub fn resolved_table(&self, source: &Source) -> Value {
         let mut file = source.file.clone();
-        file.limits = self.arm;
+        file.limits = self.arm.clone();
         serde_json::to_value(file.to_table()).unwrap_or(Value::Null)
     }
 }
@@ -65,8 +65,8 @@ fn arm_json(o: &Options) -> Value {
     let fin = |v: f64| v.is_finite().then_some(v);
     json!({
         "torque_max": a.torque_max,
-        "joint_min": a.joint_min.map(fin),
-        "joint_max": a.joint_max.map(fin),
+        "joint_min": a.joint_min.iter().map(|v| fin(*v)).collect::<Vec<_>>(),
+        "joint_max": a.joint_max.iter().map(|v| fin(*v)).collect::<Vec<_>>(),
         "base_heading": (!o.heading_any).then_some(a.base_heading),
         "heading_any": o.heading_any,
         // Without joint ranges J does not depend on the heading.

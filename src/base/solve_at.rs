@@ -11,8 +11,8 @@ use crate::motion::NodeMaps;
 use crate::solve::{Setup, SolveReport, SolverOptions, StopReason};
 
 use super::check::Verdict;
+use super::instant::Unusable;
 use super::starts::AUTO_STARTS_WITH_CLOSER;
-use super::torque::Unusable;
 use super::{BaseResult, BaseSolver, PointStatus};
 
 impl<D: ArmModel<N>, const N: usize> BaseSolver<'_, D, N> {
@@ -170,6 +170,7 @@ impl<D: ArmModel<N>, const N: usize> BaseSolver<'_, D, N> {
             heading: None,
             heading_used: None,
             torque: None,
+            limits: Vec::new(),
             elbow: Elbow::of_sign(self.elbow),
             clearance: None,
         };
@@ -240,9 +241,10 @@ impl<D: ArmModel<N>, const N: usize> BaseSolver<'_, D, N> {
         } else {
             (rep, verdict)
         };
-        let (rep, why, torque) = match self.opts.arm.torque_max {
-            Some(max) => self.torque_limited(base, &setup, &self.bounds, rep, verdict, max),
-            None => (rep, verdict.into(), None),
+        let (rep, why, limits) = if self.limits.is_empty() {
+            (rep, verdict.into(), Vec::new())
+        } else {
+            self.instant_limited(base, &setup, &self.bounds, rep, verdict)
         };
         let nodes = rep.check.as_ref().map_or(maps.len(), |c| c.nodes);
         let mut r = match why {
@@ -260,16 +262,22 @@ impl<D: ArmModel<N>, const N: usize> BaseSolver<'_, D, N> {
                 };
                 result(status, None, Some(rep), nodes)
             }
-            Some(Unusable::Torque { reason, scale }) => {
+            Some(Unusable::Limit {
+                reason,
+                name,
+                scale,
+            }) => {
+                let fmax = self.opts.fmax.filter(|_| name == "force");
                 let status = PointStatus::Infeasible {
                     reason,
-                    min_fmax: None,
-                    torque_scale: Some(scale),
+                    min_fmax: fmax.map(|f| f * scale),
+                    torque_scale: (name == "torque").then_some(scale),
                 };
                 result(status, None, None, nodes)
             }
         };
-        r.torque = torque;
+        r.torque = limits.iter().find(|l| l.name == "torque").copied();
+        r.limits = limits;
         r.locate_clearance(self);
         r
     }

@@ -84,7 +84,19 @@ impl Setup {
             }
         })?;
         let kind = evaluator_kind(c);
-        let evaluator = Evaluator::new(kind, &source.file.mechanism);
+        let evaluator = Evaluator::new(kind, &source.file).map_err(|why| {
+            usage(anyhow!(
+                "--evaluator handwritten: {why} ({})",
+                source.origin
+            ))
+        })?;
+        if source.file.arm.n() != 2 && c.spline == Some(SplineArg::Cubic) {
+            return Err(usage(anyhow!(
+                "--spline cubic: the cubic splines are Remark 4's, for the paper's arm; {} has                  {} links (quintic splines)",
+                source.origin,
+                source.file.arm.n()
+            )));
+        }
         let options = Options {
             kind: match c.spline {
                 None | Some(SplineArg::Quintic) => SplineKind::Quintic,
@@ -103,16 +115,16 @@ impl Setup {
     /// its arm limits, and the command line's choices over them again.
     pub fn for_source(&self, source: Source, a: &SolveArgs) -> Result<Setup, Failure> {
         let kind = match self.evaluator {
-            Evaluator::Generated(_) => EvaluatorKind::Generated,
             Evaluator::Handwritten(_) => EvaluatorKind::Handwritten,
+            _ => EvaluatorKind::Generated,
         };
         let mut s = Setup {
-            evaluator: Evaluator::new(kind, &source.file.mechanism),
+            evaluator: Evaluator::new(kind, &source.file).map_err(|why| usage(anyhow!(why)))?,
             options: Options {
-                arm: source.file.limits,
+                arm: source.file.limits.clone(),
                 geometry: source.file.geometry,
                 elbow: source.file.elbow,
-                ..self.options
+                ..self.options.clone()
             },
             source,
         };
@@ -128,7 +140,8 @@ impl Setup {
             return Err(usage(anyhow!("--no-door-stop: {why}")));
         }
         if let Some(t) = &a.tau_max {
-            self.options.arm.torque_max = Some(parse_torque_max(t)?);
+            let n = self.source.file.arm.n();
+            self.options.arm.torque_max = Some(parse_torque_max_n(t, n)?);
         }
         match a.heading.as_deref().map(str::trim) {
             None => {}
@@ -192,8 +205,13 @@ impl Setup {
     /// The arm's limits, one line.
     pub fn describe_arm(&self) -> String {
         let a = &self.options.arm;
-        let torque = match a.torque_max {
-            Some([t1, t2]) => format!("|tau1| <= {} N m, |tau2| <= {} N m", num(t1), num(t2)),
+        let torque = match &a.torque_max {
+            Some(t) => t
+                .iter()
+                .enumerate()
+                .map(|(k, v)| format!("|tau{}| <= {} N m", k + 1, num(*v)))
+                .collect::<Vec<_>>()
+                .join(", "),
             None => "no torque limits".to_owned(),
         };
         let range = |k: usize| {
@@ -208,6 +226,15 @@ impl Setup {
                 format!("theta{} unlimited", k + 1)
             }
         };
+        let ranges = (0..a.joints()).map(range).collect::<Vec<_>>().join(", ");
+        let motion: String = a
+            .motion
+            .iter()
+            .map(|(key, v)| {
+                let v: Vec<String> = v.iter().map(|x| num(*x)).collect();
+                format!("; {key} = [{}]", v.join(", "))
+            })
+            .collect();
         let heading = if !a.has_joint_ranges() {
             if self.options.heading_any || a.base_heading != 0.0 {
                 "; base heading: no effect without joint ranges (J does not depend on the \
@@ -221,15 +248,30 @@ impl Setup {
         } else {
             format!("; base heading {} rad", num(a.base_heading))
         };
-        let mut line = format!("arm: {torque}; {}, {}{heading}", range(0), range(1));
+        let f = &self.source.file;
+        let links = match f.arm.n() {
+            2 => String::new(),
+            n => {
+                let l: Vec<String> = f.arm.links.iter().map(|l| num(l.length)).collect();
+                let grasp = match f.arm.grasp {
+                    door::params::Grasp::Rigid { angle } => {
+                        format!("rigid grasp at {} rad", num(angle))
+                    }
+                    door::params::Grasp::Hinge => "hinge grasp".to_owned(),
+                };
+                format!("{n} links [{}] m, {grasp}; ", l.join(", "))
+            }
+        };
+        let mut line = format!("arm: {links}{torque}; {ranges}{motion}{heading}");
         let o = &self.options;
         match &o.geometry {
             Some(g) => line.push_str(&format!(
-                "\nbody: base disc r = {} m, links r = {} m (the last {} m of link 2, the hand, \
+                "\nbody: base disc r = {} m, links r = {} m (the last {} m of link {}, the hand, \
                  exempt), door leaf {} m wide and {} m thick, {}; elbow {}",
                 g.base_radius,
                 g.link_radius,
                 g.hand_length,
+                self.source.file.arm.n(),
                 g.door_width,
                 g.door_thickness,
                 if g.wall { "wall on" } else { "no wall" },
@@ -259,7 +301,7 @@ impl Setup {
 
     /// The evaluator's name.
     pub fn evaluator_name(&self) -> String {
-        door::with_evaluator!(&self.evaluator, d => door::dynamics::Kernel::name(d))
+        self.evaluator.name()
     }
 
     /// "quintic" or "cubic".
@@ -282,12 +324,6 @@ impl Setup {
     pub fn run_json(&self) -> serde_json::Value {
         self.options.run_json(&self.source, &self.evaluator_name())
     }
-}
-
-/// `--tau-max A,B`: two torques in arm.torque_max's plausible range.
-fn parse_torque_max(t: &str) -> Result<[f64; 2], Failure> {
-    let v = parse_torque_max_n(t, 2)?;
-    Ok([v[0], v[1]])
 }
 
 /// `--tau-max` for an arm of `n` joints: n positive numbers.

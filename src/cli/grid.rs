@@ -27,9 +27,6 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
     let step = parse_number(&a.step, "step").map_err(|e| usage(anyhow!(e)))?;
     let spec = GridSpec { x, y, step };
     let n = spec.count().map_err(usage)?;
-    if let Some(arm) = super::three_link::load(c)? {
-        return super::three_link::grid(c, a, &arm);
-    }
     if !a.vary.vary.is_empty() {
         return super::sweep::grid(c, a, spec, n);
     }
@@ -52,7 +49,7 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
     let fmax = setup.options.fmax;
     let file = &setup.source.file;
     door::with_evaluator!(&setup.evaluator, d => {
-        let opt = BaseSolver::new(d, &file.mechanism, &file.task, setup.options);
+        let opt = BaseSolver::new(d, &file.mechanism, &file.task, setup.options.clone());
         if !a.yes {
             let est = estimate_seconds(&opt, &spec, n);
             if est > LONG_RUN_S || n > LARGE_GRID {

@@ -9,4 +9,3 @@ pub mod progress;
 pub mod reproduce;
 pub mod singular;
 pub mod sweep;
-pub mod three_link;

@@ -22,9 +22,6 @@ pub const MAX_SAMPLES: usize = 100_001;
 
 pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
     let base = parse_point(&a.base, "base").map_err(|e| usage(anyhow!(e)))?;
-    if let Some(arm) = super::three_link::load(c)? {
-        return super::three_link::optimize(c, a, base, &arm);
-    }
     if !a.vary.vary.is_empty() {
         return super::sweep::optimize(c, a, base);
     }
@@ -51,7 +48,7 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
     let fmax = setup.options.fmax;
     let file = &setup.source.file;
     door::with_evaluator!(&setup.evaluator, d => {
-        let opt = BaseSolver::new(d, &file.mechanism, &file.task, setup.options);
+        let opt = BaseSolver::new(d, &file.mechanism, &file.task, setup.options.clone());
         let r = opt.solve_at(base, None);
         let motion = SolvedMotion::of(&opt, &r, a.samples);
         let csv = match (&a.csv, &motion) {

@@ -8,19 +8,19 @@ use super::args::{Common, SingularArgs};
 use super::common::{usage, CmdResult, Setup};
 
 pub fn run(c: &Common, a: &SingularArgs) -> CmdResult {
-    if let Some(arm) = super::three_link::load(c)? {
-        return Err(usage(anyhow!(
-            "{}: Sec. VI (the singular location S, the VI-A check, the VI-B energies) is the \
-             paper's analysis of its two-link arm and does not apply to this three-link arm \
-             with a rigid grasp. Its chain is singular where links 1-2 stretch or fold; \
-             `door-opt grid` reports such bases as `singular` and does not solve them \
-             (docs/nlink.md)",
-            arm.source.origin
-        )));
-    }
     let setup = Setup::new(c)?;
     let f = &setup.source.file;
-    let r = door::with_evaluator!(&setup.evaluator, d => singular_report(d, &f.mechanism, &f.task));
+    let r = door::with_two_link!(&setup.evaluator, d => singular_report(d, &f.mechanism, &f.task), _ => {
+        return Err(usage(anyhow!(
+            "{}: Sec. VI (the singular location S, the VI-A check, the VI-B energies) is the \
+             paper's analysis of its two-link arm and does not apply to this {}-link arm \
+             with a rigid grasp. Its chain is singular where links 1-2 stretch or fold; \
+             `door-opt grid` reports such bases as `singular`, with the rest-enforced cost \
+             where their singular ends allow one (docs/nlink.md)",
+            setup.source.origin,
+            f.arm.n()
+        )))
+    });
     if a.json {
         // The report, with what `--params` needs to re-run it.
         let mut v = serde_json::to_value(&r).unwrap_or(serde_json::Value::Null);

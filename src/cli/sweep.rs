@@ -79,7 +79,7 @@ fn solvers<'a, D: ArmModel<N>, const N: usize>(
         .zip(setups)
         .map(|(d, s)| {
             let f = &s.source.file;
-            BaseSolver::new(*d, &f.mechanism, &f.task, s.options)
+            BaseSolver::new(*d, &f.mechanism, &f.task, s.options.clone())
         })
         .collect()
 }

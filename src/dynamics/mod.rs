@@ -26,6 +26,7 @@ pub mod generated;
 pub mod handwritten;
 pub mod one_sided;
 pub mod reach;
+pub mod rigid_three;
 pub mod two_link;
 pub(crate) mod wide;
 

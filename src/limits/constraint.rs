@@ -30,6 +30,24 @@ pub enum Quantity {
 }
 
 impl Quantity {
+    /// Its symbol in messages: τ, θ̇, ‖F‖.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Quantity::Torque => "τ",
+            Quantity::JointRate => "θ̇",
+            Quantity::ForceNorm => "‖F‖",
+        }
+    }
+
+    /// Its unit.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Quantity::Torque => "N m",
+            Quantity::JointRate => "rad/s",
+            Quantity::ForceNorm => "N",
+        }
+    }
+
     /// How many values it has for an arm of `joints` joints.
     pub fn len(self, joints: usize) -> usize {
         match self {

@@ -49,16 +49,7 @@ impl HeadingInterval {
     }
 }
 
-/// An angle in (−π, π].
-pub fn wrap(a: f64) -> f64 {
-    let tau = std::f64::consts::TAU;
-    let r = a - tau * (a / tau).round();
-    if r <= -std::f64::consts::PI {
-        r + tau
-    } else {
-        r
-    }
-}
+pub use crate::numerics::wrap;
 
 /// Why a base is out of range.
 #[derive(Clone, Debug, PartialEq, Serialize)]

@@ -20,3 +20,57 @@ pub mod roots;
 pub mod torque_scale;
 
 pub use bound::{check_door_stop, BoundKind, PathBound};
+
+use door_params::ArmLimits;
+
+use constraint::Quantity;
+
+/// One limit |q_k(t)| ≤ m_k on the motion at every instant, as the problem
+/// lists it: a quantity of the arm and its bounds, one per value.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InstantLimit {
+    /// Its name in outputs ("torque", "joint_speed", "force").
+    pub name: &'static str,
+    pub quantity: Quantity,
+    pub max: Vec<f64>,
+}
+
+/// The limits on the motion a params key gives, beside the torque limits:
+/// (key, name, quantity). One line registers one.
+pub const MOTION_LIMITS: &[(&str, &str, Quantity)] = &[];
+
+/// The problem's instant limits: the torque limits, each registered
+/// motion limit the arm's lists give, and the hand-force limit `fmax`
+/// where the arm has no closed-form transform for it (a rigid grasp: then
+/// ‖F(t)‖ ≤ F_max on the minimum-norm wrench).
+pub fn instant_limits(
+    arm: &ArmLimits,
+    fmax: Option<f64>,
+    force_transform: bool,
+) -> Vec<InstantLimit> {
+    let mut out = Vec::new();
+    if let Some(t) = &arm.torque_max {
+        out.push(InstantLimit {
+            name: "torque",
+            quantity: Quantity::Torque,
+            max: t.clone(),
+        });
+    }
+    for (key, name, quantity) in MOTION_LIMITS {
+        if let Some(max) = arm.motion.get(*key) {
+            out.push(InstantLimit {
+                name,
+                quantity: *quantity,
+                max: max.clone(),
+            });
+        }
+    }
+    if let Some(f) = fmax.filter(|_| !force_transform) {
+        out.push(InstantLimit {
+            name: "force",
+            quantity: Quantity::ForceNorm,
+            max: vec![f],
+        });
+    }
+    out
+}

@@ -1,8 +1,9 @@
-//! The smallest torque scale at one base: min over motions of
-//! s(y) = max_t max_i |τ_i(t)|/m_i, the least uniform scale of the torque
-//! limits some motion meets. A min–max of smooth functions, solved as
+//! The smallest ratio of instant limits at one base: min over motions of
+//! s(y) = max_t max_k |q_k(t)|/m_k over one or several limits, the least
+//! uniform scale of them some motion meets (for the torques alone: the
+//! torque scale). A min–max of smooth functions, solved as
 //! such: sequential linear programming on the instants' linearisation
-//! (|τ_i(t_j) + ∂τ_i/∂y Δy|/m_i ≤ z), each LP with a proximal term
+//! (|q_k(t_j) + ∂q_k/∂y Δy|/m_k ≤ z), each LP with a proximal term
 //! ρ/2 |Δy|² as its trust region (ρ shrinks after a step that gains what
 //! the model predicted and grows after one that does not), within the
 //! hard bounds (the door stop, the force limit) and the knots' order; the
@@ -15,7 +16,7 @@ use crate::motion::{SplineMap, Subspace};
 
 use super::constraint::{PathConstraint, Probe};
 
-use super::instant::{InstantSamples, MaximaFn};
+use super::instant::{InstantSamples, LocalMax, MaximaFn};
 use super::lp::{epigraph, HardRows};
 use super::PathBound;
 
@@ -26,19 +27,49 @@ const GAIN_TOL: f64 = 1e-7;
 /// Uniform instants per piece of the hard bounds' rows.
 pub(super) const HARD_PER_PIECE: usize = 16;
 
-/// The least-torque motion at one base.
+/// The least-ratio motion at one base.
 #[derive(Clone, Debug)]
 pub struct Scale {
     /// Its coordinates y.
     pub y: Vec<f64>,
-    /// Its exact max_t max_i |τ_i|/m_i.
+    /// Its exact max_t max_k |q_k|/m_k over the limits.
     pub scale: f64,
-    /// Where: the joint index (0 or 1) and the instant [s].
+    /// Where: the limit's index among those given, the value's index (a
+    /// joint) and the instant [s].
+    pub limit: usize,
     pub joint: usize,
     pub t: f64,
-    /// The instants it ended with.
-    pub samples: InstantSamples,
+    /// The instants it ended with, one set per limit.
+    pub samples: Vec<InstantSamples>,
     pub steps: usize,
+}
+
+/// The largest ratio of `samples` at y, None off the window.
+fn ratio(samples: &[InstantSamples], cost: &dyn Probe, y: &[f64]) -> Option<f64> {
+    let mut r = samples.first()?.ratio(cost, y)?;
+    for s in &samples[1..] {
+        r = r.max(s.ratio(cost, y)?);
+    }
+    Some(r)
+}
+
+/// The largest of the limits' exact local maxima of y: (limit, t, index,
+/// ratio), and every limit's maxima; None where one has no finite value.
+type Exact = ((usize, f64, usize, f64), Vec<Vec<LocalMax>>);
+
+fn exact(maxima: &[MaximaFn<'_>], y: &[f64]) -> Option<Exact> {
+    let mut all = Vec::with_capacity(maxima.len());
+    let mut top = (0, 0.0, 0, 0.0);
+    for (k, m) in maxima.iter().enumerate() {
+        let m = m(y)?;
+        if let Some(&(t, j, r)) = m.first() {
+            if k == 0 || r > top.3 {
+                top = (k, t, j, r);
+            }
+        }
+        all.push(m);
+    }
+    Some((top, all))
 }
 
 /// The hard rows at y: each bound at its uniform instants and its
@@ -82,30 +113,40 @@ fn inside(hard: &[&PathBound], sub: &Subspace, map: &SplineMap, y: &[f64]) -> bo
     ordered && hard.iter().all(|b| b.holds(y, 1e-9))
 }
 
-/// The least-torque motion from `y0` (strictly within `hard`). `maxima`
-/// gives y's exact local maxima (t, joint, ratio), largest first.
+/// The least-ratio motion from `y0` (strictly within `hard`) over the
+/// limits whose first instants are `start` (one set per limit), each with
+/// `maxima`, its motion's exact local maxima (t, index, ratio), largest
+/// first.
 #[allow(clippy::too_many_arguments)]
 pub fn min_scale(
     cost: &dyn Probe,
     map: &SplineMap,
     sub: &Subspace,
     hard: &[&PathBound],
-    start: InstantSamples,
+    start: Vec<InstantSamples>,
     y0: &[f64],
-    maxima: MaximaFn<'_>,
+    maxima: &[MaximaFn<'_>],
 ) -> Option<Scale> {
     let d = sub.dim();
     let mut ts = start;
     let mut y = y0.to_vec();
-    let more: Vec<f64> = maxima(&y)?.iter().take(8).map(|m| m.0).collect();
-    ts = ts.with(map, sub, &more);
-    let mut s = ts.ratio(cost, &y)?;
+    let (_, first) = exact(maxima, &y)?;
+    for (t, m) in ts.iter_mut().zip(&first) {
+        let more: Vec<f64> = m.iter().take(8).map(|m| m.0).collect();
+        *t = t.with(map, sub, &more);
+    }
+    let mut s = ratio(&ts, cost, &y)?;
     let mut rho = 1e-2;
     let mut steps = 0;
     let mut last_gain = 0.1 * s;
     for _ in 0..MAX_STEPS {
         steps += 1;
-        let (a_all, b_all) = ts.linearised(cost, &y)?;
+        let (mut a_all, mut b_all) = ts[0].linearised(cost, &y)?;
+        for t in &ts[1..] {
+            let (a, b) = t.linearised(cost, &y)?;
+            a_all.extend(a);
+            b_all.extend(b);
+        }
         // Only the rows near the peak: the step is short, the rest stay
         // below (and the full ratio decides whether the step is taken).
         let (mut a, mut b) = (Vec::new(), Vec::new());
@@ -127,7 +168,7 @@ pub fn min_scale(
         let z = epigraph(&a, &b, d, &rows, &mut next, t0, want, Some((rho, &centre)));
         let predicted = s - z;
         let tried = if inside(hard, sub, map, &next) {
-            ts.ratio(cost, &next)
+            ratio(&ts, cost, &next)
         } else {
             None
         };
@@ -146,24 +187,26 @@ pub fn min_scale(
             }
         }
         // Exchange: the exact maxima of the current motion join.
-        let m = maxima(&y)?;
-        let exact = m.first().map_or(0.0, |v| v.2);
-        let times: Vec<f64> = m.iter().take(8).map(|v| v.0).collect();
-        let gap = exact - s;
-        if gap > GAIN_TOL * exact {
-            ts = ts.with(map, sub, &times);
-            s = ts.ratio(cost, &y)?;
+        let ((_, _, _, top), all) = exact(maxima, &y)?;
+        let gap = top - s;
+        if gap > GAIN_TOL * top {
+            for (t, m) in ts.iter_mut().zip(&all) {
+                let times: Vec<f64> = m.iter().take(8).map(|v| v.0).collect();
+                *t = t.with(map, sub, &times);
+            }
+            s = ratio(&ts, cost, &y)?;
             continue;
         }
         if !(predicted > GAIN_TOL * s) || rho > 1e8 {
             break;
         }
     }
-    let m = maxima(&y)?;
-    let &(t, joint, scale) = m.first()?;
+    let ((limit, t, joint, scale), all) = exact(maxima, &y)?;
+    all[limit].first()?;
     Some(Scale {
         y,
         scale,
+        limit,
         joint,
         t,
         samples: ts,

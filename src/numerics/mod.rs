@@ -4,6 +4,17 @@
 
 pub mod line_search;
 
+/// An angle in (−π, π].
+pub fn wrap(a: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    let r = a - tau * (a / tau).round();
+    if r <= -std::f64::consts::PI {
+        r + tau
+    } else {
+        r
+    }
+}
+
 /// The maximiser of `f` on [lo, hi] (unimodal there) and its value, to a
 /// bracket of `tol`·(1 + |hi|); the ends count too (a peak at t = 0 or T
 /// is not interior).
@@ -36,6 +47,21 @@ pub fn golden_max(f: &dyn Fn(f64) -> f64, lo: f64, hi: f64, tol: f64) -> (f64, f
             (c, f64::NEG_INFINITY),
             |best, p| if p.1 > best.1 { p } else { best },
         )
+}
+
+/// The largest λ ∈ [0, 1] (to 2⁻ⁿ) with `holds(λ)`, given that it holds
+/// at 0 and, once it fails, for no larger λ: `steps` halvings.
+pub fn last_holding(holds: &dyn Fn(f64) -> bool, steps: usize) -> f64 {
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..steps {
+        let mid = 0.5 * (lo + hi);
+        if holds(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
 }
 
 /// The least λ ∈ [0, 1] (to 2⁻ⁿ) with `holds(λ)`, given that it holds

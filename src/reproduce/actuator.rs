@@ -75,19 +75,24 @@ pub fn actuator_limits<D: Dynamics>(
 ) -> ActuatorLimits {
     let limited = |o: Options| Options {
         arm: door_params::ArmLimits {
-            torque_max: Some(TORQUE_MAX),
+            torque_max: Some(TORQUE_MAX.to_vec()),
             ..o.arm
         },
         ..o
     };
     let go = GridOptions::default();
     let d = make(paper.0);
-    let opt = BaseSolver::new(&d, paper.0, paper.1, limited(opts));
+    let opt = BaseSolver::new(&d, paper.0, paper.1, limited(opts.clone()));
     let coarse = solve_grid(&opt, coarse_spec, &go, None).expect("valid grid");
     let near_s = solve_grid(&opt, &NEAR_S, &go, None).expect("valid grid");
     let src: Source = closer_source(CLOSER_PRELOAD);
     let dc = make(&src.file.mechanism);
-    let copt = BaseSolver::new(&dc, &src.file.mechanism, &src.file.task, limited(opts));
+    let copt = BaseSolver::new(
+        &dc,
+        &src.file.mechanism,
+        &src.file.task,
+        limited(opts.clone()),
+    );
     let closer = solve_grid(&copt, &CLOSER_GRID, &go, None).expect("valid grid");
     let mut r = ActuatorLimits {
         torque_max: TORQUE_MAX,
@@ -100,7 +105,7 @@ pub fn actuator_limits<D: Dynamics>(
         let rep = b.report.as_ref()?;
         let traj = opt.trajectory(&rep.phi);
         let lim = history(&d, &traj, b.base(), paper.1.duration, samples);
-        let free = BaseSolver::new(&d, paper.0, paper.1, opts).solve_at(b.base(), None);
+        let free = BaseSolver::new(&d, paper.0, paper.1, opts.clone()).solve_at(b.base(), None);
         let ft = opt.trajectory(&free.report?.phi);
         let fh = history(&d, &ft, b.base(), paper.1.duration, samples);
         Some((b.base(), lim, fh))

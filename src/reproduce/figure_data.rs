@@ -2,7 +2,8 @@
 //! histories and arm poses from solved motions.
 
 use crate::base::history::{sample_at, Instant};
-use crate::dynamics::{Base, Dynamics};
+use crate::dynamics::arm::ArmModel;
+use crate::dynamics::Base;
 use crate::figures::{CellStatus, CostMap, Door, Frame, HLine, Mechanism, Series, TimeHistory};
 use crate::motion::Trajectory;
 use crate::search::GridResult;
@@ -315,7 +316,7 @@ pub fn real_doors_sweep(title: &str, doors: &[super::RealDoor]) -> Option<TimeHi
 }
 
 /// The arm and door at `frames` instants spread over [0, T].
-pub fn poses<D: Dynamics>(
+pub fn poses<D: ArmModel<N>, const N: usize>(
     d: &D,
     title: &str,
     base_label: &str,
@@ -330,16 +331,17 @@ pub fn poses<D: Dynamics>(
             let s = sample_at(d, traj, base, duration, t);
             Frame {
                 t,
-                theta: s.theta,
-                theta3: None,
+                theta: [s.theta[0], s.theta[1]],
+                theta3: s.theta.get(2).copied(),
                 phi: traj.eval(t)[0],
             }
         })
         .collect();
+    let l = d.link_lengths();
     Mechanism {
         title: title.to_owned(),
-        lengths: d.lengths(),
-        link3: None,
+        lengths: [l[0], l[1], d.knob_distance()],
+        link3: l.get(2).copied(),
         base,
         base_label: base_label.to_owned(),
         frames,

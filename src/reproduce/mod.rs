@@ -213,7 +213,7 @@ fn run<D: Dynamics, L: Dynamics>(
         &f.task,
         Options {
             kind: SplineKind::Quintic,
-            ..base_opts
+            ..base_opts.clone()
         },
     );
     let cubic = BaseSolver::new(
@@ -222,7 +222,7 @@ fn run<D: Dynamics, L: Dynamics>(
         &f.task,
         Options {
             kind: SplineKind::Cubic,
-            ..base_opts
+            ..base_opts.clone()
         },
     );
     let light_opt = BaseSolver::new(
@@ -231,7 +231,7 @@ fn run<D: Dynamics, L: Dynamics>(
         &light.file.task,
         Options {
             kind: SplineKind::Quintic,
-            ..base_opts
+            ..base_opts.clone()
         },
     );
     let limited = BaseSolver::new(
@@ -241,7 +241,7 @@ fn run<D: Dynamics, L: Dynamics>(
         Options {
             kind: SplineKind::Quintic,
             fmax: Some(FMAX),
-            ..base_opts
+            ..base_opts.clone()
         },
     );
     let s_loc = Reachability::new(&f.mechanism, &f.task).singular_location();
@@ -361,7 +361,7 @@ fn run<D: Dynamics, L: Dynamics>(
         &f.task,
         Options {
             kind: SplineKind::Quintic,
-            ..base_opts
+            ..base_opts.clone()
         },
     );
     let printed_j = printed.solve_at(PAPER_BASE, None).cost;
@@ -382,8 +382,8 @@ fn run<D: Dynamics, L: Dynamics>(
     let ((doors, doors_body), ((act, robust), others)) = rayon::join(
         || {
             rayon::join(
-                || real_doors(make, base_opts, SAMPLES, false),
-                || real_doors(make, base_opts, SAMPLES, true),
+                || real_doors(make, base_opts.clone(), SAMPLES, false),
+                || real_doors(make, base_opts.clone(), SAMPLES, true),
             )
         },
         || {
@@ -395,11 +395,11 @@ fn run<D: Dynamics, L: Dynamics>(
                                 make,
                                 (&f.mechanism, &f.task),
                                 &COARSE,
-                                base_opts,
+                                base_opts.clone(),
                                 SAMPLES,
                             )
                         },
-                        || robust_placement(make, base_opts),
+                        || robust_placement(make, base_opts.clone()),
                     )
                 },
                 other_arms::other_arms,

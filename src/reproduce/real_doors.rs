@@ -87,7 +87,7 @@ pub fn real_doors<D: Dynamics>(
             let (m, t) = (&src.file.mechanism, &src.file.task);
             let f = &src.file;
             let opts = Options {
-                arm: f.limits,
+                arm: f.limits.clone(),
                 geometry: f.geometry,
                 elbow: f.elbow,
                 ..opts

@@ -430,21 +430,33 @@ fn other_arm_rows(rows: &mut Vec<Row>, r: &Results<'_>) {
             Row::new(
                 sec,
                 &format!(
-                    "UR5e joints 2–4 (3 links, rigid grasp), {}: best base (x_b, y_b) [m] on a \
-                     1 mm grid, J [N²m²s]",
+                    "UR5e joints 2–4 (3 links, rigid grasp), {}: refined optimum (x_b, y_b) [m], \
+                     J [N²m²s]",
                     a.door
                 ),
                 None,
-                format!("({:.3}, {:.3}), J = {:.4}{two_text}", p.x, p.y, p.cost),
+                format!("({:.6}, {:.6}), J = {:.4}{two_text}", p.x, p.y, p.cost),
                 cmd.clone(),
             )
             .values([p.x, p.y, p.cost])
             .checked(&cmd, &["/refined/x", "/refined/y", "/refined/cost"]),
         );
         let Some(at) = &a.at_best else { continue };
-        let cmd = optimize_command(&params, [at.x, at.y], "");
-        let t = at.peaks.tau;
-        let limits = a.torque_max.map_or(String::new(), |l| {
+        let cmd = optimize_command(&params, [at.point.x, at.point.y], "");
+        let pk = |k: usize| {
+            at.peaks
+                .joints
+                .get(k)
+                .copied()
+                .flatten()
+                .map_or(f64::NAN, |p| p.0)
+        };
+        let t = [pk(0), pk(1), pk(2)];
+        let (force, moment) = (
+            at.peaks.force.map_or(f64::NAN, |p| p.0),
+            at.peaks.moment.map_or(f64::NAN, |p| p.0),
+        );
+        let limits = a.torque_max.as_ref().map_or(String::new(), |l| {
             format!(" (limits {}, {}, {})", l[0], l[1], l[2])
         });
         rows.push(
@@ -458,19 +470,19 @@ fn other_arm_rows(rows: &mut Vec<Row>, r: &Results<'_>) {
                 None,
                 format!(
                     "{:.3}, {:.3}, {:.3}{limits}; ‖F‖ {:.2}; moment {:.3}",
-                    t[0], t[1], t[2], at.peaks.force, at.peaks.moment
+                    t[0], t[1], t[2], force, moment
                 ),
                 cmd.clone(),
             )
-            .values([t[0], t[1], t[2], at.peaks.force, at.peaks.moment])
+            .values([t[0], t[1], t[2], force, moment])
             .checked(
                 &cmd,
                 &[
-                    "/peaks/tau/0",
-                    "/peaks/tau/1",
-                    "/peaks/tau/2",
-                    "/peaks/force",
-                    "/peaks/moment",
+                    "/peak_torque/0",
+                    "/peak_torque/1",
+                    "/peak_torque/2",
+                    "/peak_force_norm",
+                    "/peak_grasp_moment",
                 ],
             ),
         );

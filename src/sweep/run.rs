@@ -78,7 +78,7 @@ pub fn scenario_solvers<'a, D: ArmModel<N>, const N: usize>(
     models
         .iter()
         .zip(loaded)
-        .map(|(d, (_, s))| BaseSolver::new(d, &s.file.mechanism, &s.file.task, opts))
+        .map(|(d, (_, s))| BaseSolver::new(d, &s.file.mechanism, &s.file.task, opts.clone()))
         .collect()
 }
 

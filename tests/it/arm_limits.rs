@@ -19,7 +19,7 @@ fn with_torque<R>(
     let (m, t) = (&src.file.mechanism, &src.file.task);
     let d = GeneratedModel::for_mechanism(m);
     let mut o = Options::default();
-    o.arm.torque_max = torque;
+    o.arm.torque_max = torque.map(|t| t.to_vec());
     let opt = BaseSolver::new(&d, m, t, o);
     f(&opt)
 }
@@ -56,7 +56,7 @@ fn limited_cost_is_never_below_the_free_one_and_the_limits_hold() {
         let jf = f.cost.unwrap();
         // The free optimum's peaks, from a loose-limit solve.
         let mut o = Options::default();
-        o.arm.torque_max = Some([1.0, 1.0]);
+        o.arm.torque_max = Some(vec![1.0, 1.0]);
         let probe = BaseSolver::new(&d, m, t, o).solve_at(b, None);
         let tp = probe.torque.unwrap();
         assert!(tp.scale < 1e9);
@@ -75,7 +75,7 @@ fn limited_cost_is_never_below_the_free_one_and_the_limits_hold() {
         // 95 % of the free peaks, but no less than the least scale allows.
         let lim = [peaks[0] * 0.95, peaks[1] * 0.95];
         let mut o = Options::default();
-        o.arm.torque_max = Some(lim);
+        o.arm.torque_max = Some(lim.to_vec());
         let r = BaseSolver::new(&d, m, t, o).solve_at(b, None);
         let info = r.torque.unwrap();
         if info.scale >= 1.0 {
@@ -171,8 +171,8 @@ fn heading_interval_matches_brute_force(
 ) -> Result<(), TestCaseError> {
     let t = &Source::paper().file.task;
     let limits = ArmLimits {
-        joint_min: [lo, -10.0],
-        joint_max: [lo + width, 10.0],
+        joint_min: vec![lo, -10.0],
+        joint_max: vec![lo + width, 10.0],
         ..ArmLimits::default()
     };
     let reach = door::dynamics::reach::Reachability::new(m, t);
@@ -244,8 +244,8 @@ fn theta2_out_of_range_names_the_joint_and_by_how_much() {
     let src = Source::paper();
     let (m, t) = (&src.file.mechanism, &src.file.task);
     let limits = ArmLimits {
-        joint_min: [-10.0, 0.5],
-        joint_max: [10.0, 3.0],
+        joint_min: vec![-10.0, 0.5],
+        joint_max: vec![10.0, 3.0],
         ..ArmLimits::default()
     };
     // Near S the arm is nearly stretched at both ends: θ2 → 0 < 0.5.
@@ -298,8 +298,8 @@ fn cost_does_not_depend_on_the_heading() {
     }
     // And J with two headings in the interval, and with any, is the same.
     let limits = ArmLimits {
-        joint_min: [-1.0, 0.0],
-        joint_max: [1.0, 3.0],
+        joint_min: vec![-1.0, 0.0],
+        joint_max: vec![1.0, 3.0],
         ..ArmLimits::default()
     };
     let b = [-0.9, -0.9];
@@ -309,7 +309,7 @@ fn cost_does_not_depend_on_the_heading() {
         let opts = Options {
             arm: ArmLimits {
                 base_heading: h,
-                ..limits
+                ..limits.clone()
             },
             heading_any: any,
             ..Options::default()

@@ -524,7 +524,7 @@ fn repeated_or_pointless_sweep_and_set_options_are_refused() {
         ),
         (
             &["--set", "arm.joint_max=1", "optimize", "--base=-0.9,-0.9"],
-            &["`arm.joint_max`", "2 numbers, one per joint"],
+            &["`arm.joint_max` = 1 value: takes 2 values, one per joint"],
         ),
     ];
     for (args, says) in cases {

@@ -6,7 +6,6 @@ use door::base::history::{history_limited, peaks};
 use door::base::PointStatus;
 use door::base::{BaseSolver, Options};
 use door::dynamics::evaluator::{Evaluator, EvaluatorKind};
-use door::dynamics::Kernel;
 use door::motion::SplineKind;
 use door::params::Source;
 
@@ -16,8 +15,8 @@ fn with_opt(
     mut body: impl FnMut(&dyn Fn(&[f64; 2]) -> Solved),
 ) {
     let src = Source::paper();
-    let ev = Evaluator::new(EvaluatorKind::Generated, &src.file.mechanism);
-    door::with_evaluator!(&ev, d => {
+    let ev = Evaluator::new(EvaluatorKind::Generated, &src.file).unwrap();
+    door::with_two_link!(&ev, d => {
         let opt = BaseSolver::new(d, &src.file.mechanism, &src.file.task,
             Options { kind, fmax, ..Options::default() });
         let solve = |b: &[f64; 2]| {
@@ -30,10 +29,10 @@ fn with_opt(
                 _ => None,
             };
             Solved { status: r.status, cost: r.cost, dense, min_fmax: opt.min_fmax(),
-                     inertia: d.hinge_inertia() }
+                     inertia: door::dynamics::Kernel::hinge_inertia(d) }
         };
         body(&solve)
-    });
+    }, _ => unreachable!("the paper's arm"));
 }
 
 struct Solved {

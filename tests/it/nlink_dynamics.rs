@@ -49,9 +49,6 @@ impl Rng {
                     mass: self.uniform(0.3, 10.0),
                     com: self.uniform(0.0, length),
                     inertia: self.uniform(1e-3, 0.5),
-                    joint_min: f64::NEG_INFINITY,
-                    joint_max: f64::INFINITY,
-                    torque_max: None,
                 }
             })
             .collect()
@@ -343,9 +340,6 @@ fn paper_links() -> Vec<Link> {
         mass,
         com,
         inertia,
-        joint_min: f64::NEG_INFINITY,
-        joint_max: f64::INFINITY,
-        torque_max: None,
     };
     vec![link(m.l1, m.m1, m.c1, m.i1), link(m.l2, m.m2, m.c2, m.i2)]
 }

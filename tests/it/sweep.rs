@@ -208,7 +208,7 @@ fn sweeps_compose_with_torque_and_force_limits() {
         fmax: Some(60.0),
         ..Options::default()
     };
-    o.arm.torque_max = Some([12.0, 6.0]);
+    o.arm.torque_max = Some(vec![12.0, 6.0]);
     let (swept, alone) = both(&["door.closer.preload=0,9"], o);
     agree(&swept, &alone);
     // The limits bite somewhere: not every base is ok in every scenario.

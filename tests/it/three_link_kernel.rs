@@ -1,4 +1,4 @@
-//! The three-link rigid arm's per-instant kernel (`door::three_link`)
+//! The three-link rigid arm's per-instant kernel (`door::dynamics::rigid_three`)
 //! against independent references, at random arms, doors and states:
 //! - θ against the generated inverse kinematics (`generated::nlink3`);
 //! - the hand on the knob at `grasp_angle`, and θ̇, θ̈ against central
@@ -10,9 +10,9 @@
 
 use nalgebra::{DVector, Vector2};
 
+use door::dynamics::rigid_three::RigidThree;
 use door::nlink::{min_norm_torque, Arm as Baseline};
 use door::params::{Arm, Grasp, Link, Mechanism};
-use door::three_link::RigidThree;
 
 use super::support::{door_row as k_phi, Rng};
 
@@ -41,9 +41,6 @@ fn case(r: &mut Rng) -> Case {
                 mass: r.uniform(0.5, 9.0),
                 com: r.uniform(0.0, length),
                 inertia: r.uniform(1e-3, 0.3),
-                joint_min: f64::NEG_INFINITY,
-                joint_max: f64::INFINITY,
-                torque_max: None,
             }
         })
         .collect();

@@ -1,17 +1,18 @@
-//! The three-link rigid arm's solve (`door::three_link`): the solved
-//! motion keeps the hand on the knob at the grasp angle; its J is the
-//! independent reference's (hand-written RNEA plus the least-norm torque
-//! over the constraint forces) integral of its motion; work–energy over a
-//! rest-to-rest motion at random arms; J does not depend on the base
-//! heading; and the CLI's outputs and refusals.
+//! The three-link rigid arm through the one solve path (`BaseSolver` on
+//! `RigidThree`): the solved motion keeps the hand on the knob at the
+//! grasp angle; its J is the independent reference's (hand-written RNEA
+//! plus the least-norm torque over the constraint forces) integral of its
+//! motion; work–energy over a rest-to-rest motion at random arms; J does
+//! not depend on the base heading; and the CLI's outputs.
 
 use nalgebra::DVector;
 
+use door::base::{BaseSolver, Options, SolvedMotion, CHECK_REL};
+use door::dynamics::rigid_three::RigidThree;
 use door::motion::quadrature::gauss_legendre;
 use door::motion::SplineMap;
 use door::nlink::{min_norm_torque, Arm as Baseline};
-use door::params::{Grasp, Link, SolvedArm};
-use door::three_link::{Options3, RigidThree, Solver3, Status3};
+use door::params::{Grasp, Link, ParamsFile, Source};
 
 use super::support::{
     door_opt, door_opt_json, door_row as k_phi, params_path, scratch, stderr, Rng,
@@ -21,27 +22,12 @@ const UR5E: &str = "ur5e-planar.toml";
 /// A usable base of the UR5e on the paper's door (`grid --step 0.1`).
 const BASE: [f64; 2] = [-0.3, -0.9];
 
-fn ur5e(file: &str) -> SolvedArm {
-    SolvedArm::load_with(Some(&params_path(file)), &[]).unwrap()
+fn ur5e(file: &str) -> ParamsFile {
+    Source::load(Some(&params_path(file))).unwrap().file
 }
 
-fn solver(s: &SolvedArm, starts: usize) -> Solver3 {
-    let m = &s.source.file.mechanism;
-    let opts = Options3 {
-        quad: Default::default(),
-        solver: Default::default(),
-        starts,
-        torque_max: None,
-        heading: 0.0,
-        door_stop: true,
-        geometry: None,
-    };
-    Solver3::new(
-        RigidThree::new(&s.arm, m, m.elbow),
-        &s.arm,
-        &s.source.file.task,
-        opts,
-    )
+fn arm(f: &ParamsFile) -> RigidThree {
+    RigidThree::new(&f.arm, &f.mechanism, f.mechanism.elbow)
 }
 
 /// ∫ f(t) dt over [0, T] by 40-point Gauss–Legendre on each of 64 pieces.
@@ -62,18 +48,25 @@ fn integrate(duration: f64, f: impl Fn(f64) -> f64) -> f64 {
 #[test]
 fn the_solved_motion_holds_the_knob_and_its_j_is_the_references_integral() {
     for file in [UR5E, "ur5e-planar-closer.toml"] {
-        let s = ur5e(file);
-        let solver = solver(&s, 8);
+        let f = ur5e(file);
+        let k = arm(&f);
+        let opts = Options {
+            starts: Some(8),
+            ..Options::for_file(&f)
+        };
+        let solver = BaseSolver::new(&k, &f.mechanism, &f.task, opts);
         let r = solver.solve_at(BASE, None);
-        assert_eq!(r.status, Status3::Ok, "{file}");
-        let m = r.motion.as_ref().unwrap();
-        let Grasp::Rigid { angle } = s.arm.grasp else {
+        assert!(r.status.is_ok(), "{file}: {}", r.status);
+        let phi = &r.report.as_ref().unwrap().phi;
+        let Grasp::Rigid { angle } = f.arm.grasp else {
             unreachable!()
         };
-        let door = &s.source.file.mechanism;
-        for (_, st, k) in solver.samples(&BASE, &m.phi, 801) {
-            let hand = generated::nlink3::hand(solver.kernel().params(), &BASE, &k.joints.theta);
-            let phi = st[0];
+        let door = &f.mechanism;
+        let m = SolvedMotion::of(&solver, &r, 801).unwrap();
+        for (i, th) in m.history.iter().zip(&m.theta) {
+            let th = th.expect("finite joints");
+            let hand = generated::nlink3::hand(k.params(), &BASE, &th);
+            let phi = i.phi[0];
             assert!(
                 (hand[0] + door.l3 * phi.cos()).abs() < 1e-9,
                 "{file}: hand x"
@@ -90,23 +83,32 @@ fn the_solved_motion_holds_the_knob_and_its_j_is_the_references_integral() {
             );
         }
         // J of the reported motion by the reference torque.
-        let traj = solver.spline().trajectory(&m.phi);
-        let baseline = Baseline::new(s.arm.links.clone());
-        let j = integrate(s.source.file.task.duration, |t| {
+        let traj = solver.spline().trajectory(phi);
+        let baseline = Baseline::new(f.arm.links.clone());
+        let j = integrate(f.task.duration, |t| {
             let e = traj.eval(t);
             let st = [e[0], e[1], e[2]];
-            let q = solver.kernel().joints(&st, &BASE);
+            let q = k.joints(&st, &BASE);
             let dv = |v: [f64; 3]| DVector::from_row_slice(&v);
             let kt = baseline.inverse_dynamics(&dv(q.theta), &dv(q.theta_d), &dv(q.theta_dd));
-            let a = baseline.constraint_jacobian(s.arm.grasp, door.l3, &dv(q.theta), st[0]);
+            let a = baseline.constraint_jacobian(f.arm.grasp, door.l3, &dv(q.theta), st[0]);
             min_norm_torque(&a, &kt, k_phi(door, &st))
                 .unwrap()
                 .norm_squared()
         });
+        // The reference's integral is the guard's dense integral of the
+        // same motion (both converged far below 1e-9), and J, the
+        // quadrature the solve minimised, is within the guard's CHECK_REL
+        // of it, as for the two-link arm (cost_check.rs).
+        let dense = r.report.as_ref().unwrap().check.as_ref().unwrap().dense;
         assert!(
-            (j - m.cost).abs() <= 1e-9 * j,
-            "{file}: J {} against the reference's {j}",
-            m.cost
+            (j - dense).abs() <= 1e-9 * j,
+            "{file}: the dense integral {dense} against the reference's {j}"
+        );
+        let cost = r.cost.unwrap();
+        assert!(
+            (j - cost).abs() <= CHECK_REL * j,
+            "{file}: J {cost} against the reference's {j}"
         );
     }
 }
@@ -135,9 +137,6 @@ fn work_energy_holds_over_a_rest_to_rest_motion() {
                     mass: r.uniform(0.5, 8.0),
                     com: r.uniform(0.0, length),
                     inertia: r.uniform(1e-3, 0.3),
-                    joint_min: f64::NEG_INFINITY,
-                    joint_max: f64::INFINITY,
-                    torque_max: None,
                 }
             })
             .collect();
@@ -206,7 +205,7 @@ fn j_does_not_depend_on_the_base_heading() {
     let (a, b) = (at("0"), at("1.2"));
     assert_eq!(a["status"], "ok");
     assert_eq!(a["cost"], b["cost"], "J moved with the heading");
-    assert_eq!(b["arm"]["heading"], 1.2);
+    assert_eq!(b["arm"]["base_heading"], 1.2);
 }
 
 #[test]
@@ -227,6 +226,8 @@ fn optimize_writes_every_joints_motion_and_refuses_what_it_cannot_do() {
         "11",
     ]);
     assert_eq!(v["csv"], csv.to_str().unwrap());
+    assert_eq!(v["peak_torque"].as_array().unwrap().len(), 3, "{v}");
+    assert!(v["peak_grasp_moment"].as_f64().unwrap() > 0.0, "{v}");
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
     assert_eq!(
@@ -237,21 +238,14 @@ fn optimize_writes_every_joints_motion_and_refuses_what_it_cannot_do() {
     assert_eq!(lines.count(), 11);
     for (args, says) in [
         (
-            vec!["--fmax", "20"],
-            "--fmax is not taken with a three-link arm",
-        ),
-        (
             vec!["--tau-max", "1,2"],
             "need three positive numbers A,B,C",
         ),
         (
             vec!["--evaluator", "handwritten"],
-            "--evaluator is not taken",
+            "the hand-written evaluator is the paper's two-link arm's",
         ),
-        (
-            vec!["--vary", "door.mass=20,30"],
-            "--vary is not taken with a three-link arm",
-        ),
+        (vec!["--spline", "cubic"], "--spline cubic"),
         (
             vec!["--set", "arm.link.3.length=-1"],
             "--set arm.link.3.length=-1: ",
@@ -266,23 +260,26 @@ fn optimize_writes_every_joints_motion_and_refuses_what_it_cannot_do() {
     let o = door_opt(&["singular", "--params", p]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
-        stderr(&o).contains("does not apply to this three-link arm"),
+        stderr(&o).contains("does not apply to this 3-link arm"),
         "{}",
         stderr(&o)
     );
-    // A torque limit below the peaks makes the base unusable, and says so.
-    let v = door_opt_json(&[
+    // A torque limit below what any motion needs makes the base
+    // infeasible, with the least torque scale, and exit 1.
+    let o = door_opt(&[
         "optimize",
         "--params",
         p,
         "--base=-0.3,-0.9",
         "--json",
         "--tau-max",
-        "1,1,1",
+        "0.1,0.1,0.1",
     ]);
-    assert_eq!(v["within_torque_limits"], false);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["status"], "infeasible", "{v}");
+    assert!(v["torque"]["scale"].as_f64().unwrap() > 1.0, "{v}");
     assert_eq!(v["cost"], serde_json::Value::Null);
-    assert!(v["quadrature_cost"].is_f64());
 }
 
 /// The shapes of params/door-closer-robot.toml, over a three-link file.
@@ -311,15 +308,21 @@ fn with_a_body_a_base_in_the_swing_collides_and_the_optimum_is_clear() {
         door_opt_json(&args)
     };
     // In the door's swing, 0.36 m from the hinge: the leaf sweeps the base.
-    let v = run("--base=-0.2,-0.3");
+    let o = {
+        let mut args = vec!["optimize", "--params", p, "--base=-0.2,-0.3", "--json"];
+        args.extend(BODY);
+        door_opt(&args)
+    };
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["status"], "collides", "{v}");
-    assert!(v["contact"]["clearance"].as_f64().unwrap() < 0.0, "{v}");
+    assert!(v["collides"]["depth"].as_f64().unwrap() > 0.0, "{v}");
     assert_eq!(v["cost"], serde_json::Value::Null);
     // The optimum of `reproduce`'s section (found without the body) is
     // clear of the leaf and the wall all along the arc.
     let v = run("--base=-0.089,-0.893");
     assert_eq!(v["status"], "ok", "{v}");
-    let c = v["clearance"]["clearance"].as_f64().unwrap();
+    let c = v["clearance"]["value"].as_f64().unwrap();
     assert!(c > 0.0, "{v}");
     // A link capsule's clearance from the leaf is at most its distance
     // from the hinge, less the radii: a sanity bound on the number.

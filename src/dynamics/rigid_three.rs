@@ -17,15 +17,17 @@
 
 use std::f64::consts::PI;
 
-use door_params::{Arm, Grasp, Mechanism};
+use door_params::{Arm, Grasp, Mechanism, Task};
 use generated::nlink3;
 use nalgebra::{Matrix3, RealField, SVector, Vector3};
 use num_dual::{Derivative, DualNum, DualSVec64, DualVec};
 
-use crate::dynamics::handwritten::door_load;
-use crate::dynamics::wide::{wide, Wide};
-use crate::dynamics::{Base, DoorState, Lanes, LANES};
-use crate::limits::joints::wrap;
+use super::arm::{ArmModel, RateGrad, Sample, TorqueBaseGrad, TorqueGradLanes};
+use super::handwritten::door_load;
+use super::reach::Reachability;
+use super::wide::{wide, Wide};
+use super::{Base, DoorState, Lanes, LANES};
+use crate::numerics::wrap;
 
 type D3 = DualSVec64<3>;
 
@@ -374,4 +376,103 @@ unsafe fn rigid_avx2(p: &nlink3::Params, x: &[Lanes; 7]) -> [[Lanes; 5]; 3] {
 #[target_feature(enable = "avx512f")]
 unsafe fn rigid_avx512(p: &nlink3::Params, x: &[Lanes; 7]) -> [[Lanes; 5]; 3] {
     nlink3::rigid_kernel_lanes(p, x)
+}
+
+/// x of the generated rigid-grasp functions at one state.
+fn rigid_input(r: &RigidThree, s: &DoorState, base: &Base) -> ([f64; 7], [f64; 3]) {
+    let (k, dk) = r.door_row(s);
+    ([s[0], s[1], s[2], k, base[0], base[1], r.elbow], dk)
+}
+
+impl ArmModel<3> for RigidThree {
+    fn name(&self) -> String {
+        "generated::nlink3 (rigid grasp)".to_owned()
+    }
+    fn elbow(&self) -> f64 {
+        self.elbow
+    }
+    fn on_branch(&self, elbow: f64) -> Self {
+        RigidThree {
+            elbow,
+            ..self.clone()
+        }
+    }
+    fn hinge_inertia(&self) -> f64 {
+        self.door.hinge_inertia()
+    }
+    fn knob_distance(&self) -> f64 {
+        self.door.l3
+    }
+    fn link_lengths(&self) -> [f64; 3] {
+        [
+            self.p.link1_length,
+            self.p.link2_length,
+            self.p.link3_length,
+        ]
+    }
+    fn reach(&self, task: &Task) -> Reachability {
+        let (m, delta) = self.virtual_arm();
+        Reachability::new(&m, task).turned(delta)
+    }
+
+    fn sample(&self, s: &DoorState, base: &Base) -> Sample<3> {
+        let k = RigidThree::sample(self, s, base);
+        Sample {
+            theta: k.joints.theta,
+            theta_d: k.joints.theta_d,
+            theta_dd: k.joints.theta_dd,
+            tau: k.tau,
+            force: k.force,
+            moment: Some(k.moment),
+        }
+    }
+    fn torque_states(&self, s: &[DoorState; LANES], base: &Base) -> [[f64; 3]; LANES] {
+        let x = [0, 1, 2].map(|c| Lanes(std::array::from_fn(|l| s[l][c])));
+        let g = ArmModel::torque_grad_lanes(self, &x, base);
+        std::array::from_fn(|l| g.tau.map(|v| v.0[l]))
+    }
+    #[inline]
+    fn torque_grad_lanes(&self, s: &[Lanes; 3], base: &Base) -> TorqueGradLanes<3> {
+        let (tau, d_tau) = RigidThree::torque_grad_lanes(self, s, base);
+        TorqueGradLanes { tau, d_tau }
+    }
+    fn torque_base_grad(&self, s: &DoorState, base: &Base) -> TorqueBaseGrad<3> {
+        let (tau, d) = self.torque_grad(s, base);
+        let (x, _) = rigid_input(self, s, base);
+        let b = nlink3::rigid_base_grad(&self.p, &x);
+        TorqueBaseGrad {
+            tau,
+            d_tau: std::array::from_fn(|i| [d[i][0], d[i][1], d[i][2], b[i][1], b[i][2]]),
+        }
+    }
+    fn rate_grad(&self, s: &DoorState, base: &Base) -> RateGrad<3> {
+        let q = self.joints_dual(s, base);
+        RateGrad {
+            rate: q[1].map(|v| v.re),
+            d_rate: q[1].map(|v| eps(&v)),
+        }
+    }
+    fn force_grad(&self, s: &DoorState, base: &Base) -> ([f64; 2], [[f64; 3]; 2]) {
+        let (x, dk) = rigid_input(self, s, base);
+        let w = nlink3::rigid_wrench(&self.p, &x);
+        let row = |i: usize| [0, 1, 2].map(|c| w[i][1 + c] + w[i][4] * dk[c]);
+        ([w[0][0], w[1][0]], [row(0), row(1)])
+    }
+
+    fn pose(&self, phi: f64, base: &Base) -> [f64; 3] {
+        RigidThree::pose(self, phi, base)
+    }
+    fn joint_points(&self, phi: f64, base: &Base) -> [[f64; 2]; 3] {
+        let th = RigidThree::pose(self, phi, base);
+        let (a1, a12) = (th[0], th[0] + th[1]);
+        let elbow = [
+            base[0] + self.p.link1_length * a1.cos(),
+            base[1] + self.p.link1_length * a1.sin(),
+        ];
+        let wrist = [
+            elbow[0] + self.p.link2_length * a12.cos(),
+            elbow[1] + self.p.link2_length * a12.sin(),
+        ];
+        [*base, elbow, wrist]
+    }
 }
