@@ -488,9 +488,10 @@ impl Model {
     /// an `OptimizeResult`; a base without an optimum is a status there,
     /// not an exception.
     #[pyo3(signature = (base, *, spline = "quintic", fmax = None, tau_max = None,
-                        heading = None, starts = None, door_stop = true, samples = None),
+                        heading = None, starts = None, door_stop = true, samples = None,
+                        **motion),
            text_signature = "(self, base, *, spline='quintic', fmax=None, tau_max=None, \
-                             heading=None, starts=None, door_stop=True, samples=201)")]
+                             heading=None, starts=None, door_stop=True, samples=201, **motion)")]
     #[allow(clippy::too_many_arguments)]
     fn optimize<'py>(
         &self,
@@ -503,9 +504,19 @@ impl Model {
         starts: Option<&Bound<'py, PyAny>>,
         door_stop: bool,
         samples: Option<&Bound<'py, PyAny>>,
+        motion: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<optimize::OptimizeResult> {
         let base = base_arg("base", base)?;
-        let limits = LimitArgs::new(spline, fmax, tau_max, heading, starts, door_stop)?;
+        let limits = LimitArgs::new(
+            self.source.file.arm.n(),
+            spline,
+            fmax,
+            tau_max,
+            heading,
+            starts,
+            door_stop,
+            motion,
+        )?;
         let options = limits.options(&self.source.file)?;
         if let Some(why) = options.conflict() {
             return Err(value_error(format!("door_stop=False: {why}")));
@@ -538,10 +549,11 @@ impl Model {
     /// `GridResult`.
     #[pyo3(signature = (x = None, y = None, step = None, refine = false, *,
                         spline = "quintic", fmax = None, tau_max = None, heading = None,
-                        starts = None, door_stop = true, progress = None, yes = false),
+                        starts = None, door_stop = true, progress = None, yes = false,
+                        **motion),
            text_signature = "(self, x=(-1.0, 0.0), y=(-1.0, 0.0), step=0.05, refine=False, *, \
                              spline='quintic', fmax=None, tau_max=None, heading=None, \
-                             starts=None, door_stop=True, progress=None, yes=False)")]
+                             starts=None, door_stop=True, progress=None, yes=False, **motion)")]
     #[allow(clippy::too_many_arguments)]
     fn grid<'py>(
         &self,
@@ -558,6 +570,7 @@ impl Model {
         door_stop: bool,
         progress: Option<&Bound<'py, PyAny>>,
         yes: bool,
+        motion: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Py<PyAny>> {
         let job = self.job(
             x,
@@ -565,7 +578,7 @@ impl Model {
             step,
             refine,
             None,
-            (spline, fmax, tau_max, heading, starts, door_stop),
+            (spline, fmax, tau_max, heading, starts, door_stop, motion),
             yes,
         )?;
         let reporter = Reporter::new(progress, "grid")?;
@@ -585,11 +598,11 @@ impl Model {
     #[pyo3(signature = (vary, x = None, y = None, step = None, refine = false, *, robust = None,
                         scale_inertia = false, spline = "quintic", fmax = None, tau_max = None,
                         heading = None, starts = None, door_stop = true, progress = None,
-                        yes = false),
+                        yes = false, **motion),
            text_signature = "(self, vary, x=(-1.0, 0.0), y=(-1.0, 0.0), step=0.05, refine=False, \
                              *, robust=None, scale_inertia=False, spline='quintic', fmax=None, \
                              tau_max=None, heading=None, starts=None, door_stop=True, \
-                             progress=None, yes=False)")]
+                             progress=None, yes=False, **motion)")]
     #[allow(clippy::too_many_arguments)]
     fn sweep<'py>(
         &self,
@@ -609,6 +622,7 @@ impl Model {
         door_stop: bool,
         progress: Option<&Bound<'py, PyAny>>,
         yes: bool,
+        motion: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Py<PyAny>> {
         let sweep = SweepArgs::new(vary, robust, scale_inertia)?;
         let job = self.job(
@@ -617,7 +631,7 @@ impl Model {
             step,
             refine,
             Some(sweep),
-            (spline, fmax, tau_max, heading, starts, door_stop),
+            (spline, fmax, tau_max, heading, starts, door_stop, motion),
             yes,
         )?;
         let reporter = Reporter::new(progress, "sweep")?;
@@ -632,11 +646,11 @@ impl Model {
     #[pyo3(signature = (x = None, y = None, step = None, refine = false, *, vary = None,
                         robust = None, scale_inertia = false, spline = "quintic", fmax = None,
                         tau_max = None, heading = None, starts = None, door_stop = true,
-                        yes = false),
+                        yes = false, **motion),
            text_signature = "(self, x=(-1.0, 0.0), y=(-1.0, 0.0), step=0.05, refine=False, *, \
                              vary=None, robust=None, scale_inertia=False, spline='quintic', \
                              fmax=None, tau_max=None, heading=None, starts=None, \
-                             door_stop=True, yes=False)")]
+                             door_stop=True, yes=False, **motion)")]
     #[allow(clippy::too_many_arguments)]
     fn plan<'py>(
         &self,
@@ -654,6 +668,7 @@ impl Model {
         starts: Option<&Bound<'py, PyAny>>,
         door_stop: bool,
         yes: bool,
+        motion: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<plan::Plan> {
         let sweep = match vary.filter(|v| !v.is_none()) {
             Some(v) => Some(SweepArgs::new(v, robust, scale_inertia)?),
@@ -670,7 +685,7 @@ impl Model {
             step,
             refine,
             sweep,
-            (spline, fmax, tau_max, heading, starts, door_stop),
+            (spline, fmax, tau_max, heading, starts, door_stop, motion),
             yes,
         )?;
         plan::Plan::new(job)
@@ -699,6 +714,7 @@ type LimitKw<'a, 'py> = (
     Option<&'a Bound<'py, PyAny>>,
     Option<&'a Bound<'py, PyAny>>,
     bool,
+    Option<&'a Bound<'py, PyDict>>,
 );
 
 impl Model {
@@ -711,10 +727,19 @@ impl Model {
         step: Option<&Bound<'_, PyAny>>,
         refine: bool,
         sweep: Option<SweepArgs>,
-        (spline, fmax, tau_max, heading, starts, door_stop): LimitKw<'_, '_>,
+        (spline, fmax, tau_max, heading, starts, door_stop, motion): LimitKw<'_, '_>,
         yes: bool,
     ) -> PyResult<Job> {
-        let limits = LimitArgs::new(spline, fmax, tau_max, heading, starts, door_stop)?;
+        let limits = LimitArgs::new(
+            self.source.file.arm.n(),
+            spline,
+            fmax,
+            tau_max,
+            heading,
+            starts,
+            door_stop,
+            motion,
+        )?;
         if let Some(why) = limits.options(&self.source.file)?.conflict() {
             return Err(value_error(format!("door_stop=False: {why}")));
         }

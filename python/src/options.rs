@@ -3,7 +3,9 @@
 //! names the keyword instead of the flag), as plain data: a plan carries
 //! them to other machines and builds the same [`Options`] there.
 
+use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 use serde::{Deserialize, Serialize};
 
 use door::base::{choices, Options};
@@ -26,10 +28,15 @@ pub enum Heading {
 pub struct LimitArgs {
     pub spline: SplineName,
     pub fmax: Option<f64>,
-    pub tau_max: Option<Vec<f64>>,
+    /// The torque limits and how the call spelled them.
+    pub tau_max: Option<(Vec<f64>, String)>,
     pub heading: Option<Heading>,
     pub starts: Option<usize>,
     pub door_stop: bool,
+    /// The motion limits (`door::limits::MOTION_LIMITS`) by params key,
+    /// each with how the call spelled it.
+    #[serde(default)]
+    pub motion: Vec<(String, Vec<f64>, String)>,
 }
 
 /// "quintic" or "cubic".
@@ -40,14 +47,17 @@ pub enum SplineName {
 }
 
 impl LimitArgs {
-    /// Checks the keywords as given.
+    /// Checks the keywords as given, for an arm of `joints` joints.
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
+        joints: usize,
         spline: &str,
         fmax: Option<&Bound<'_, PyAny>>,
         tau_max: Option<&Bound<'_, PyAny>>,
         heading: Option<&Bound<'_, PyAny>>,
         starts: Option<&Bound<'_, PyAny>>,
         door_stop: bool,
+        motion: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<LimitArgs> {
         let spline = match spline {
             "quintic" => SplineName::Quintic,
@@ -70,13 +80,28 @@ impl LimitArgs {
                 Some(v)
             }
         };
-        let need_tau = "need positive numbers [N m], one per joint, e.g. tau_max=(1.8, 3.5)";
+        let n = joints;
+        let count = ["no", "one", "two", "three", "four"]
+            .get(n)
+            .map_or(n.to_string(), |w| w.to_string());
+        let names = ["A", "B", "C", "D", "E", "F", "G"][..n.min(7)].join(", ");
+        let example = ["1.8", "3.5", "1.2", "0.8", "0.5", "0.5", "0.5"][..n.min(7)].join(", ");
+        let need_tau =
+            format!("need {count} positive numbers ({names}) [N m], e.g. tau_max=({example})");
         let tau_max = match tau_max.filter(|t| !t.is_none()) {
             None => None,
             Some(t) => {
                 let ab = numbers(t).map_err(|what| {
                     value_error(format!("tau_max={}: {need_tau}; got {what}", repr(t)))
                 })?;
+                if ab.len() != n {
+                    return Err(value_error(format!(
+                        "tau_max={}: {need_tau}; got {} number{}",
+                        repr(t),
+                        ab.len(),
+                        if ab.len() == 1 { "" } else { "s" }
+                    )));
+                }
                 if let Some(why) = choices::torque_max_problem(&ab) {
                     return Err(value_error(format!(
                         "tau_max={}: {need_tau}; {why}, each in {}",
@@ -84,7 +109,7 @@ impl LimitArgs {
                         choices::torque_max_range()
                     )));
                 }
-                Some(ab)
+                Some((ab, repr(t)))
             }
         };
         let heading = match heading.filter(|h| !h.is_none()) {
@@ -115,6 +140,55 @@ impl LimitArgs {
                 Some(n as usize)
             }
         };
+        let mut limits = Vec::new();
+        for (k, v) in motion.into_iter().flat_map(|d| d.iter()) {
+            let name: String = k.extract()?;
+            let Some(m) = door::limits::motion_limit(&name) else {
+                let known: Vec<&str> = door::limits::MOTION_LIMITS
+                    .iter()
+                    .map(|m| m.keyword())
+                    .collect();
+                return Err(PyTypeError::new_err(format!(
+                    "unexpected keyword argument {name:?} (the limits on the motion are: {})",
+                    if known.is_empty() {
+                        "none".to_owned()
+                    } else {
+                        known.join(", ")
+                    }
+                )));
+            };
+            if v.is_none() {
+                continue;
+            }
+            let values = numbers(&v).map_err(|what| {
+                value_error(format!(
+                    "{name}={}: need one number per joint; got {what}",
+                    repr(&v)
+                ))
+            })?;
+            let range = door::params::range_of(m.key).expect("a params key with a range");
+            if let Some((j, why)) = values
+                .iter()
+                .enumerate()
+                .find_map(|(j, x)| range.problem(*x).map(|w| (j, w)))
+            {
+                return Err(value_error(format!(
+                    "{name}={}: joint {} = {} {why} ({})",
+                    repr(&v),
+                    j + 1,
+                    values[j],
+                    m.key
+                )));
+            }
+            if values.len() != n {
+                return Err(value_error(format!(
+                    "{name}={}: need {n} numbers, one per joint of this {n}-joint arm; got {}",
+                    repr(&v),
+                    values.len()
+                )));
+            }
+            limits.push((m.key.to_owned(), values, repr(&v)));
+        }
         Ok(LimitArgs {
             spline,
             fmax,
@@ -122,12 +196,13 @@ impl LimitArgs {
             heading,
             starts,
             door_stop,
+            motion: limits,
         })
     }
 
-    /// The options a run on `file` uses: its arm limits, geometry and
-    /// elbow, with these over them (as the CLI's `Setup::apply`); Err
-    /// where a list does not have one value per joint of the file's arm.
+    /// The options a run on `file` (of the arm these were checked for)
+    /// uses: its arm limits, geometry and elbow, with these over them (as
+    /// the CLI's `Setup::apply`).
     pub fn options(&self, file: &ParamsFile) -> PyResult<Options> {
         let mut o = Options {
             kind: match self.spline {
@@ -139,16 +214,11 @@ impl LimitArgs {
             starts: self.starts,
             ..Options::for_file(file)
         };
-        if let Some(t) = &self.tau_max {
-            let n = file.arm.n();
-            if t.len() != n {
-                return Err(value_error(format!(
-                    "tau_max has {} value{} for an arm of {n} joints: need one per joint",
-                    t.len(),
-                    if t.len() == 1 { "" } else { "s" }
-                )));
-            }
+        if let Some((t, _)) = &self.tau_max {
             o.arm.torque_max = Some(t.clone());
+        }
+        for (key, values, _) in &self.motion {
+            o.arm.motion.insert(key.clone(), values.clone());
         }
         match self.heading {
             Some(Heading::Angle(v)) => o.arm.base_heading = v,

@@ -7,6 +7,8 @@ import pytest
 
 import door_opt
 
+from conftest import ROOT
+
 
 @pytest.fixture(scope="module")
 def coarse():
@@ -51,3 +53,22 @@ def test_refined_grid_with_a_force_limit_equals_the_cli(cli_json):
     theirs = cli_json("grid", "--x=-1:0", "--y=-1:0", "--step", "0.1", "--refine", "--fmax", "30")
     assert ours.refined is not None
     assert without_time(ours.to_dict()) == without_time(theirs)
+
+
+def test_a_three_link_file_runs_the_same_path_as_the_cli(cli_json):
+    # The UR5e's joints 2-4 with a rigid grasp: the arm is the params
+    # file's, and the grid, its refinement and the JSON are the CLI's.
+    path = str(ROOT / "params" / "ur5e-planar.toml")
+    model = door_opt.Model.from_toml(path)
+    ours = model.grid(x=(-1.5, 0.5), y=(-1.5, 0.0), step=0.1, refine=True, tau_max=(150, 150, 28))
+    theirs = cli_json(
+        "--params", path, "grid", "--x=-1.5:0.5", "--y=-1.5:0", "--step", "0.1", "--refine",
+        "--tau-max", "150,150,28",
+    )
+    assert without_time(ours.to_dict()) == without_time(theirs)
+    assert ours.counts["ok"] > 0 and ours.refined is not None
+    best = model.optimize((ours.best["x"], ours.best["y"]))
+    h = best.history()
+    assert h["theta"].shape[1] == 3 and h["tau"].shape[1] == 3
+    with pytest.raises(ValueError, match="need three positive numbers"):
+        model.grid(x=(-1, 0), y=(-1, 0), step=0.5, tau_max=(1.8, 3.5))

@@ -57,6 +57,8 @@ const SCAN_PER_PIECE: usize = 64;
 pub struct LimitInfo {
     /// The limit's name ("torque", "joint_speed", "force").
     pub name: &'static str,
+    /// Whether it has one value per joint (else one for the arm).
+    pub per_joint: bool,
     /// The least uniform scale s of the limit that some motion meets:
     /// min over motions of max_t max_k |q_k|/m_k (below 1: 1 − s to spare).
     pub scale: f64,
@@ -188,6 +190,7 @@ impl<D: ArmModel<N>, const N: usize> BaseSolver<'_, D, N> {
             };
             infos.push(LimitInfo {
                 name: l.name,
+                per_joint: l.quantity.len(N) == N,
                 scale: s.scale,
                 scale_joint: s.joint as u8 + 1,
                 scale_t: s.t,

@@ -126,6 +126,18 @@ pub struct SolveArgs {
     pub heading: Option<String>,
 }
 
+impl SolveArgs {
+    /// The motion limits given (`door::limits::MOTION_LIMITS`): each
+    /// option's name without the dashes and its text.
+    pub fn motion_limits(&self) -> Vec<(&'static str, &str)> {
+        let given: [(&'static str, &Option<String>); 0] = [];
+        given
+            .into_iter()
+            .filter_map(|(name, v)| v.as_deref().map(|v| (name, v)))
+            .collect()
+    }
+}
+
 #[derive(Args, Debug)]
 pub struct GridArgs {
     /// x range MIN:MAX [m], e.g. --x -1:0 or --x=-1:0.

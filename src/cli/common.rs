@@ -139,9 +139,14 @@ impl Setup {
         if let Some(why) = self.options.conflict() {
             return Err(usage(anyhow!("--no-door-stop: {why}")));
         }
+        let n = self.source.file.arm.n();
         if let Some(t) = &a.tau_max {
-            let n = self.source.file.arm.n();
             self.options.arm.torque_max = Some(parse_torque_max_n(t, n)?);
+        }
+        for (option, text) in a.motion_limits() {
+            let m = door::limits::motion_limit(option).expect("a registered motion limit");
+            let values = parse_joint_list(text, n, m.key, option)?;
+            self.options.arm.motion.insert(m.key.to_owned(), values);
         }
         match a.heading.as_deref().map(str::trim) {
             None => {}
@@ -326,6 +331,37 @@ impl Setup {
     }
 }
 
+/// `--OPTION v1,…,vn` for the per-joint list `key` of an arm of `n`
+/// joints: n numbers, each in the key's range.
+pub fn parse_joint_list(t: &str, n: usize, key: &str, option: &str) -> Result<Vec<f64>, Failure> {
+    let range = door::params::range_of(key).expect("a params key with a range");
+    let bad = |why: String| {
+        usage(anyhow!(
+            "--{option} {t:?}: {why}; need {n} numbers in {}, one per joint ({key})",
+            range.text()
+        ))
+    };
+    let parts: Vec<&str> = t.split(',').collect();
+    if parts.len() != n {
+        return Err(bad(format!(
+            "{} value(s) for an arm of {n} joints",
+            parts.len()
+        )));
+    }
+    let out = parts
+        .iter()
+        .map(|p| parse_number(p, option).map_err(|e| bad(e.to_string())))
+        .collect::<Result<Vec<f64>, Failure>>()?;
+    match out
+        .iter()
+        .enumerate()
+        .find_map(|(k, v)| range.problem(*v).map(|w| (k, w)))
+    {
+        None => Ok(out),
+        Some((k, why)) => Err(bad(format!("joint {} = {} {why}", k + 1, num(out[k])))),
+    }
+}
+
 /// `--tau-max` for an arm of `n` joints: n positive numbers.
 pub fn parse_torque_max_n(t: &str, n: usize) -> Result<Vec<f64>, Failure> {
     let example = ["1.8", "3.5", "1.2", "0.8"][..n.min(4)].join(",");
@@ -351,6 +387,24 @@ pub fn parse_torque_max_n(t: &str, n: usize) -> Result<Vec<f64>, Failure> {
     match choices::torque_max_problem(&out) {
         None => Ok(out),
         Some(why) => Err(bad(why)),
+    }
+}
+
+/// The force limit, one line: with the hinge's closed form, the smallest
+/// F_max the spline family allows (`min_fmax`); else it is a constraint
+/// on the minimum-norm wrench, whose least F_max depends on the base.
+pub fn force_limit_text(fmax: f64, min_fmax: Option<f64>) -> String {
+    match min_fmax {
+        Some(m) => format!(
+            "force limit: |F| <= F_max = {} N (the smallest feasible F_max for these splines \
+             is {m:.4} N)",
+            num(fmax)
+        ),
+        None => format!(
+            "force limit: |F| <= F_max = {} N on the minimum-norm wrench, held along the \
+             motion (the least F_max a motion allows depends on the base: see `force` below)",
+            num(fmax)
+        ),
     }
 }
 

@@ -117,13 +117,7 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
             let _ = writeln!(out, "{}", setup.describe_door());
             let _ = writeln!(out, "{}", setup.describe_arm());
             if let Some(f) = fmax {
-                let _ = writeln!(
-                    out,
-                    "force limit: |F| <= F_max = {} N (the smallest feasible F_max for these \
-                     splines is {:.4} N)",
-                    num(f),
-                    opt.min_fmax().unwrap_or(f64::NAN)
-                );
+                let _ = writeln!(out, "{}", super::common::force_limit_text(f, opt.min_fmax()));
             }
             let listed: Vec<String> = PointStatus::LABELS
                 .iter()

@@ -81,12 +81,10 @@ pub fn run(c: &Common, a: &OptimizeArgs) -> CmdResult {
             say!(out, "{}", setup.describe_door());
             say!(out, "{}", setup.describe_arm());
             if let Some(f) = fmax {
-                say!(out,
-                    "force limit: |F| <= F_max = {} N (the smallest feasible F_max for these \
-                     splines is {:.4} N)",
-                    num(f),
-                    opt.min_fmax().unwrap_or(f64::NAN)
-                );
+                say!(out, "{}", super::common::force_limit_text(f, opt.min_fmax()));
+            }
+            for l in r.limits.iter().filter(|l| l.name != "torque") {
+                say!(out, "{}", limit_text(l));
             }
             if let Some(iv) = &r.heading {
                 if iv.any() {
@@ -182,6 +180,22 @@ pub fn starts_text(s: &door::solve::StartSpread) -> String {
     format!(
         "{} ran, {} usable{range}; kept the end from the {} start",
         s.count, s.usable, s.winner
+    )
+}
+
+/// One instant limit other than the torques: how much of it the base
+/// needs, and what the reported motion uses.
+pub fn limit_text(l: &door::base::LimitInfo) -> String {
+    let peak = l.peak.map_or(String::new(), |p| {
+        format!("; the reported motion peaks at {p:.4}x")
+    });
+    let at = match l.per_joint {
+        true => format!("joint {} at", l.scale_joint),
+        false => "at".to_owned(),
+    };
+    format!(
+        "{}: the least motion needs {:.4}x the limit ({at} t = {:.4} s){peak}",
+        l.name, l.scale, l.scale_t
     )
 }
 

@@ -35,9 +35,41 @@ pub struct InstantLimit {
     pub max: Vec<f64>,
 }
 
-/// The limits on the motion a params key gives, beside the torque limits:
-/// (key, name, quantity). One line registers one.
-pub const MOTION_LIMITS: &[(&str, &str, Quantity)] = &[];
+/// A limit on the motion that a params key gives, beside the torque
+/// limits: |q_k(t)| ≤ m_k for one of the arm's per-instant quantities,
+/// with one value m_k per joint (`arm.KEY = [...]`, `--KEY-WITH-DASHES`,
+/// the Python keyword `KEY`). Each is defined in a file of its own and
+/// registered in [`MOTION_LIMITS`]; the solve path, the verdict and the
+/// outputs treat every one alike.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MotionLimit {
+    /// The params key, "arm.…".
+    pub key: &'static str,
+    /// Its name in outputs.
+    pub name: &'static str,
+    pub quantity: Quantity,
+}
+
+impl MotionLimit {
+    /// The key without its section: the Python keyword.
+    pub fn keyword(&self) -> &'static str {
+        self.key.strip_prefix("arm.").unwrap_or(self.key)
+    }
+    /// The command line's option, without the dashes.
+    pub fn option(&self) -> String {
+        self.keyword().replace('_', "-")
+    }
+}
+
+/// Every registered motion limit.
+pub const MOTION_LIMITS: &[MotionLimit] = &[];
+
+/// The motion limit of `key` (params key, keyword or option), if any.
+pub fn motion_limit(name: &str) -> Option<&'static MotionLimit> {
+    MOTION_LIMITS
+        .iter()
+        .find(|m| m.key == name || m.keyword() == name || m.option() == name)
+}
 
 /// The problem's instant limits: the torque limits, each registered
 /// motion limit the arm's lists give, and the hand-force limit `fmax`
@@ -56,11 +88,11 @@ pub fn instant_limits(
             max: t.clone(),
         });
     }
-    for (key, name, quantity) in MOTION_LIMITS {
-        if let Some(max) = arm.motion.get(*key) {
+    for m in MOTION_LIMITS {
+        if let Some(max) = arm.motion.get(m.key) {
             out.push(InstantLimit {
-                name,
-                quantity: *quantity,
+                name: m.name,
+                quantity: m.quantity,
                 max: max.clone(),
             });
         }

@@ -6,6 +6,7 @@ mod support;
 
 mod arm_limits;
 mod clearance;
+mod cli_contract;
 mod cli_errors;
 mod cli_grid;
 mod cli_newcomer;
