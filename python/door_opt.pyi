@@ -122,6 +122,7 @@ class Model:
         heading: Union[Number, Literal["any"], None] = None,
         starts: Optional[int] = None,
         door_stop: bool = True,
+        joint_speed_max: Optional[Sequence[Number]] = None,
         samples: int = 201,
     ) -> "OptimizeResult":
         """The optimal door motion at one base, as `door-opt optimize`."""
@@ -138,6 +139,7 @@ class Model:
         heading: Union[Number, Literal["any"], None] = None,
         starts: Optional[int] = None,
         door_stop: bool = True,
+        joint_speed_max: Optional[Sequence[Number]] = None,
         progress: Progress = None,
         yes: bool = False,
     ) -> "GridResult":
@@ -158,6 +160,7 @@ class Model:
         heading: Union[Number, Literal["any"], None] = None,
         starts: Optional[int] = None,
         door_stop: bool = True,
+        joint_speed_max: Optional[Sequence[Number]] = None,
         progress: Progress = None,
         yes: bool = False,
     ) -> "SweepResult":
@@ -182,6 +185,7 @@ class Model:
         heading: Union[Number, Literal["any"], None] = None,
         starts: Optional[int] = None,
         door_stop: bool = True,
+        joint_speed_max: Optional[Sequence[Number]] = None,
         yes: bool = False,
     ) -> "Plan":
         """`grid` (or, with `vary`, `sweep`) planned in row shards: see `Plan`."""

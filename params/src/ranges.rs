@@ -59,6 +59,7 @@ pub const RANGES: &[Range] = &[
     closed("arm.torque_max", 1e-3, 1e5, "N m"),
     closed("arm.joint_min", -TWO_TURNS, TWO_TURNS, "rad"),
     closed("arm.joint_max", -TWO_TURNS, TWO_TURNS, "rad"),
+    closed("arm.joint_speed_max", 1e-3, 1e3, "rad/s"),
     closed("arm.link_radius", 0.0, 1.0, "m"),
     closed("arm.hand_length", 0.0, 10.0, "m"),
     closed("robot.base_radius", 0.0, 5.0, "m"),
@@ -93,7 +94,12 @@ pub const RANGES: &[Range] = &[
 /// are given). Each value is in the key's range. Beside the torque limits
 /// and the joint ranges, each key is a limit on the motion that
 /// `door::limits` registers.
-pub const JOINT_LISTS: &[&str] = &["arm.torque_max", "arm.joint_min", "arm.joint_max"];
+pub const JOINT_LISTS: &[&str] = &[
+    "arm.torque_max",
+    "arm.joint_min",
+    "arm.joint_max",
+    "arm.joint_speed_max",
+];
 
 /// The range of `key` ("section.key", or an array element "arm.joint_min[1]").
 pub fn range_of(key: &str) -> Option<&'static Range> {

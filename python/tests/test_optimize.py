@@ -65,3 +65,16 @@ def test_an_unreachable_base_is_a_status_not_an_exception():
     assert r.status == "unreachable" and r.cost is None and "farther than l1 + l2" in r.reason
     with pytest.raises(ValueError, match="no solved motion"):
         r.history()
+
+
+def test_joint_speed_limits_hold_on_the_history():
+    # The paper's arm at the Sec. V optimum peaks at 2.41 rad/s on joint 2.
+    free = door_opt.Model.paper().optimize(BASE)
+    r = door_opt.Model.paper().optimize(BASE, joint_speed_max=(3.0, 2.0), samples=4001)
+    assert r.status == "ok" and r.cost > free.cost
+    rates = r.to_dict()["limits"][0]
+    assert rates["name"] == "joint_speed" and abs(rates["peak"] - 1.0) < 1e-6
+    with pytest.raises(ValueError, match="need 2 numbers, one per joint"):
+        door_opt.Model.paper().optimize(BASE, joint_speed_max=(3.0, 2.0, 1.0))
+    with pytest.raises(TypeError, match="unexpected keyword argument"):
+        door_opt.Model.paper().optimize(BASE, joint_spede_max=(3.0, 2.0))

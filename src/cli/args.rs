@@ -124,13 +124,17 @@ pub struct SolveArgs {
     /// heading that fits the θ1 range (its interval's middle is used).
     #[arg(long, value_name = "RAD|any", allow_hyphen_values = true)]
     pub heading: Option<String>,
+    /// Joint speed limits |θ̇_k| ≤ W_k [rad/s], one per joint (over
+    /// arm.joint_speed_max).
+    #[arg(long, value_name = "W1,W2,…", allow_hyphen_values = true)]
+    pub joint_speed_max: Option<String>,
 }
 
 impl SolveArgs {
     /// The motion limits given (`door::limits::MOTION_LIMITS`): each
     /// option's name without the dashes and its text.
     pub fn motion_limits(&self) -> Vec<(&'static str, &str)> {
-        let given: [(&'static str, &Option<String>); 0] = [];
+        let given = [("joint-speed-max", &self.joint_speed_max)];
         given
             .into_iter()
             .filter_map(|(name, v)| v.as_deref().map(|v| (name, v)))

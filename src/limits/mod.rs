@@ -12,6 +12,7 @@ pub mod bound;
 pub mod clearance;
 pub mod constraint;
 pub mod instant;
+pub mod joint_speed;
 pub mod joints;
 pub mod lp;
 pub mod minmax;
@@ -62,7 +63,7 @@ impl MotionLimit {
 }
 
 /// Every registered motion limit.
-pub const MOTION_LIMITS: &[MotionLimit] = &[];
+pub const MOTION_LIMITS: &[MotionLimit] = &[joint_speed::JOINT_SPEED];
 
 /// The motion limit of `key` (params key, keyword or option), if any.
 pub fn motion_limit(name: &str) -> Option<&'static MotionLimit> {

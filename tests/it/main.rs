@@ -36,6 +36,7 @@ mod generated_vs_handwritten;
 mod golden;
 mod golden_docs;
 mod handwritten_baseline;
+mod joint_speed;
 mod kronrod;
 mod module_order;
 mod multi_start;
