@@ -9,6 +9,7 @@
 //! is checked on a dense uniform time grid. The door stop 0 ≤ φ ≤ φ_T is
 //! an active set of one: a solve that passes it is redone within it.
 
+mod bounded;
 mod check;
 pub mod choices;
 mod feasibility;
@@ -374,16 +375,6 @@ impl<'a, D: ArmModel<N>, const N: usize> BaseSolver<'a, D, N> {
     /// The motion of a report (Φ in physical units).
     pub fn trajectory(&self, phi: &[f64]) -> Trajectory {
         self.map.trajectory(phi)
-    }
-
-    /// Whether a solve runs several starts.
-    pub fn multi_start(&self) -> bool {
-        self.start_count() > 1
-    }
-
-    /// Start `k` of a multi-start solve in the subspace without rest ends (y).
-    pub fn start_candidate(&self, k: usize) -> Vec<f64> {
-        starts::candidate(&self.map, &self.subspace, k).1
     }
 
     /// The coordinates of Φ (physical units) in the subspace without rest ends.

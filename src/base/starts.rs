@@ -74,6 +74,16 @@ pub fn candidate(map: &SplineMap, sub: &Subspace, k: usize) -> (String, Vec<f64>
 }
 
 impl<D: ArmModel<N>, const N: usize> BaseSolver<'_, D, N> {
+    /// Whether a solve runs several starts.
+    pub fn multi_start(&self) -> bool {
+        self.start_count() > 1
+    }
+
+    /// Start `k` of a multi-start solve in the subspace without rest ends (y).
+    pub fn start_candidate(&self, k: usize) -> Vec<f64> {
+        candidate(&self.map, &self.subspace, k).1
+    }
+
     /// How many starts a solve runs.
     pub(super) fn start_count(&self) -> usize {
         let n = match self.opts.starts {

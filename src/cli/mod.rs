@@ -1,4 +1,10 @@
 //! The commands of `door-opt`, one module each.
+//!
+//! Layers, lowest first (tests/it/module_order.rs checks them):
+//! 1. `args`, `progress`
+//! 2. `common`
+//! 3. `sweep`
+//! 4. `optimize`, `grid`, `singular`, `plot`, `reproduce`
 
 pub mod args;
 pub mod common;

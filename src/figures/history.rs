@@ -4,10 +4,10 @@
 //! every panel), one per panel otherwise, where needed.
 
 use super::data::{HLine, Series, TimeHistory};
+use super::error::FigureError;
 use super::render::{write_svg_png, Figure};
 use super::scale::PngScale;
 use super::style::*;
-use super::FigureError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};

@@ -2,10 +2,10 @@
 //! and at t = T, the hinge and the knob's arc.
 
 use super::data::{BodyShapes, Frame, Mechanism};
+use super::error::FigureError;
 use super::render::{write_svg_png, Figure};
 use super::scale::PngScale;
 use super::style::*;
-use super::FigureError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::f64::consts::PI;

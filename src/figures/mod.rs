@@ -5,6 +5,7 @@
 pub mod colour_scale;
 mod cost_map;
 pub mod data;
+mod error;
 mod font;
 mod history;
 pub mod isolines;
@@ -24,6 +25,7 @@ pub use data::{
     BodyShapes, Boundary, CellStatus, CostMap, Door, FigureSet, Frame, HLine, Mechanism, Series,
     TimeHistory,
 };
+pub use error::FigureError;
 pub use history::draw_time_history;
 pub use mechanism::draw_mechanism;
 pub use motion::draw_motion;
@@ -33,37 +35,6 @@ pub use scale::PngScale;
 use rayon::prelude::*;
 
 use std::path::{Path, PathBuf};
-
-/// Why a figure could not be drawn or written.
-#[derive(Debug, thiserror::Error)]
-pub enum FigureError {
-    /// The data do not describe a drawable figure (names the figure and field).
-    #[error("figure {stem}: {reason}")]
-    InvalidData { stem: String, reason: String },
-    /// Plotters failed while drawing.
-    #[error("drawing failed: {0}")]
-    Draw(String),
-    /// The bundled font could not be registered.
-    #[error("the bundled font could not be registered")]
-    Font,
-    // The causes are fields named `error`, not `source`: they are part of
-    // the message, so an error chain does not print them twice.
-    #[error("rendering {path}: {error}")]
-    Png { path: PathBuf, error: RasterError },
-    #[error("writing {path}: {error}")]
-    Io {
-        path: PathBuf,
-        error: std::io::Error,
-    },
-}
-
-impl<E: std::error::Error + Send + Sync> From<plotters::drawing::DrawingAreaErrorKind<E>>
-    for FigureError
-{
-    fn from(e: plotters::drawing::DrawingAreaErrorKind<E>) -> Self {
-        FigureError::Draw(e.to_string())
-    }
-}
 
 /// [`draw_all_at`] with PNGs at one pixel per SVG unit.
 pub fn draw_all(set: &FigureSet, dir: &Path) -> Result<Vec<PathBuf>, FigureError> {

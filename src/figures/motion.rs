@@ -2,11 +2,11 @@
 //! (`<stem>.svg`, `<stem>.png`) and an animated SVG (`<stem>_anim.svg`).
 
 use super::data::Mechanism;
+use super::error::FigureError;
 use super::mechanism::{arc, check, draw_body, draw_fixed, draw_pose, extent, pose};
 use super::render::{check_stem, write_file, write_svg_png, Figure};
 use super::scale::PngScale;
 use super::style::*;
-use super::FigureError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};

@@ -1,9 +1,10 @@
 //! One figure, two files: draws a `Figure` to SVG text with plotters, then
 //! renders that SVG to PNG with resvg (`raster`), each written atomically.
 
+use super::error::FigureError;
+use super::font;
 use super::raster::svg_to_png;
 use super::scale::PngScale;
-use super::{font, FigureError};
 use crate::io::write_atomic;
 use plotters::coord::Shift;
 use plotters::prelude::*;

@@ -57,6 +57,32 @@ impl Quantity {
     }
 }
 
+/// A limit on the motion that a params key gives, beside the torque
+/// limits: |q_k(t)| ≤ m_k for one of the arm's per-instant quantities,
+/// with one value m_k per joint (`arm.KEY = [...]`, `--KEY-WITH-DASHES`,
+/// the Python keyword `KEY`). Each is defined in a file of its own and
+/// registered in [`MOTION_LIMITS`]; the solve path, the verdict and the
+/// outputs treat every one alike.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MotionLimit {
+    /// The params key, "arm.…".
+    pub key: &'static str,
+    /// Its name in outputs.
+    pub name: &'static str,
+    pub quantity: Quantity,
+}
+
+impl MotionLimit {
+    /// The key without its section: the Python keyword.
+    pub fn keyword(&self) -> &'static str {
+        self.key.strip_prefix("arm.").unwrap_or(self.key)
+    }
+    /// The command line's option, without the dashes.
+    pub fn option(&self) -> String {
+        self.keyword().replace('_', "-")
+    }
+}
+
 /// Called at each node with its index, the quantity's values and their
 /// partials ∂/∂(φ, φ̇, φ̈).
 pub type NodeFn<'a> = dyn FnMut(usize, &[f64], &[[f64; 3]]) + 'a;

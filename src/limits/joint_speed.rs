@@ -5,8 +5,7 @@
 //! door alone; it is an instant limit on the arm's joint rates, held,
 //! started and verified as every instant limit is.
 
-use super::constraint::Quantity;
-use super::MotionLimit;
+use super::constraint::{MotionLimit, Quantity};
 
 /// `arm.joint_speed_max = [W1, …, WN]` [rad/s], `--joint-speed-max`,
 /// Python's `joint_speed_max=`.

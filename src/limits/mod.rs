@@ -24,7 +24,7 @@ pub use bound::{check_door_stop, BoundKind, PathBound};
 
 use door_params::ArmLimits;
 
-use constraint::Quantity;
+use constraint::{MotionLimit, Quantity};
 
 /// One limit |q_k(t)| ≤ m_k on the motion at every instant, as the problem
 /// lists it: a quantity of the arm and its bounds, one per value.
@@ -34,32 +34,6 @@ pub struct InstantLimit {
     pub name: &'static str,
     pub quantity: Quantity,
     pub max: Vec<f64>,
-}
-
-/// A limit on the motion that a params key gives, beside the torque
-/// limits: |q_k(t)| ≤ m_k for one of the arm's per-instant quantities,
-/// with one value m_k per joint (`arm.KEY = [...]`, `--KEY-WITH-DASHES`,
-/// the Python keyword `KEY`). Each is defined in a file of its own and
-/// registered in [`MOTION_LIMITS`]; the solve path, the verdict and the
-/// outputs treat every one alike.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MotionLimit {
-    /// The params key, "arm.…".
-    pub key: &'static str,
-    /// Its name in outputs.
-    pub name: &'static str,
-    pub quantity: Quantity,
-}
-
-impl MotionLimit {
-    /// The key without its section: the Python keyword.
-    pub fn keyword(&self) -> &'static str {
-        self.key.strip_prefix("arm.").unwrap_or(self.key)
-    }
-    /// The command line's option, without the dashes.
-    pub fn option(&self) -> String {
-        self.keyword().replace('_', "-")
-    }
 }
 
 /// Every registered motion limit.

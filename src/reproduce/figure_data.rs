@@ -156,7 +156,7 @@ pub fn torque_map(
     })
 }
 
-fn series(name: &str, axis: &str, unit: &str, values: Vec<f64>, t: Option<Vec<f64>>) -> Series {
+pub fn series(name: &str, axis: &str, unit: &str, values: Vec<f64>, t: Option<Vec<f64>>) -> Series {
     Series {
         name: name.to_owned(),
         axis: axis.to_owned(),
@@ -283,36 +283,6 @@ pub fn forces(title: &str, cases: &[Case<'_>], fmax: Option<f64>) -> TimeHistory
         });
     }
     h
-}
-
-/// J*, the refined base's x_b and y_b, and the peak ‖F‖ there, against the
-/// closer's closing moment; None without a refined optimum.
-pub fn real_doors_sweep(title: &str, doors: &[super::RealDoor]) -> Option<TimeHistory> {
-    let solved: Vec<&super::RealDoor> = doors.iter().filter(|d| d.refined.is_some()).collect();
-    if solved.is_empty() {
-        return None;
-    }
-    let pick = |f: &dyn Fn(&super::RealDoor) -> Option<f64>| -> Vec<f64> {
-        solved.iter().map(|d| f(d).unwrap_or(f64::NAN)).collect()
-    };
-    let cost = pick(&|d| d.refined.as_ref().map(|r| r.cost));
-    let x = pick(&|d| d.refined.as_ref().map(|r| r.x));
-    let y = pick(&|d| d.refined.as_ref().map(|r| r.y));
-    let force = pick(&|d| d.peaks.as_ref().and_then(|p| p.force).map(|f| f.0));
-    Some(TimeHistory {
-        title: title.to_owned(),
-        t: solved.iter().map(|d| d.preload).collect(),
-        series: vec![
-            series("J*", "J*", "N²·m²·s", cost, None),
-            series("x_b", "best base", "m", x, None),
-            series("y_b", "best base", "m", y, None),
-            series("peak ‖F‖", "peak ‖F‖", "N", force, None),
-        ],
-        hlines: Vec::new(),
-        x_label: Some("closing moment of the closer [N·m]".to_owned()),
-        markers: true,
-        points_only: Vec::new(),
-    })
 }
 
 /// The arm and door at `frames` instants spread over [0, T].

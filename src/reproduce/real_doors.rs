@@ -12,7 +12,7 @@ use crate::base::{BaseResult, BaseSolver, Options};
 use crate::dynamics::Dynamics;
 use crate::figures::data::{BodyShapes, Mechanism as FigureMechanism};
 use crate::reproduce::figure_data::poses;
-use crate::reproduce::fmt_point;
+use crate::reproduce::paper::fmt_point;
 use crate::search::{
     refine, solve_grid, GridOptions, GridResult, GridSpec, RefineOptions, Refined,
 };

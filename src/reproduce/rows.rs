@@ -5,11 +5,17 @@
 
 use crate::base::history::Peaks;
 use crate::dynamics::Base;
-use crate::search::{GridResult, GridSpec};
+use crate::search::GridResult;
 use crate::singular::SingularReport;
 
+use super::actuator::ActuatorLimits;
+use super::commands::{grid_command, optimize_command, point, LIGHT, PAPER_BASE, PRINTED_I1};
+use super::other_arms::OtherArm;
+use super::paper::{Approach, ForceLimit, Search, FMAX};
+use super::real_doors::RealDoor;
+use super::robust::RobustPlacement;
+use super::rows_sections::{actuator_rows, body_rows, other_arm_rows, real_door_rows, robust_rows};
 use super::summary::Row;
-use super::{Approach, ForceLimit, Search, FMAX};
 
 /// Everything the rows are made from.
 pub struct Results<'a> {
@@ -31,40 +37,15 @@ pub struct Results<'a> {
     /// J at (−0.911, −0.911) with i1 = 0.130, the paper's printed value.
     pub printed_i1: Option<f64>,
     /// The real-doors section.
-    pub real_doors: &'a [super::RealDoor],
-    pub real_doors_body: &'a [super::RealDoor],
+    pub real_doors: &'a [RealDoor],
+    pub real_doors_body: &'a [RealDoor],
     /// The actuator-limits section.
-    pub actuator: &'a super::ActuatorLimits,
+    pub actuator: &'a ActuatorLimits,
     /// The robust-placement section.
-    pub robust: &'a super::RobustPlacement,
+    pub robust: &'a RobustPlacement,
     /// The other arms: the UR5e's joints 2–4 on the paper's door and on
     /// the size 2 closer door.
-    pub other_arms: &'a [super::other_arms::OtherArm],
-}
-
-/// The light-door params file, as the commands name it (from the
-/// repository's root).
-pub const LIGHT: &str = "--params params/light-door.toml ";
-/// The paper's model with its printed i1 = 0.130.
-pub const PRINTED_I1: &str = "params/variants/paper-i1-0.130.toml";
-/// The Sec. V base where the paper reports J.
-pub const PAPER_BASE: Base = [-0.911, -0.911];
-
-fn point(p: Base) -> String {
-    format!("({:.4}, {:.4})", p[0], p[1])
-}
-
-/// `door-opt [prefix]grid` for exactly this grid (bounds as they are).
-fn grid_command(prefix: &str, s: &GridSpec, suffix: &str) -> String {
-    format!(
-        "door-opt {prefix}grid --x={}:{} --y={}:{} --step {}{suffix}",
-        s.x.0, s.x.1, s.y.0, s.y.1, s.step
-    )
-}
-
-/// `door-opt [prefix]optimize --base=X,Y[suffix]`, the base exactly.
-fn optimize_command(prefix: &str, b: Base, suffix: &str) -> String {
-    format!("door-opt {prefix}optimize --base={},{}{suffix}", b[0], b[1])
+    pub other_arms: &'a [OtherArm],
 }
 
 /// Rows for one search: coarse optimum, fine optimum and its cost.
@@ -397,365 +378,21 @@ pub fn summary_rows(r: &Results<'_>) -> Vec<Row> {
     }
     real_door_rows(&mut rows, r.real_doors);
     body_rows(&mut rows, r.real_doors_body, r.real_doors);
-    actuator_rows(&mut rows, r);
-    robust_rows(&mut rows, r.robust);
-    other_arm_rows(&mut rows, r);
-    rows
-}
-
-/// The other arms' rows: the zoomed optimum, its J beside the paper's arm
-/// on the same door, and the peaks of its motion.
-fn other_arm_rows(rows: &mut Vec<Row>, r: &Results<'_>) {
-    let sec = "Other arms";
-    for (k, a) in r.other_arms.iter().enumerate() {
-        let Some(p) = &a.refined else { continue };
-        let two = if k == 0 {
-            r.paper.refined.as_ref().map(|t| (t.x, t.y, t.cost))
-        } else {
-            r.real_doors
-                .iter()
-                .find(|d| d.size == 2)
-                .and_then(|d| d.refined.as_ref())
-                .map(|t| (t.x, t.y, t.cost))
-        };
-        let two_text = two.map_or(String::new(), |(x, y, j)| {
-            format!("; the paper's two-link arm: ({x:.4}, {y:.4}), J = {j:.4}")
-        });
-        let params = format!("--params {} ", a.params);
-        let cmd = format!(
-            "{} --refine",
-            grid_command(&params, &super::other_arms::GRID, "")
-        );
-        rows.push(
-            Row::new(
-                sec,
-                &format!(
-                    "UR5e joints 2–4 (3 links, rigid grasp), {}: refined optimum (x_b, y_b) [m], \
-                     J [N²m²s]",
-                    a.door
-                ),
-                None,
-                format!("({:.6}, {:.6}), J = {:.4}{two_text}", p.x, p.y, p.cost),
-                cmd.clone(),
-            )
-            .values([p.x, p.y, p.cost])
-            .checked(&cmd, &["/refined/x", "/refined/y", "/refined/cost"]),
-        );
-        let Some(at) = &a.at_best else { continue };
-        let cmd = optimize_command(&params, [at.point.x, at.point.y], "");
-        let pk = |k: usize| {
-            at.peaks
-                .joints
-                .get(k)
-                .copied()
-                .flatten()
-                .map_or(f64::NAN, |p| p.0)
-        };
-        let t = [pk(0), pk(1), pk(2)];
-        let (force, moment) = (
-            at.peaks.force.map_or(f64::NAN, |p| p.0),
-            at.peaks.moment.map_or(f64::NAN, |p| p.0),
-        );
-        let limits = a.torque_max.as_ref().map_or(String::new(), |l| {
-            format!(" (limits {}, {}, {})", l[0], l[1], l[2])
-        });
-        rows.push(
-            Row::new(
-                sec,
-                &format!(
-                    "UR5e, {}: peak torques max_t abs(τ1), abs(τ2), abs(τ3) [N m], peak ‖F‖ \
-                     at the knob [N], peak moment of the grasp [N m]",
-                    a.door
-                ),
-                None,
-                format!(
-                    "{:.3}, {:.3}, {:.3}{limits}; ‖F‖ {:.2}; moment {:.3}",
-                    t[0], t[1], t[2], force, moment
-                ),
-                cmd.clone(),
-            )
-            .values([t[0], t[1], t[2], force, moment])
-            .checked(
-                &cmd,
-                &[
-                    "/peak_torque/0",
-                    "/peak_torque/1",
-                    "/peak_torque/2",
-                    "/peak_force_norm",
-                    "/peak_grasp_moment",
-                ],
-            ),
-        );
-    }
-}
-
-/// The robust-placement rows: the regret-robust base and the nominal
-/// optimum's worst ratio, on the same twelve grids.
-fn robust_rows(rows: &mut Vec<Row>, r: &super::RobustPlacement) {
-    use super::robust::{GRID, VARY};
-    let sec = "Robust placement";
-    let vary: String = VARY.iter().map(|v| format!(" --vary {v}")).collect();
-    let cmd = grid_command("", &GRID, &format!("{vary} --robust regret"));
-    let n = r.scenarios.len();
-    let optima: Vec<f64> = r.regret.optima.iter().flatten().copied().collect();
-    if let (Some(first), Some(last), true) = (optima.first(), optima.last(), optima.len() == n) {
-        rows.push(
-            Row::new(
-                sec,
-                "mass {5, 15, 32.1, 45} kg × closer preload {0, 5, 10} N m: own best J* on the grid of the lightest free door and of the heaviest with the strongest closer [N²m²s]",
-                None,
-                format!("{first:.4} (5 kg, no closer); {last:.4} (45 kg, 10 N m)"),
-                cmd.clone(),
-            )
-            .values([*first, *last])
-            .checked(&cmd, &["/robust/base/optima/0", &format!("/robust/base/optima/{}", n - 1)]),
-        );
-    }
-    if let Some(b) = r.regret.best() {
-        let score = b.score.unwrap_or(f64::NAN);
-        rows.push(
-            Row::new(
-                sec,
-                "robust base under regret (x_b, y_b) [m], its worst J/J*, and bases that work for all doors",
-                None,
-                format!(
-                    "{}, worst J/J* = {score:.4}; {} of {}",
-                    point([b.x, b.y]),
-                    r.regret.works_everywhere(),
-                    r.regret.points.len()
-                ),
-                cmd.clone(),
-            )
-            .values([b.x, b.y, score, r.regret.works_everywhere() as f64])
-            .checked(&cmd, &["/robust/base/x", "/robust/base/y", "/robust/base/score", "/robust/works_everywhere"]),
-        );
-    }
-    if let Some((k, Some(score))) = r.nominal_optimum() {
-        let p = &r.regret.points[k];
-        rows.push(
-            Row::new(
-                sec,
-                "the nominal optimum (the paper's door alone) (x_b, y_b) [m] and its worst J/J* over the twelve doors",
-                None,
-                format!("{}, worst J/J* = {score:.4}", point([p.x, p.y])),
-                cmd.clone(),
-            )
-            .values([p.x, p.y, score])
-            .checked(&cmd, &["/robust/nominal/x", "/robust/nominal/y", "/robust/nominal/score"]),
-        );
-    }
-}
-
-/// The actuator-limits rows.
-fn actuator_rows(rows: &mut Vec<Row>, r: &Results<'_>) {
-    use super::actuator::{CLOSER_GRID, CLOSER_PRELOAD, NEAR_S};
-    let sec = "Actuator limits";
-    let a = r.actuator;
-    let tau = format!(" --tau-max {},{}", a.torque_max[0], a.torque_max[1]);
-    if let Some(p) = &r.free_peaks {
-        if let (Some(t1), Some(t2), Some(b)) = (p.joints[0], p.joints[1], r.paper.best()) {
-            let cmd = optimize_command("", b.base(), "");
-            rows.push(
-                Row::new(
-                    sec,
-                    "peak torques max_t abs(τ1), max_t abs(τ2) of the Sec. V optimum [N m], against the limits",
-                    None,
-                    format!(
-                        "{:.3}, {:.3} against {}, {} ({:.0} %, {:.0} %)",
-                        t1.0,
-                        t2.0,
-                        a.torque_max[0],
-                        a.torque_max[1],
-                        100.0 * a.torque_max[0] / t1.0,
-                        100.0 * a.torque_max[1] / t2.0
-                    ),
-                    cmd.clone(),
-                )
-                .values([t1.0, t2.0])
-                .checked(&cmd, &["/peak_torque/0", "/peak_torque/1"]),
-            );
-        }
-    }
-    let coarse_cmd = grid_command("", &a.coarse.spec, &tau);
-    if let Some((s, b)) = a.coarse.least_torque() {
-        rows.push(
-            Row::new(
-                sec,
-                "coarse grid: bases where the arm opens the door (s < 1), least torque scale s and where",
-                None,
-                format!("{} of {}; s = {s:.4} at {}", a.coarse.count("ok"), a.coarse.points.len(), point(b.base())),
-                coarse_cmd.clone(),
-            )
-            .values([a.coarse.count("ok") as f64, s, b.x, b.y])
-            .checked(&coarse_cmd, &["/counts/ok", "/least_torque/scale", "/least_torque/x", "/least_torque/y"]),
-        );
-    }
-    let near_cmd = grid_command("", &NEAR_S, &tau);
-    let area = a.area_near_s();
-    rows.push(
-        Row::new(
-            sec,
-            "near S (Δ = 0.01 m): feasible bases, and the feasible region's area [cm²]",
-            None,
-            format!(
-                "{} of {}; {:.0} cm²",
-                a.near_s.count("ok"),
-                a.near_s.points.len(),
-                area * 1e4
-            ),
-            near_cmd.clone(),
-        )
-        .values([a.near_s.count("ok") as f64, area * 1e4])
-        .checked(&near_cmd, &["/counts/ok"]),
+    actuator_rows(
+        &mut rows,
+        r.actuator,
+        r.free_peaks.as_ref(),
+        r.paper.best(),
+        r.s,
     );
-    if let (Some(b), Some(s)) = (a.near_s.best(), r.s) {
-        let dist = (b.x - s[0]).hypot(b.y - s[1]);
-        rows.push(
-            Row::new(
-                sec,
-                "best feasible base (x_b, y_b) [m], its J [N²m²s], and its distance from S [m]",
-                None,
-                format!(
-                    "{}, J = {:.4}, {:.4} m from S",
-                    point(b.base()),
-                    b.cost.unwrap_or(f64::NAN),
-                    dist
-                ),
-                near_cmd.clone(),
-            )
-            .values([b.x, b.y, b.cost.unwrap_or(f64::NAN), dist])
-            .checked(&near_cmd, &["/best/x", "/best/y", "/best/cost"]),
-        );
-    }
-    if let Some((s, b)) = a.closer.least_torque() {
-        let params =
-            format!("--params params/door-closer.toml --set door.closer.preload={CLOSER_PRELOAD} ");
-        let cmd = grid_command(&params, &CLOSER_GRID, &tau);
-        rows.push(
-            Row::new(
-                sec,
-                "with a size 2 closer: bases where the arm opens the door, least torque scale s and where",
-                None,
-                format!("{} of {}; s = {s:.4} at {}", a.closer.count("ok"), a.closer.points.len(), point(b.base())),
-                cmd.clone(),
-            )
-            .values([a.closer.count("ok") as f64, s, b.x, b.y])
-            .checked(&cmd, &["/counts/ok", "/least_torque/scale", "/least_torque/x", "/least_torque/y"]),
-        );
-    }
-}
-
-/// The real doors with the robot's body: each size's best collision-free
-/// base (refined), J, the least clearance and the elbow there, beside the
-/// optimum without the body and how deep the body would overlap there.
-fn body_rows(rows: &mut Vec<Row>, body: &[super::RealDoor], bare: &[super::RealDoor]) {
-    let sec = "Real doors, robot's body";
-    for (d, b) in body.iter().zip(bare) {
-        let params = format!(
-            "--params params/door-closer-robot.toml --set door.closer.preload={} ",
-            d.preload
-        );
-        let what = format!("EN 1154 size {} closer ({} N m)", d.size, d.preload);
-        let Some(at) = &d.at_best else {
-            continue;
-        };
-        let (Some(c), Some(j)) = (at.clearance, at.cost) else {
-            continue;
-        };
-        let cmd = grid_command(&params, &super::real_doors::GRID, "");
-        let bare_text = match &b.refined {
-            Some(o) => format!(
-                "; without the body ({:.3}, {:.3}), {:.2} m from the hinge",
-                o.x,
-                o.y,
-                o.x.hypot(o.y)
-            ),
-            None => String::new(),
-        };
-        rows.push(
-            Row::new(
-                sec,
-                &format!("{what}: best collision-free grid base (x_b, y_b) [m], J [N²m²s]"),
-                None,
-                format!(
-                    "({:.4}, {:.4}), J = {:.4}, {:.2} m from the hinge{bare_text}",
-                    at.x,
-                    at.y,
-                    j,
-                    at.x.hypot(at.y)
-                ),
-                cmd.clone(),
-            )
-            .values([at.x, at.y, j])
-            .checked(&cmd, &["/best/x", "/best/y", "/best/cost"]),
-        );
-        let rf = at;
-        let cmd = optimize_command(&params, [rf.x, rf.y], "");
-        rows.push(
-            Row::new(
-                sec,
-                &format!("{what}: least clearance over the motion [m], and where, on which elbow"),
-                None,
-                format!(
-                    "{:.4} ({}), {} elbow",
-                    c.value,
-                    c.describe(),
-                    at.elbow.name()
-                ),
-                cmd.clone(),
-            )
-            .values([c.value, c.phi])
-            .checked(&cmd, &["/clearance/value", "/clearance/phi"]),
-        );
-    }
-}
-
-/// The real-doors rows: each closer size's refined optimum, and the peaks
-/// of the motion there.
-fn real_door_rows(rows: &mut Vec<Row>, doors: &[super::RealDoor]) {
-    let sec = "Real doors";
-    for d in doors {
-        let params = format!(
-            "--params params/door-closer.toml --set door.closer.preload={} ",
-            d.preload
-        );
-        let what = format!("EN 1154 size {} closer ({} N m)", d.size, d.preload);
-        let Some(rf) = &d.refined else { continue };
-        let cmd = format!(
-            "{} --refine",
-            grid_command(&params, &super::real_doors::GRID, "")
-        );
-        rows.push(
-            Row::new(
-                sec,
-                &format!("{what}: refined optimum (x_b, y_b) [m], J [N²m²s]"),
-                None,
-                format!("({:.6}, {:.6}), J = {:.4}", rf.x, rf.y, rf.cost),
-                cmd.clone(),
-            )
-            .values([rf.x, rf.y, rf.cost])
-            .checked(&cmd, &["/refined/x", "/refined/y", "/refined/cost"]),
-        );
-        let Some(p) = &d.peaks else { continue };
-        let (Some(f), Some(t1), Some(t2)) = (p.force, p.joints[0], p.joints[1]) else {
-            continue;
-        };
-        let cmd = optimize_command(&params, [rf.x, rf.y], "");
-        rows.push(
-            Row::new(
-                sec,
-                &format!(
-                    "{what}: peak ‖F‖ [N], peak torques max_t abs(τ1), max_t abs(τ2) [N m] there"
-                ),
-                None,
-                format!("{:.3}; {:.3}, {:.3}", f.0, t1.0, t2.0),
-                cmd.clone(),
-            )
-            .values([f.0, t1.0, t2.0])
-            .checked(
-                &cmd,
-                &["/peak_force_norm", "/peak_torque/0", "/peak_torque/1"],
-            ),
-        );
-    }
+    robust_rows(&mut rows, r.robust);
+    let size2 = r
+        .real_doors
+        .iter()
+        .find(|d| d.size == 2)
+        .and_then(|d| d.refined.as_ref())
+        .map(|t| (t.x, t.y, t.cost));
+    let paper = r.paper.refined.as_ref().map(|t| (t.x, t.y, t.cost));
+    other_arm_rows(&mut rows, r.other_arms, paper, size2);
+    rows
 }

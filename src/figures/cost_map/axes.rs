@@ -1,8 +1,8 @@
 //! The frame of a cost map's plot box, its round ticks (the same step on
 //! both axes, as fine as the labels allow) and the axis names.
 
+use super::super::error::FigureError;
 use super::super::style::{decimals_for, measure, text, LABEL_PX, TICK_PX};
-use super::super::FigureError;
 use super::geometry::{axis_ticks, Geometry};
 use plotters::coord::Shift;
 use plotters::prelude::*;

@@ -3,8 +3,8 @@
 //! isoline values marked on it) and the legend below it.
 
 use super::super::colour_scale::ColourScale;
+use super::super::error::FigureError;
 use super::super::style::{measure, text, text_top_left, viridis, LABEL_PX, TICK_PX};
-use super::super::FigureError;
 use super::cells::{draw_clip_mark, draw_status_mark, look};
 use super::contours::draw_line;
 use super::door::{dashes, DOOR};

@@ -4,8 +4,8 @@
 
 use super::super::colour_scale::ColourScale;
 use super::super::data::{CellStatus, CostMap};
+use super::super::error::FigureError;
 use super::super::style::{text, viridis};
-use super::super::FigureError;
 use super::geometry::Geometry;
 use plotters::coord::Shift;
 use plotters::prelude::*;

@@ -4,8 +4,8 @@
 
 use super::super::colour_scale::ColourScale;
 use super::super::data::CostMap;
+use super::super::error::FigureError;
 use super::super::isolines::isolines;
-use super::super::FigureError;
 use super::cells::{cell, Cell};
 use super::geometry::Geometry;
 use plotters::coord::Shift;

@@ -160,7 +160,7 @@ pub(super) fn draw_door<DB: plotters::prelude::DrawingBackend>(
     root: &plotters::prelude::DrawingArea<DB, plotters::coord::Shift>,
     outline: &DoorOutline,
     pt: impl Fn(f64, f64) -> (i32, i32),
-) -> Result<(), super::super::FigureError> {
+) -> Result<(), super::super::error::FigureError> {
     use plotters::prelude::*;
     let px = |line: &Polyline| -> Vec<(i32, i32)> { line.iter().map(|&(x, y)| pt(x, y)).collect() };
     // The wall, a thick grey line, and the leaf's swept sector, dotted.

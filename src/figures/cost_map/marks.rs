@@ -1,8 +1,8 @@
 //! The optimum and S on a cost map, and every placed label: the markers'
 //! names (with leader lines when set apart) and the isolines' values.
 
+use super::super::error::FigureError;
 use super::super::style::{text, NOTE_PX};
-use super::super::FigureError;
 use super::layout::{Label, LabelKind, Mark, MarkKind, ISOLINE_PX, MARK_R};
 use plotters::coord::Shift;
 use plotters::prelude::*;

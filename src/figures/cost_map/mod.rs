@@ -17,10 +17,10 @@ pub use layout::{Label, LabelKind, MapLayout, Mark, MarkKind};
 
 use super::colour_scale::ColourScale;
 use super::data::{CellStatus, CostMap};
+use super::error::FigureError;
 use super::render::{write_svg_png, Figure};
 use super::scale::PngScale;
 use super::style::{text, TITLE_PX};
-use super::FigureError;
 use geometry::{Geometry, SIZE};
 use plotters::coord::Shift;
 use plotters::prelude::*;
