@@ -12,6 +12,7 @@ use crate::dynamics::reach::Reach;
 use crate::dynamics::{Base, DoorState, LANES};
 use crate::motion::kronrod::{self, Integral, Target};
 use crate::motion::{NodeMaps, RestEnds, Rule, Trajectory};
+use crate::numerics::{bisect, Halvings};
 use crate::solve::{CostCheck, Setup, SolveReport, SolverOptions};
 
 use super::history::Instants;
@@ -167,19 +168,15 @@ impl<D: ArmModel<N>, const N: usize> BaseSolver<'_, D, N> {
         // The layer: up to where the margin reaches TRUSTED_MARGIN (it grows
         // from 0 there), at most a quarter piece.
         let width = |from: f64, towards: f64| {
-            let (mut lo, mut hi) = (0.0, 0.25 * self.map.step());
+            let hi = 0.25 * self.map.step();
             if margin(from + towards * hi) < TRUSTED_MARGIN {
                 return hi;
             }
-            for _ in 0..60 {
-                let mid = 0.5 * (lo + hi);
-                if margin(from + towards * mid) < TRUSTED_MARGIN {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            hi
+            let trusted = |d: f64| {
+                let m = margin(from + towards * d);
+                m >= TRUSTED_MARGIN || m.is_nan()
+            };
+            bisect(0.0, hi, Halvings::Steps(60), &trusted).1
         };
         let layers = [
             rest.start.then(|| (0.0, width(0.0, 1.0))),
@@ -295,15 +292,9 @@ impl<D: ArmModel<N>, const N: usize> BaseSolver<'_, D, N> {
         for k in 1..=KINK_SCAN {
             let next = g(at(k));
             if prev.is_finite() && next.is_finite() && (prev > 0.0) != (next > 0.0) {
-                let (mut lo, mut hi, glo) = (at(k - 1), at(k), prev);
-                while hi - lo > 1e-12 * self.map.duration() {
-                    let mid = 0.5 * (lo + hi);
-                    if (g(mid) > 0.0) == (glo > 0.0) {
-                        lo = mid;
-                    } else {
-                        hi = mid;
-                    }
-                }
+                let width = Halvings::Width(1e-12 * self.map.duration());
+                let crossed = |t: f64| (g(t) > 0.0) != (prev > 0.0);
+                let (lo, hi) = bisect(at(k - 1), at(k), width, &crossed);
                 let root = 0.5 * (lo + hi);
                 if root > a && root < b {
                     kinks.push(root);

@@ -73,14 +73,5 @@ pub fn pull_inside(bounds: &[&PathBound], y: &[f64], inside: &[f64]) -> Vec<f64>
     if ok(y) {
         return y.to_vec();
     }
-    let (mut lo, mut hi) = (0.0, 1.0);
-    for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        if ok(&at(mid)) {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    at(hi)
+    at(crate::numerics::first_holding(&|l| ok(&at(l)), 60))
 }

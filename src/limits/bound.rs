@@ -53,9 +53,7 @@ fn divide_at_start(p: &[f64; 6], m: usize) -> [f64; 6] {
 /// p = Σ d_j u^j with d_j = (−1)^j Σ_k C(k, j) c_k; drop d_0 … d_{m−1},
 /// shift, and map back the same way.
 fn divide_at_end(p: &[f64; 6], m: usize) -> [f64; 6] {
-    let binom = |n: usize, k: usize| -> f64 {
-        (0..k).fold(1.0, |acc, i| acc * (n - i) as f64 / (i + 1) as f64)
-    };
+    let binom = crate::numerics::binomial;
     let flip = |c: &[f64; 6]| -> [f64; 6] {
         std::array::from_fn(|j| {
             let sign = if j % 2 == 0 { 1.0 } else { -1.0 };
@@ -225,7 +223,7 @@ pub fn check_door_stop(traj: &Trajectory, duration: f64, final_angle: f64) -> Re
     const TOL: f64 = 1e-9;
     let c = traj.coefficients();
     let h = duration / c.len() as f64;
-    let eval = |p: &[f64; 6], tau: f64| p.iter().rev().fold(0.0, |acc, v| acc * tau + v);
+    let eval = |p: &[f64; 6], tau: f64| crate::numerics::horner(p, tau);
     let bad = |t: f64, phi: f64| -> Option<String> {
         if !(phi >= -TOL) {
             return Some(format!(

@@ -10,6 +10,7 @@
 use super::lp::{epigraph, HardRows};
 use super::path::{critical_points, PathMap};
 use super::PathBound;
+use crate::numerics::{first_holding, last_holding};
 
 /// Uniform samples per piece that the min–max LP starts from, its exchange
 /// rounds at most, and the relative gap between the sampled and the exact
@@ -135,16 +136,7 @@ impl PathMap {
             return Some(at(1.0));
         }
         // max |q| is convex along the segment and below target at 0.
-        let (mut lo, mut hi) = (0.0, 1.0);
-        for _ in 0..60 {
-            let mid = 0.5 * (lo + hi);
-            if self.max_abs(&at(mid)) <= target {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        Some(at(lo))
+        Some(at(last_holding(&|l| self.max_abs(&at(l)) <= target, 60)))
     }
 }
 
@@ -157,14 +149,8 @@ fn toward_inside(hard: &Hard<'_>, y: &[f64], inside: &[f64]) -> Vec<f64> {
             .map(|(a, b)| a + lam * (b - a))
             .collect()
     };
-    let (mut lo, mut hi) = (0.0, 1.0);
-    for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        if hard.iter().all(|(h, _)| h.holds(&at(mid), 1e-9)) {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    at(hi)
+    at(first_holding(
+        &|l| hard.iter().all(|(h, _)| h.holds(&at(l), 1e-9)),
+        60,
+    ))
 }

@@ -48,10 +48,7 @@ pub struct PieceMax {
     pub sign: f64,
 }
 
-/// Evaluates Σ a_k s^k.
-fn eval(a: &[f64], s: f64) -> f64 {
-    a.iter().rev().fold(0.0, |acc, c| acc * s + c)
-}
+use crate::numerics::horner as eval;
 
 /// The critical points of the polynomial `a` in (0, 1). A cubic's come
 /// from the quadratic formula (as the free door's φ̈ always did), higher
@@ -498,15 +495,7 @@ pub fn piece_enclosure(a: &[f64]) -> ((f64, f64), (f64, f64)) {
 const BERNSTEIN: [[[f64; TERMS]; TERMS]; TERMS] = bernstein_table();
 
 const fn bernstein_table() -> [[[f64; TERMS]; TERMS]; TERMS] {
-    const fn binom(n: usize, k: usize) -> f64 {
-        let mut acc = 1.0;
-        let mut i = 0;
-        while i < k {
-            acc = acc * (n - i) as f64 / (i + 1) as f64;
-            i += 1;
-        }
-        acc
-    }
+    use crate::numerics::binomial as binom;
     let mut t = [[[0.0; TERMS]; TERMS]; TERMS];
     let mut d = 0;
     while d < TERMS {

@@ -7,10 +7,7 @@
 /// their derivatives); higher ones go through the same steps on the heap.
 const STACK_DEGREE: usize = 7;
 
-/// Σ a_k s^k at s.
-fn eval(a: &[f64], s: f64) -> f64 {
-    a.iter().rev().fold(0.0, |acc, c| acc * s + c)
-}
+use crate::numerics::{bisect as halve, horner as eval, Halvings};
 
 /// Room for the roots of a polynomial of degree ≤ [`STACK_DEGREE`].
 #[derive(Clone, Copy)]
@@ -88,7 +85,6 @@ fn roots_small(a: &[f64]) -> Roots {
 /// sign there (`lo` itself where a(lo) = 0), by bisection.
 #[inline]
 fn bisect(a: &[f64], lo: f64, hi: f64) -> Option<f64> {
-    let (mut lo, mut hi) = (lo, hi);
     let (flo, fhi) = (eval(a, lo), eval(a, hi));
     if flo == 0.0 {
         return Some(lo);
@@ -96,24 +92,20 @@ fn bisect(a: &[f64], lo: f64, hi: f64) -> Option<f64> {
     if flo.signum() == fhi.signum() {
         return None;
     }
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
+    // An exact zero is the root: the first one met is kept.
+    let sign = flo.signum();
+    let zero = std::cell::Cell::new(None);
+    let (lo, hi) = halve(lo, hi, Halvings::Steps(200), &|m| {
+        if zero.get().is_some() {
+            return true;
         }
-        let fm = eval(a, mid);
-        if fm == 0.0 {
-            lo = mid;
-            hi = mid;
-            break;
+        let f = eval(a, m);
+        if f == 0.0 {
+            zero.set(Some(m));
         }
-        if fm.signum() == flo.signum() {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    Some(0.5 * (lo + hi))
+        f == 0.0 || f.signum() != sign
+    });
+    Some(zero.get().unwrap_or(0.5 * (lo + hi)))
 }
 
 /// Keeps the roots inside (0, 1), sorted, without near-duplicates (as
