@@ -20,7 +20,8 @@ use crate::motion::spline::{SplineMap, Trajectory};
 use crate::motion::Subspace;
 
 use super::constraint::{Barrier, PathConstraint, Probe, Row, EXCHANGE_TOL, WALL_SLACK};
-use super::path::{piece_enclosure, piece_extrema, PathMap, Samples};
+use super::path::{PathMap, Samples};
+use super::piece::{piece_enclosure, piece_extrema};
 
 /// What a bound is, for messages.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -246,7 +247,7 @@ pub fn check_door_stop(traj: &Trajectory, duration: f64, final_angle: f64) -> Re
             h * (i + 1) as f64
         };
         let local: Vec<f64> = (0..6).map(|k| p[k] * h.powi(k as i32)).collect();
-        let mut crit = super::path::critical_points(&local);
+        let mut crit = super::piece::critical_points(&local);
         crit.sort_by(f64::total_cmp);
         let inner = crit
             .into_iter()

@@ -8,7 +8,8 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use super::lp::{epigraph, HardRows};
-use super::path::{critical_points, PathMap};
+use super::path::PathMap;
+use super::piece::critical_points;
 use super::PathBound;
 use crate::numerics::{first_holding, last_holding};
 

@@ -17,6 +17,7 @@ pub mod joints;
 pub mod lp;
 pub mod minmax;
 pub mod path;
+pub mod piece;
 pub mod roots;
 pub mod torque_scale;
 

@@ -4,7 +4,8 @@
 
 use door::base::{BaseSolver, Options, PointStatus};
 use door::dynamics::generated::GeneratedModel;
-use door::limits::path::{critical_points, quantity_maxima, PathMap};
+use door::limits::path::{quantity_maxima, PathMap};
+use door::limits::piece::critical_points;
 use door::limits::roots::roots_in_unit;
 use door::limits::{check_door_stop, PathBound};
 use door::motion::spline::Trajectory;

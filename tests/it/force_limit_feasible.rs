@@ -69,7 +69,7 @@ fn min_max_is_exact_and_no_perturbation_beats_it() {
 }
 
 mod unit {
-    use door::limits::path::piece_max;
+    use door::limits::piece::piece_max;
 
     #[test]
     fn piece_max_finds_interior_extrema() {
