@@ -242,12 +242,13 @@ impl<K: ArmModel<N>, const N: usize> Cost<'_, K, N> {
             }
             let w2 = 2.0 * w[q];
             for a in 0..d {
-                for b in 0..d {
-                    let mut s = jt[a] * jt[b];
-                    for i in 1..N {
-                        s += jt[i * d + a] * jt[i * d + b];
+                let ja: [f64; N] = std::array::from_fn(|i| jt[i * d + a]);
+                for (b, hb) in h[a * d..(a + 1) * d].iter_mut().enumerate() {
+                    let mut s = ja[0] * jt[b];
+                    for (i, jai) in ja.iter().enumerate().skip(1) {
+                        s += jai * jt[i * d + b];
                     }
-                    h[a * d + b] += w2 * s;
+                    *hb += w2 * s;
                 }
             }
         })?;

@@ -223,6 +223,14 @@ impl<'a, D: ArmModel<N>, const N: usize> Instants<'a, D, N> {
     pub fn values(&self, q: Quantity, ts: &[f64], out: &mut [f64]) -> bool {
         let len = q.len(N);
         match q {
+            // A lone instant (a golden-section search's) is one scalar
+            // sample, not a batch of copies.
+            Quantity::Torque if ts.len() == 1 => {
+                let Some(tau) = self.at(ts[0]).tau else {
+                    return false;
+                };
+                out[..len].copy_from_slice(&tau);
+            }
             Quantity::Torque => {
                 for (o, tau) in out.chunks_mut(len).zip(self.taus(ts)) {
                     let Some(tau) = tau else { return false };

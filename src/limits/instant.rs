@@ -208,22 +208,27 @@ impl InstantSamples {
         let (mut b, mut bz) = (0.0, 0.0);
         let mut inside = true;
         self.each(probe, y, &mut |q, v, dv| {
-            for i in 0..self.max.len() {
-                let zm = z * self.max[i];
-                let (up, down) = (zm - v[i], zm + v[i]);
+            // ∂B/∂s at this instant, summed over the values first: one
+            // pass over the node's rows instead of one per value.
+            let mut c = [0.0; 3];
+            for ((vi, dvi), &m) in v.iter().zip(dv).zip(&self.max) {
+                let zm = z * m;
+                let (up, down) = (zm - vi, zm + vi);
                 if !(up > 0.0 && down > 0.0) {
                     inside = false;
                     return;
                 }
                 b -= (up / zm).ln() + (down / zm).ln();
                 // ∂/∂z of −ln(zm − q) − ln(zm + q) + 2 ln(zm).
-                bz += -self.max[i] / up - self.max[i] / down + 2.0 / z;
+                bz += -m / up - m / down + 2.0 / z;
                 let w = 1.0 / up - 1.0 / down;
-                for (r, dvr) in dv[i].iter().enumerate() {
-                    let f = w * dvr;
-                    for (gy, l) in grad.iter_mut().zip(self.maps.row(q, r)) {
-                        *gy += f * l;
-                    }
+                for (cr, dvr) in c.iter_mut().zip(dvi) {
+                    *cr += w * dvr;
+                }
+            }
+            for (r, cr) in c.iter().enumerate() {
+                for (gy, l) in grad.iter_mut().zip(self.maps.row(q, r)) {
+                    *gy += cr * l;
                 }
             }
         })?;
@@ -238,23 +243,22 @@ impl InstantSamples {
         let mut a = vec![0.0; d];
         let mut inside = true;
         self.each(probe, y, &mut |q, v, dv| {
-            for i in 0..self.max.len() {
-                let m = self.max[i];
-                let (up, down) = (m - v[i], m + v[i]);
+            for ((vi, dvi), &m) in v.iter().zip(dv).zip(&self.max) {
+                let (up, down) = (m - vi, m + vi);
                 if !(up > 0.0 && down > 0.0) {
                     inside = false;
                     return;
                 }
                 let w = 1.0 / (up * up) + 1.0 / (down * down);
                 a.iter_mut().for_each(|v| *v = 0.0);
-                for (r, dvr) in dv[i].iter().enumerate() {
+                for (r, dvr) in dvi.iter().enumerate() {
                     for (v, l) in a.iter_mut().zip(self.maps.row(q, r)) {
                         *v += dvr * l;
                     }
                 }
-                for r in 0..d {
-                    for s in 0..d {
-                        h[r * d + s] += w * a[r] * a[s];
+                for (ar, hr) in a.iter().zip(h.chunks_exact_mut(d)) {
+                    for (as_, hrs) in a.iter().zip(hr) {
+                        *hrs += w * ar * as_;
                     }
                 }
             }
@@ -268,15 +272,15 @@ impl InstantSamples {
         let d = self.maps.dim();
         let (mut a, mut b) = (Vec::new(), Vec::new());
         self.each(probe, y, &mut |q, v, dv| {
-            for i in 0..self.max.len() {
+            for ((vi, dvi), &m) in v.iter().zip(dv).zip(&self.max) {
                 let mut row = vec![0.0; d];
-                for (r, dvr) in dv[i].iter().enumerate() {
+                for (r, dvr) in dvi.iter().enumerate() {
                     for (v, l) in row.iter_mut().zip(self.maps.row(q, r)) {
-                        *v += dvr * l / self.max[i];
+                        *v += dvr * l / m;
                     }
                 }
                 let at = crate::motion::spline::dot(&row, y);
-                b.push(v[i] / self.max[i] - at);
+                b.push(vi / m - at);
                 a.extend(row);
             }
         })?;
