@@ -11,7 +11,10 @@ use cli::common::{check_output_tree, refuse_options};
 
 fn main() -> ExitCode {
     quiet_on_closed_pipe();
-    let args = Cli::parse();
+    let args = match Cli::try_parse() {
+        Ok(args) => args,
+        Err(e) => return parse_failure(e),
+    };
     let c = &args.common;
     let run = match &args.command {
         Command::Optimize(a) => cli::optimize::run(c, a),
@@ -31,6 +34,21 @@ fn main() -> ExitCode {
             ExitCode::from(e.code)
         }
     }
+}
+
+/// clap's error, or, where the shell split a pair of numbers in two
+/// (`--base -0.9 -0.9`), how to write it as one value; exit 2 either way.
+fn parse_failure(e: clap::Error) -> ExitCode {
+    let args: Vec<String> = std::env::args_os()
+        .map(|a| a.to_string_lossy().into_owned())
+        .collect();
+    if e.kind() == clap::error::ErrorKind::UnknownArgument {
+        if let Some(hint) = cli::split_values::hint(&args) {
+            eprintln!("error: {hint}");
+            return ExitCode::from(2);
+        }
+    }
+    e.exit()
 }
 
 /// Rust ignores SIGPIPE, so a write to a closed pipe (`door-opt … | head`)

@@ -270,7 +270,7 @@ fn links_of(list: &[schema::Link]) -> Result<Vec<Link>, Fault> {
                 })
                 .unwrap_or(0);
             return Err(Fault::value(
-                &format!("arm.link[{missing}].{key}"),
+                &format!("arm.link.{}.{key}", missing + 1),
                 "absent",
                 format!(
                     "{given} of the {} links give `{key}`: give it for every link or for none",
@@ -281,7 +281,8 @@ fn links_of(list: &[schema::Link]) -> Result<Vec<Link>, Fault> {
     }
     let mut out = Vec::with_capacity(list.len());
     for (k, l) in list.iter().enumerate() {
-        let f = |key: &str| format!("arm.link[{k}].{key}");
+        // Links count from 1, as `--set arm.link.K.key` does.
+        let f = |key: &str| format!("arm.link.{}.{key}", k + 1);
         let length = in_range_as(&f("length"), "arm.l1", l.length)?;
         let mass = in_range_as(&f("mass"), "arm.m1", l.mass)?;
         let com = in_range_as(&f("com"), "arm.c1", l.com)?;
@@ -307,7 +308,7 @@ fn links_of(list: &[schema::Link]) -> Result<Vec<Link>, Fault> {
                 return Err(Fault::value(
                     &f("joint_max"),
                     num(hi),
-                    format!("must be above arm.link[{k}].joint_min = {}", num(lo)),
+                    format!("must be above {} = {}", f("joint_min"), num(lo)),
                 ));
             }
         }
@@ -489,7 +490,7 @@ mod tests {
             (with_arm(&link(0.5, "")), "at least 2"),
             (
                 with_arm(&format!("{}{}", link(0.5, ""), link(-0.5, ""))),
-                "`arm.link[1].length` = -0.5",
+                "`arm.link.2.length` = -0.5",
             ),
             (
                 with_arm(&format!(
@@ -497,7 +498,7 @@ mod tests {
                     link(0.5, "torque_max = 3.0"),
                     link(0.5, "")
                 )),
-                "`arm.link[1].torque_max`",
+                "`arm.link.2.torque_max`",
             ),
             (
                 with_arm(&format!(
@@ -505,7 +506,7 @@ mod tests {
                     link(0.5, "joint_min = 1.0\njoint_max = 0.5"),
                     link(0.5, "joint_min = 1.0\njoint_max = 2.0")
                 )),
-                "`arm.link[0].joint_max` = 0.5",
+                "`arm.link.1.joint_max` = 0.5",
             ),
             (
                 with_arm(&format!("{}{}", link(0.5, "colour = 1.0"), link(0.5, ""))),

@@ -20,8 +20,13 @@ pub enum ParamsError {
     Toml { path: PathBuf, message: String },
     #[error("{path}: missing key `{field}`")]
     Missing { path: PathBuf, field: String },
-    #[error("{path}: unknown key `{field}`")]
-    Unknown { path: PathBuf, field: String },
+    /// `hint` is empty or says what was probably meant ("; did you mean …?").
+    #[error("{path}: unknown key `{field}`{hint}")]
+    Unknown {
+        path: PathBuf,
+        field: String,
+        hint: String,
+    },
     #[error("{path}: `{field}` has the wrong type: expected {expected}")]
     Type {
         path: PathBuf,
@@ -57,7 +62,10 @@ impl ParamsError {
 pub(crate) enum Fault {
     Toml(String),
     Missing(String),
-    Unknown(String),
+    Unknown {
+        field: String,
+        hint: String,
+    },
     Type {
         field: String,
         expected: String,
@@ -78,12 +86,20 @@ impl Fault {
         }
     }
 
+    /// An unknown key, with no hint.
+    pub(crate) fn unknown(field: &str) -> Fault {
+        Fault::Unknown {
+            field: field.to_owned(),
+            hint: String::new(),
+        }
+    }
+
     pub(crate) fn at(self, path: &Path) -> ParamsError {
         let path = path.to_owned();
         match self {
             Fault::Toml(message) => ParamsError::Toml { path, message },
             Fault::Missing(field) => ParamsError::Missing { path, field },
-            Fault::Unknown(field) => ParamsError::Unknown { path, field },
+            Fault::Unknown { field, hint } => ParamsError::Unknown { path, field, hint },
             Fault::Type { field, expected } => ParamsError::Type {
                 path,
                 field,

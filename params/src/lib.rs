@@ -10,6 +10,7 @@ mod error;
 mod ranges;
 mod record;
 mod schema;
+mod suggest;
 mod table;
 mod validate;
 

@@ -4,6 +4,7 @@
 use serde::Deserialize;
 
 use crate::error::Fault;
+use crate::suggest::{expected_names, nearest};
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -168,6 +169,9 @@ pub(crate) fn put_sets(
         let mut t = &mut *table;
         let mut i = 0;
         while i < parts.len() {
+            if parts[..=i] == ["arm", "link"] && !t.contains_key("link") {
+                return Err(no_link_tables(key, parts.get(i + 1), last));
+            }
             let entry = t
                 .entry(parts[i].to_owned())
                 .or_insert_with(|| toml::Value::Table(toml::Table::new()));
@@ -175,24 +179,54 @@ pub(crate) fn put_sets(
                 toml::Value::Table(inner) => inner,
                 // `arm.link.K.key`: the K-th (from 1) `[[arm.link]]` table.
                 toml::Value::Array(items) => {
+                    let n = items.len();
                     let k = parts
                         .get(i + 1)
                         .and_then(|s| s.parse::<usize>().ok())
-                        .filter(|k| (1..=items.len()).contains(k))
-                        .ok_or_else(|| Fault::Unknown(key.clone()))?;
+                        .filter(|k| (1..=n).contains(k))
+                        .ok_or_else(|| Fault::Unknown {
+                            field: key.clone(),
+                            hint: format!(
+                                "; links count from 1: the file has {n} links, `arm.link.1` to \
+                                 `arm.link.{n}` (e.g. `arm.link.1.{last}`)"
+                            ),
+                        })?;
                     i += 1;
                     match &mut items[k - 1] {
                         toml::Value::Table(inner) => inner,
-                        _ => return Err(Fault::Unknown(key.clone())),
+                        _ => return Err(Fault::unknown(key)),
                     }
                 }
-                _ => return Err(Fault::Unknown(key.clone())),
+                _ => return Err(Fault::unknown(key)),
             };
             i += 1;
         }
         t.insert(last.to_owned(), value.clone());
     }
     Ok(())
+}
+
+/// `--set arm.link.K.key` on a file in the paper's two-link form: the
+/// paper's key for it, where there is one (`arm.link.1.mass` is `arm.m1`).
+fn no_link_tables(key: &str, k: Option<&&str>, last: &str) -> Fault {
+    let letter = match last {
+        "length" => Some("l"),
+        "mass" => Some("m"),
+        "com" => Some("c"),
+        "inertia" => Some("i"),
+        _ => None,
+    };
+    let paper = match (k.copied(), letter) {
+        (Some(k @ ("1" | "2")), Some(l)) => format!(": did you mean `arm.{l}{k}`?"),
+        _ => String::new(),
+    };
+    Fault::Unknown {
+        field: key.to_owned(),
+        hint: format!(
+            "; this file gives its arm in the paper's form (arm.l1, arm.m1, …, one key per link), \
+             not as `[[arm.link]]` tables{paper}"
+        ),
+    }
 }
 
 /// Reads an already parsed table (a file's, or one a front end built).
@@ -212,8 +246,26 @@ pub(crate) fn read(text: &str) -> Result<Raw, Fault> {
     })
 }
 
+/// serde's path with the `[[arm.link]]` tables counted from 1, as
+/// `--set arm.link.K` and every other message counts them:
+/// "arm.link[0].mas" is "arm.link.1.mas".
+fn link_from_1(path: &str) -> String {
+    let Some(rest) = path.strip_prefix("arm.link[") else {
+        return path.to_owned();
+    };
+    match rest.split_once(']') {
+        Some((k, tail)) => match k.parse::<usize>() {
+            Ok(k) => format!("arm.link.{}{tail}", k + 1),
+            Err(_) => path.to_owned(),
+        },
+        None => path.to_owned(),
+    }
+}
+
 /// Classifies one of serde's standard messages at `path` ("." is the root).
 fn fault(path: &str, message: &str) -> Fault {
+    let path = link_from_1(path);
+    let path = path.as_str();
     let join = |key: &str| {
         if path == "." || path.is_empty() {
             key.to_owned()
@@ -227,7 +279,16 @@ fn fault(path: &str, message: &str) -> Fault {
     }
     if message.starts_with("unknown field `") {
         // serde_path_to_error's path already ends at the unknown key.
-        return Fault::Unknown(path.to_owned());
+        let (parent, typed) = path.rsplit_once('.').unwrap_or(("", path));
+        let hint = match nearest(typed, &expected_names(message)) {
+            Some(near) if parent.is_empty() => format!("; did you mean `{near}`?"),
+            Some(near) => format!("; did you mean `{parent}.{near}`?"),
+            None => String::new(),
+        };
+        return Fault::Unknown {
+            field: path.to_owned(),
+            hint,
+        };
     }
     // serde's "invalid length 3, expected fewer elements in array": the
     // only fixed-length arrays are the per-joint pairs.

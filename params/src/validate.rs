@@ -128,7 +128,7 @@ pub(crate) fn validate_arm(raw: Raw, three: bool) -> Result<(ParamsFile, crate::
     let limits = arm_limits(&raw.arm, t.base_heading)?;
     // The hand is part of the last link.
     let last = if solved_three {
-        (arm.links[2].length, "arm.link[2].length")
+        (arm.links[2].length, "arm.link.3.length")
     } else {
         (mechanism.l2, "arm.l2")
     };

@@ -8,5 +8,6 @@ pub mod plot;
 pub mod progress;
 pub mod reproduce;
 pub mod singular;
+pub mod split_values;
 pub mod sweep;
 pub mod three_link;
