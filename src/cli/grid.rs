@@ -13,12 +13,13 @@ use anyhow::anyhow;
 
 use door::base::{merge_json as merge, BaseSolver, PointStatus};
 use door::search::{
-    grid_json, refine, solve_rows, GridOptions, GridResult, GridSpec, GridSummary, RefineOptions,
-    LARGE_GRID,
+    grid_json, refine, solve_rows_watched, GridError, GridOptions, GridResult, GridSpec,
+    GridSummary, RefineOptions, Watch, LARGE_GRID,
 };
 
 use super::args::{parse_number, parse_range, Common, GridArgs};
 use super::common::{check_output_dir, num, runtime, usage, CmdResult, Failure, Setup};
+use super::interrupt::{stopped, CtrlC};
 use super::progress::{estimate_seconds, progress_bar, LONG_RUN_S};
 
 pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
@@ -74,15 +75,18 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
         let mut summary = GridSummary::default();
         // The best point itself, to refine from (the summary keeps its place).
         let mut best = None;
-        let nx = spec.shape().map_err(usage)?.0;
+        let (nx, ny) = spec.shape().map_err(usage)?;
         let stdout = std::io::stdout();
         let mut out = std::io::BufWriter::new(stdout.lock());
         let mut first = true;
         let mut kept = Vec::new();
+        let mut rows_done = 0;
         if a.json {
             let _ = write!(out, "{{\"points\":[");
         }
-        solve_rows(&opt, &spec, &GridOptions::default(), Some(&tick), |j, row| {
+        let ctrl_c = CtrlC::install();
+        let watch = Watch { tick: Some(&tick), stop: Some(ctrl_c.flag()) };
+        let solved = solve_rows_watched(&opt, &spec, 0..ny, &GridOptions::default(), watch, |j, row| {
             for (i, p) in row.iter().enumerate() {
                 if summary.add(j * nx + i, p) {
                     best = Some(p.clone());
@@ -96,14 +100,27 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
                     let _ = write!(out, "{sep}{}", p.point_json());
                 }
             }
-        })
-        .map_err(usage)?;
+            rows_done += 1;
+            // Each row reaches a pipe as it finishes.
+            let _ = out.flush();
+        });
+        // A Ctrl-C from here on (the refinement, the figures) ends the run.
+        drop(ctrl_c);
+        let interrupted = match solved {
+            Ok(()) => false,
+            Err(GridError::Interrupted) => true,
+            Err(e) => return Err(usage(e)),
+        };
+        if interrupted {
+            bar.abandon();
+        }
         bar.finish_and_clear();
-        if let Some(dir) = &a.plot {
+        let plot = a.plot.as_ref().filter(|_| !interrupted);
+        if let Some(dir) = plot {
             let g = GridResult { spec, points: std::mem::take(&mut kept), best: summary.best.map(|b| b.index) };
             plot_grid(&g, opt.reachability().singular_location(), &setup, dir)?;
         }
-        let refined = match (a.refine, &best) {
+        let refined = match (a.refine && !interrupted, &best) {
             (true, Some(b)) => refine(&opt, b, &RefineOptions::default()).ok(),
             _ => None,
         };
@@ -111,6 +128,10 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
         if a.json {
             let mut v = setup.run_json();
             merge(&mut v, grid_json(&summary, refined.as_ref(), &spec, opt.min_fmax(), elapsed));
+            if interrupted {
+                v["interrupted"] = serde_json::json!(true);
+                v["rows_finished"] = serde_json::json!(rows_done);
+            }
             // The points came first; the rest of the object follows.
             let rest = v.to_string();
             let _ = write!(out, "],{}", &rest[1..]);
@@ -132,9 +153,13 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
                 .iter()
                 .map(|l| format!("{} {l}", summary.count(l)))
                 .collect();
+            let points = match interrupted {
+                true => format!("{} of {n} points, interrupted", summary.total()),
+                false => format!("{n} points"),
+            };
             let _ = writeln!(
                 out,
-                "grid x {}:{} y {}:{} step {}: {n} points ({}) in {elapsed:.3} s",
+                "grid x {}:{} y {}:{} step {}: {points} ({}) in {elapsed:.3} s",
                 num(x.0), num(x.1), num(y.0), num(y.1), num(step), listed.join(", ")
             );
             if let Some((s, b)) = summary.least_torque {
@@ -185,6 +210,16 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
         }
         let _ = out.flush();
         drop(out);
+        if interrupted {
+            return Err(stopped(format!(
+                "{rows_done} of {ny} rows ({} of {n} points) finished in {elapsed:.1} s; {}",
+                summary.total(),
+                match a.json {
+                    true => "the JSON holds them (\"interrupted\": true)",
+                    false => "the report above is theirs",
+                }
+            )));
+        }
         exit_status(&summary, &spec)
     })
 }

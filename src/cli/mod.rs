@@ -3,6 +3,7 @@
 pub mod args;
 pub mod common;
 pub mod grid;
+pub mod interrupt;
 pub mod optimize;
 pub mod plot;
 pub mod progress;

@@ -10,15 +10,16 @@ use serde_json::{json, Value};
 use door::base::{BaseResult, BaseSolver, PointStatus};
 use door::dynamics::{Base, Dynamics};
 use door::figures::FigureSet;
-use door::search::{GridSpec, GridSummary, Refined, LARGE_GRID};
+use door::search::{GridSpec, GridSummary, Refined, Watch, LARGE_GRID};
 use door::sweep::figures::{robust_map, sweep_figure};
 use door::sweep::{
-    load_scenarios, nominal_index, optimize_continued, refine_each, refine_robust_from, sweep_grid,
-    Robust, RobustKind, Scenario, ScenarioGrid, ScenarioJson, SweepJson, Vary,
+    load_scenarios, nominal_index, optimize_continued, refine_each, refine_robust_from,
+    sweep_grid_watched, Robust, RobustKind, Scenario, ScenarioGrid, ScenarioJson, SweepJson, Vary,
 };
 
 use super::args::{Common, GridArgs, OptimizeArgs, SolveArgs, VaryArgs};
 use super::common::{check_output_dir, num, parse_sets, runtime, usage, CmdResult, Failure, Setup};
+use super::interrupt::{stopped, CtrlC};
 use super::progress::{estimate_seconds, progress_bar, LONG_RUN_S};
 
 /// The nominal run, and every scenario with its own run.
@@ -145,12 +146,22 @@ pub fn grid(c: &Common, a: &GridArgs, spec: GridSpec, n: usize) -> CmdResult {
         let bar = progress_bar(total as u64);
         let tick = || bar.inc(1);
         let start = Instant::now();
-        let grids = sweep_grid(&solvers, &sw.scenarios, &spec, Some(&tick)).map_err(usage)?;
+        let ctrl_c = CtrlC::install();
+        let watch = Watch { tick: Some(&tick), stop: Some(ctrl_c.flag()) };
+        let (grids, interrupted) =
+            sweep_grid_watched(&solvers, &sw.scenarios, &spec, watch).map_err(usage)?;
+        // A Ctrl-C from here on (the refinements, the figures) ends the run.
+        drop(ctrl_c);
+        if interrupted {
+            bar.abandon();
+        }
         bar.finish_and_clear();
+        // Once interrupted: the scenarios that finished, as they are.
+        let refine = a.refine && !interrupted;
         let bests: Vec<Option<&BaseResult>> =
-            grids.iter().map(|g| g.grid.best().filter(|_| a.refine)).collect();
+            grids.iter().map(|g| g.grid.best().filter(|_| refine)).collect();
         let refined = refine_each(&solvers, &bests);
-        let rob = robust.map(|k| Robust::new(k, &grids));
+        let rob = robust.filter(|_| !interrupted).map(|k| Robust::new(k, &grids));
         let rob_refined = match (&rob, a.refine) {
             (Some(r), true) => r.best.and_then(|k| {
                 let at: Vec<&BaseResult> = grids.iter().map(|g| &g.grid.points[k]).collect();
@@ -161,13 +172,32 @@ pub fn grid(c: &Common, a: &GridArgs, spec: GridSpec, n: usize) -> CmdResult {
         let elapsed = start.elapsed().as_secs_f64();
         let out = Outcome { sw: &sw, grids: &grids, refined: &refined, robust: rob.as_ref(),
                             robust_refined: rob_refined.as_ref(), spec, n, elapsed };
-        if let Some(dir) = &a.plot {
+        if let Some(dir) = a.plot.as_ref().filter(|_| !interrupted) {
             out.plot(dir)?;
         }
         if a.json {
-            println!("{}", out.json(a.points));
+            let mut v = out.json(a.points);
+            if interrupted {
+                v["interrupted"] = json!(true);
+                v["scenarios_finished"] = json!(grids.len());
+            }
+            println!("{v}");
         } else {
             print!("{}", out.text());
+        }
+        if interrupted {
+            return Err(stopped(format!(
+                "{} of {count} scenarios finished in {elapsed:.1} s{}; {}",
+                grids.len(),
+                match a.robust.is_some() {
+                    true => " (no robust base: that needs every scenario)",
+                    false => "",
+                },
+                match a.json {
+                    true => "the JSON holds them (\"interrupted\": true)",
+                    false => "the report above is theirs",
+                }
+            )));
         }
         out.exit_status()
     })

@@ -18,6 +18,8 @@ use crate::base::{BaseResult, BaseSolver, PointStatus};
 use crate::dynamics::{Base, Dynamics};
 use crate::text::num;
 
+use super::in_order::solve_in_order;
+
 /// A rectangular grid [x_min, x_max] × [y_min, y_max] with step Δ.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct GridSpec {
@@ -296,9 +298,10 @@ fn check_rows(spec: &GridSpec, rows: &Range<usize>) -> Result<(usize, usize), Gr
     Ok((nx, ny))
 }
 
-/// Solves the grid in chunks of rows (the rows of a chunk in parallel) and
-/// hands each row to `on_row(j, row)` in order, so memory holds one chunk
-/// whatever the grid's size. Results do not depend on the chunking.
+/// Solves the grid's rows in parallel and hands each row to
+/// `on_row(j, row)` in order as soon as it and the rows before it are
+/// done, with at most a few rows per thread held, so memory holds those
+/// whatever the grid's size. Results do not depend on the scheduling.
 pub fn solve_rows<D: Dynamics>(
     opt: &BaseSolver<'_, D>,
     spec: &GridSpec,
@@ -311,7 +314,9 @@ pub fn solve_rows<D: Dynamics>(
 }
 
 /// [`solve_rows`] for the rows `rows` of the grid only (a shard: exactly
-/// those rows of the whole grid), watched by `watch`.
+/// those rows of the whole grid), watched by `watch`. Once stopped, the
+/// rows finished before the first unfinished one have been handed over and
+/// the run ends with [`GridError::Interrupted`].
 pub fn solve_rows_watched<D: Dynamics>(
     opt: &BaseSolver<'_, D>,
     spec: &GridSpec,
@@ -322,14 +327,23 @@ pub fn solve_rows_watched<D: Dynamics>(
 ) -> Result<(), GridError> {
     let (nx, _) = check_rows(spec, &rows)?;
     let chunk = 4 * rayon::current_num_threads().max(1);
+    let solve = |j| solve_row(opt, spec, gopts, watch, j, nx, None);
+    if rayon::current_thread_index().is_none() {
+        return match solve_in_order(rows, chunk, watch.stop, solve, on_row) {
+            true => Ok(()),
+            false => Err(GridError::Interrupted),
+        };
+    }
+    // On one of rayon's workers (a grid inside `reproduce`'s joins), which
+    // must not block waiting for the others: chunks of rows, each chunk in
+    // parallel and handed over when all of it is done.
     for start in rows.clone().step_by(chunk) {
-        let solved: Option<Vec<Vec<BaseResult>>> = (start..(start + chunk).min(rows.end))
+        let solved: Vec<Option<Vec<BaseResult>>> = (start..(start + chunk).min(rows.end))
             .into_par_iter()
-            .map(|j| solve_row(opt, spec, gopts, watch, j, nx, None))
+            .map(solve)
             .collect();
-        let solved = solved.ok_or(GridError::Interrupted)?;
         for (k, row) in solved.into_iter().enumerate() {
-            on_row(start + k, row);
+            on_row(start + k, row.ok_or(GridError::Interrupted)?);
         }
     }
     Ok(())

@@ -1,9 +1,11 @@
 //! Where to park: the grid search over base locations (Sec. IV-B), the
 //! paper's coarse-to-fine pair of grids, and the continuous refinement of
-//! the best grid point; and a grid's summary as JSON.
+//! the best grid point; and a grid's summary as JSON. A grid's rows are
+//! handed over in order as they finish (`in_order`).
 
 pub mod coarse_to_fine;
 pub mod grid;
+mod in_order;
 pub mod json;
 pub mod refine;
 

@@ -17,7 +17,7 @@ pub use refine::{
 };
 pub use robust::{Robust, RobustKind, RobustPoint};
 pub use run::{
-    load_scenarios, nominal_index, scenario_solvers, sweep_grid, sweep_rows, ScenarioGrid,
-    ScenarioRows,
+    load_scenarios, nominal_index, scenario_solvers, sweep_grid, sweep_grid_watched, sweep_rows,
+    ScenarioGrid, ScenarioRows,
 };
 pub use vary::{Scenario, Vary};

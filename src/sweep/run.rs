@@ -103,22 +103,27 @@ pub fn sweep_grid<D: Dynamics>(
     spec: &GridSpec,
     progress: Option<Progress<'_>>,
 ) -> Result<Vec<ScenarioGrid>, GridError> {
+    let (grids, _) = sweep_grid_watched(solvers, scenarios, spec, Watch::ticking(progress))?;
+    Ok(grids)
+}
+
+/// [`sweep_grid`] watched by `watch`: once it is stopped, the scenarios
+/// solved before (a prefix, in order) and `true`.
+pub fn sweep_grid_watched<D: Dynamics>(
+    solvers: &[BaseSolver<'_, D>],
+    scenarios: &[Scenario],
+    spec: &GridSpec,
+    watch: Watch<'_>,
+) -> Result<(Vec<ScenarioGrid>, bool), GridError> {
     let (_, ny) = spec.shape()?;
-    let rows = sweep_rows(
-        solvers,
-        scenarios,
-        spec,
-        0..ny,
-        None,
-        Watch::ticking(progress),
-    )?;
-    Ok(rows
+    let (rows, stopped) = sweep_rows_until(solvers, scenarios, spec, 0..ny, None, watch)?;
+    let grids = rows
         .into_iter()
         .zip(solvers)
-        .map(|(r, opt)| {
-            let r = r.expect("every scenario is solved");
+        .map_while(|(r, opt)| {
+            let r = r?;
             let best = best_index(&r.points);
-            ScenarioGrid {
+            Some(ScenarioGrid {
                 grid: GridResult {
                     spec: *spec,
                     points: r.points,
@@ -127,9 +132,10 @@ pub fn sweep_grid<D: Dynamics>(
                 singular_location: opt.reachability().singular_location(),
                 continued: r.continued,
                 elapsed_s: r.elapsed_s,
-            }
+            })
         })
-        .collect())
+        .collect();
+    Ok((grids, stopped))
 }
 
 /// Rows of one scenario's grid ([`sweep_rows`]).
@@ -156,6 +162,22 @@ pub fn sweep_rows<D: Dynamics>(
     want: Option<&[bool]>,
     watch: Watch<'_>,
 ) -> Result<Vec<Option<ScenarioRows>>, GridError> {
+    match sweep_rows_until(solvers, scenarios, spec, rows, want, watch)? {
+        (_, true) => Err(GridError::Interrupted),
+        (out, false) => Ok(out),
+    }
+}
+
+/// [`sweep_rows`], keeping the scenarios solved before a stop: those
+/// (None from the first unsolved one on) and whether it stopped.
+fn sweep_rows_until<D: Dynamics>(
+    solvers: &[BaseSolver<'_, D>],
+    scenarios: &[Scenario],
+    spec: &GridSpec,
+    rows: Range<usize>,
+    want: Option<&[bool]>,
+    watch: Watch<'_>,
+) -> Result<(Vec<Option<ScenarioRows>>, bool), GridError> {
     let from = continued_from(solvers, scenarios);
     let mut need: Vec<bool> = match want {
         Some(w) => w.to_vec(),
@@ -181,12 +203,18 @@ pub fn sweep_rows<D: Dynamics>(
                 .points
                 .as_slice()
         });
-        let points = solve_row_range(opt, spec, rows.clone(), parent, watch)?;
+        let points = match solve_row_range(opt, spec, rows.clone(), parent, watch) {
+            Err(GridError::Interrupted) => {
+                out.resize_with(solvers.len(), || None);
+                return Ok((out, true));
+            }
+            solved => solved?,
+        };
         out.push(Some(ScenarioRows {
             points,
             continued: parent.is_some(),
             elapsed_s: start.elapsed().as_secs_f64(),
         }));
     }
-    Ok(out)
+    Ok((out, false))
 }

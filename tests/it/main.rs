@@ -8,6 +8,7 @@ mod arm_limits;
 mod clearance;
 mod cli_errors;
 mod cli_grid;
+mod cli_interrupt;
 mod cli_messages;
 mod cli_newcomer;
 mod cli_output;
