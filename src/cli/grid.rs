@@ -20,7 +20,7 @@ use door::search::{
 use super::args::{parse_number, parse_range, Common, GridArgs};
 use super::common::{check_output_dir, num, runtime, usage, CmdResult, Failure, Setup};
 use super::interrupt::{stopped, CtrlC};
-use super::progress::{estimate_seconds, progress_bar, LONG_RUN_S};
+use super::progress::{estimate_seconds, human, progress_bar, LONG_RUN_S};
 
 pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
     let x = parse_range(&a.x, "x").map_err(|e| usage(anyhow!(e)))?;
@@ -55,7 +55,9 @@ pub fn run(c: &Common, a: &GridArgs) -> CmdResult {
     door::with_evaluator!(&setup.evaluator, d => {
         let opt = BaseSolver::new(d, &file.mechanism, &file.task, setup.options);
         if !a.yes {
-            let est = estimate_seconds(&opt, &spec, n);
+            let est = estimate_seconds(&spec, 1, opt.reachability(), |_, b| {
+                opt.solve_at(b, None);
+            });
             if est > LONG_RUN_S || n > LARGE_GRID {
                 let size = if n > LARGE_GRID {
                     format!(", more than the {LARGE_GRID} allowed without --yes,")
@@ -281,16 +283,6 @@ fn no_best_reason(summary: &GridSummary) -> String {
         "no base of the grid can reach the knob's whole path".to_owned()
     } else {
         format!("no base is ok: {}", others.join(", "))
-    }
-}
-
-fn human(s: f64) -> String {
-    if s > 3600.0 {
-        format!("{:.1} hours", s / 3600.0)
-    } else if s >= 60.0 {
-        format!("{:.0} minutes", s / 60.0)
-    } else {
-        format!("{s:.0} seconds")
     }
 }
 

@@ -20,7 +20,7 @@ use door::sweep::{
 use super::args::{Common, GridArgs, OptimizeArgs, SolveArgs, VaryArgs};
 use super::common::{check_output_dir, num, parse_sets, runtime, usage, CmdResult, Failure, Setup};
 use super::interrupt::{stopped, CtrlC};
-use super::progress::{estimate_seconds, progress_bar, LONG_RUN_S};
+use super::progress::{estimate_seconds, human, progress_bar, LONG_RUN_S};
 
 /// The nominal run, and every scenario with its own run.
 struct Sweep {
@@ -133,13 +133,16 @@ pub fn grid(c: &Common, a: &GridArgs, spec: GridSpec, n: usize) -> CmdResult {
     door::with_evaluators!(sw.setups.iter().map(|s| &s.evaluator), models => {
         let solvers = solvers(&models, &sw.setups);
         if !a.yes {
-            let est = estimate_seconds(&solvers[0], &spec, total);
+            // The probes go round the scenarios: a closer's cost many times a free door's.
+            let est = estimate_seconds(&spec, count, solvers[0].reachability(), |k, b| {
+                solvers[k % count].solve_at(b, None);
+            });
             if total > LARGE_GRID || est > LONG_RUN_S {
                 return Err(usage(anyhow!(
                     "this sweep solves {n} points in each of {count} scenarios ({total} solves) and \
-                     would take about {:.0} s on this machine; use a coarser --step, fewer \
+                     would take about {} on this machine; use a coarser --step, fewer \
                      --vary values, or pass --yes to run it anyway",
-                    est
+                    human(est)
                 )));
             }
         }

@@ -1,9 +1,11 @@
 //! Where to park: the grid search over base locations (Sec. IV-B), the
 //! paper's coarse-to-fine pair of grids, and the continuous refinement of
 //! the best grid point; and a grid's summary as JSON. A grid's rows are
-//! handed over in order as they finish (`in_order`).
+//! handed over in order as they finish (`in_order`), and its run time is
+//! estimated before it starts (`estimate`).
 
 pub mod coarse_to_fine;
+pub mod estimate;
 pub mod grid;
 mod in_order;
 pub mod json;

@@ -36,6 +36,7 @@ mod generated_structure;
 mod generated_vs_handwritten;
 mod golden;
 mod golden_docs;
+mod grid_estimate;
 mod handwritten_baseline;
 mod kronrod;
 mod module_order;
