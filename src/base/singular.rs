@@ -5,6 +5,7 @@ use crate::dynamics::reach::{Limit, Where};
 use crate::dynamics::{Base, Dynamics};
 use crate::motion::{NodeMaps, RestEnds, Rule};
 use crate::solve::{Setup, SolveReport};
+use crate::text::num;
 
 use super::verdict::round_up;
 use super::{BaseResult, BaseSolver, PointStatus};
@@ -81,7 +82,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
             if f.start.is_none() {
                 reason.push_str(&format!(
                     "; no motion resting there keeps ‖F‖ ≤ F_max = {} N (that needs F_max ≥ {} N)",
-                    l.fmax,
+                    num(l.fmax),
                     round_up(self.force_for(l, f.min_max.accel))
                 ));
                 let status = PointStatus::Singular {

@@ -8,6 +8,7 @@ use crate::limits::force::lever;
 use crate::limits::path::{accel_maxima, quantity_maxima};
 use crate::motion::SplineKind;
 use crate::solve::{SolveReport, StopReason};
+use crate::text::num;
 
 use super::history::sample_at;
 use super::{BaseSolver, PointStatus};
@@ -64,7 +65,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
                 return Some(Err(format!(
                     "the dense check found ‖F‖ = {f:.9} N > F_max = {} N at t = {t:.6} s \
                      (|K₃|/l3 = {:.9} N)",
-                    l.fmax,
+                    num(l.fmax),
                     k3.abs() / l.l3
                 )));
             }
@@ -116,7 +117,7 @@ impl<D: Dynamics> BaseSolver<'_, D> {
             "no {kind}-spline motion with n = {} keeps ‖F‖ ≤ F_max = {} N: {needs}, \
              so the smallest F_max that would do is {} N",
             self.map.segments(),
-            l.fmax,
+            num(l.fmax),
             round_up(min_fmax)
         );
         Some(PointStatus::Infeasible {

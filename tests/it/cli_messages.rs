@@ -99,3 +99,33 @@ fn links_count_from_1_in_every_message() {
         &["arm.link.1.mass", "did you mean `arm.m1`?"],
     );
 }
+
+/// Whether `s` holds a run of more than 17 digits (a number printed in full).
+fn has_long_number(s: &str) -> bool {
+    let mut run = 0;
+    s.chars().any(|c| {
+        run = if c.is_ascii_digit() { run + 1 } else { 0 };
+        run > 17
+    })
+}
+
+#[test]
+fn an_absurd_but_valid_value_prints_in_e_notation_never_in_full() {
+    // docs/params.md: "never 300 digits". A force limit of 1e-300 N is
+    // valid (positive, finite) and infeasible everywhere; its reasons
+    // quote it, at an ordinary base and at S (the rest-enforced motion).
+    let s = "--base=-0.9114378277661477,-0.9114378277661476";
+    for args in [
+        &["optimize", "--base=-0.9,-0.9", "--fmax", "1e-300"][..],
+        &["optimize", "--base=-0.9,-0.9", "--fmax", "1e-300", "--json"][..],
+        &["optimize", s, "--fmax", "1e-300", "--json"][..],
+        &[
+            "grid", "--x=-1:0", "--y=-1:0", "--step", "0.25", "--fmax", "1e-300", "--json",
+        ][..],
+    ] {
+        let o = door_opt(args);
+        let all = format!("{}{}", crate::support::stdout(&o), stderr(&o));
+        assert!(all.contains("1e-300"), "{args:?}: {all}");
+        assert!(!has_long_number(&all), "{args:?}: {all}");
+    }
+}

@@ -16,6 +16,7 @@ mod cli_output_links;
 mod cli_reproduce;
 mod cost_check;
 mod degenerate_vi_a;
+mod docs_numbers;
 mod door_closer;
 mod door_stop;
 mod elbow_mirror;

@@ -1,8 +1,8 @@
 //! The README stays a true front door: every file it links (figures,
 //! docs/ pages) exists, as does every file a docs/ page links; every docs/
-//! page is linked from it; every time it quotes is the one in
-//! BENCHMARKS.md's table of current numbers; and its layout names every
-//! folder of the repository and of `src/`.
+//! page is linked from it; every time it (or a docs/ page) quotes is the
+//! one in BENCHMARKS.md's table of current numbers; and its layout names
+//! every folder of the repository and of `src/`.
 //!
 //! The convention for times: the README writes a measured time as
 //! ``about VALUE (BENCHMARKS.md: `KEY`)``, and the first table of
@@ -185,7 +185,8 @@ fn quoted_times(text: &str) -> (Vec<(String, String)>, String) {
     (quotes, rest)
 }
 
-/// Times in `text` (a number, then a unit) not written after "=".
+/// Times in `text` (a number, then a unit) not written after "=" nor
+/// closing a range.
 fn loose_times(text: &str) -> Vec<String> {
     let words: Vec<&str> = text.split_whitespace().collect();
     let clean = |w: &str| {
@@ -199,7 +200,9 @@ fn loose_times(text: &str) -> Vec<String> {
         let is_number = !number.is_empty() && number.parse::<f64>().is_ok();
         let unit = clean(pair[1]);
         let after_equals = i > 0 && words[i - 1] == "=";
-        if is_number && UNITS.contains(&unit.as_str()) && !after_equals {
+        // The end of a range, `[0.01, 10000] s`, is a value of the model.
+        let range_end = pair[0].ends_with(']');
+        if is_number && UNITS.contains(&unit.as_str()) && !after_equals && !range_end {
             let from = i.saturating_sub(4);
             out.push(words[from..(i + 2).min(words.len())].join(" "));
         }
@@ -233,6 +236,37 @@ fn readme_times_are_benchmarks_table_rows() {
             "README.md quotes a time outside the convention: \"…{t}\" \
              (write about VALUE (BENCHMARKS.md: `KEY`) with a row in its table)"
         ));
+    }
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
+
+/// docs/ follows the README's convention for times: each one a quote of
+/// BENCHMARKS.md's table (the numbers a run gives are held by
+/// `docs_numbers`).
+#[test]
+fn docs_times_are_benchmarks_table_rows() {
+    let table = benchmark_table();
+    let mut bad = Vec::new();
+    for page in docs_pages() {
+        let text = flat(&prose(&read(&root().join("docs").join(&page))));
+        let (quotes, rest) = quoted_times(&text);
+        for (key, value) in &quotes {
+            match table.get(key) {
+                None => bad.push(format!(
+                    "docs/{page} quotes `{key}`, which BENCHMARKS.md's table has no row for"
+                )),
+                Some(v) if v != value => bad.push(format!(
+                    "docs/{page} says `{key}` takes about {value}; BENCHMARKS.md's table says {v}"
+                )),
+                Some(_) => {}
+            }
+        }
+        for t in loose_times(&rest) {
+            bad.push(format!(
+                "docs/{page} quotes a time outside the convention: \"…{t}\" \
+                 (write about VALUE (BENCHMARKS.md: `KEY`) with a row in its table)"
+            ));
+        }
     }
     assert!(bad.is_empty(), "{}", bad.join("\n"));
 }
