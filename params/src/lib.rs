@@ -141,7 +141,7 @@ impl Elbow {
     }
 }
 
-/// The top view's solid shapes (MODEL.md "Geometry"): the base a disc
+/// The top view's solid shapes (docs/model.md, "The robot's body"): the base a disc
 /// about joint 1, each link a capsule, the door leaf a capsule from the
 /// hinge to its free edge, the wall the line y = 0 outside the doorway.
 /// A length that the file does not give is 0 (a point or a line).

@@ -6,7 +6,7 @@
 //! hand-written nalgebra baseline ([`handwritten`]); [`reach`] says where
 //! a base can hold the knob at all.
 //!
-//! Conventions (paper Sec. II–IV, shared/MODEL.md):
+//! Conventions (paper Sec. II–IV, docs/model.md):
 //! - origin at the hinge, knob at p_e = (−l3 cos φ, −l3 sin φ);
 //! - base at (x_b, y_b); inverse kinematics on the elbow branch of
 //!   `Mechanism::elbow` (+1: θ2 ≥ 0, the paper's; −1: θ2 ≤ 0, the mirrored

@@ -1,5 +1,5 @@
-//! The robot and the room at one door angle, top view (MODEL.md
-//! "Geometry"): the base a disc about joint 1, link 1 a capsule from joint
+//! The robot and the room at one door angle, top view (docs/model.md,
+//! "The robot's body"): the base a disc about joint 1, link 1 a capsule from joint
 //! 1 to the elbow, link 2 a capsule from the elbow to `hand_length` short
 //! of the knob (the hand is exempt), the door leaf a capsule from the
 //! hinge to its free edge, and the wall the line y = 0 outside the doorway

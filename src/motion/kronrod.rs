@@ -1,7 +1,7 @@
 //! Adaptive Gauss–Kronrod (G7–K15) integration on a partition of [0, T]:
 //! the dense integral that every solve's cost is checked against, since
 //! the optimiser minimises the quadrature, not the integral, and hides cost
-//! between its nodes wherever it can (MODEL.md).
+//! between its nodes wherever it can (docs/model.md).
 //!
 //! Global adaptivity as in QUADPACK's QAG: the leaf with the largest error
 //! estimate |K15 − G7| is bisected until the estimates sum to the target.

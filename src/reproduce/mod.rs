@@ -39,7 +39,7 @@ use robust::{robust_placement, RobustPlacement};
 use rows::{summary_rows, Results, PAPER_BASE};
 use summary::Summary;
 
-/// The coarse grid of Sec. V (MODEL.md): [−1, 0]² at Δ = 0.05.
+/// The coarse grid of Sec. V (docs/model.md): [−1, 0]² at Δ = 0.05.
 pub const COARSE: GridSpec = GridSpec {
     x: (-1.0, 0.0),
     y: (-1.0, 0.0),
@@ -728,7 +728,7 @@ fn real_door_figures(
 }
 
 /// The paper's mechanism with link 1's inertia as the paper prints it,
-/// 0.130 kg m² (MODEL.md fixes the uniform rod's 0.129).
+/// 0.130 kg m² (docs/model.md fixes the uniform rod's 0.129).
 pub fn printed_i1_mechanism(m: &door_params::Mechanism) -> door_params::Mechanism {
     door_params::Mechanism { i1: 0.130, ..*m }
 }

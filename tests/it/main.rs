@@ -40,6 +40,7 @@ mod golden_docs;
 mod grid_estimate;
 mod handwritten_baseline;
 mod kronrod;
+mod model_page;
 mod module_order;
 mod multi_start;
 mod nlink_dynamics;

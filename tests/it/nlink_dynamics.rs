@@ -374,7 +374,7 @@ fn two_links_match_the_paper_evaluator() {
             }
         }
     }
-    // The minimum-norm torque of the hinge grasp is MODEL.md's τ = k·g:
+    // The minimum-norm torque of the hinge grasp is docs/model.md's τ = k·g:
     // the paper's kernel at door states from a reachable base.
     for s in 0..SAMPLES {
         let phi = 0.1 + 1.3 * s as f64 / SAMPLES as f64;

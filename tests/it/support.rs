@@ -97,7 +97,7 @@ impl Rng {
     }
 }
 
-/// The door's row K_φ at (φ, φ̇, φ̈), typed here from MODEL.md: inertia
+/// The door's row K_φ at (φ, φ̇, φ̈), typed here from docs/model.md: inertia
 /// about the hinge, the closer's spring and damping, viscous and smoothed
 /// dry friction.
 pub fn door_row(m: &door::params::Mechanism, s: &[f64; 3]) -> f64 {
