@@ -160,6 +160,10 @@ pub struct TimeHistory {
     /// several cases all show.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub points_only: Vec<String>,
+    /// Cases that are a reference, not a result (a sweep's S): drawn as a
+    /// dashed line through their samples and named at its end, not marked.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub dashed: Vec<String>,
 }
 
 /// The mechanism's pose at one instant.

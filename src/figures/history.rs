@@ -151,6 +151,30 @@ impl<'a> HistoryFigure<'a> {
     }
 }
 
+/// One entry of the cases' legend.
+struct LegendEntry {
+    name: String,
+    /// A case's colour; None for a reference line (black).
+    colour: Option<RGBColor>,
+    dashed: bool,
+}
+
+/// A legend entry's line sample, and the gap between entries.
+const LEGEND_SAMPLE: i32 = 28 * K;
+const LEGEND_GAP: i32 = 28 * K;
+
+impl LegendEntry {
+    fn width(&self) -> i32 {
+        LEGEND_SAMPLE + u(8) + measure(&self.name, TICK_PX * K as f64).0
+    }
+}
+
+/// The radius of the `k`-th ring of a panel (from 1), each larger than the
+/// last so that equal values of several cases all show.
+fn ring_radius(k: usize) -> i32 {
+    u(1 + 3 * k as i32)
+}
+
 /// Style of the dashed reference lines.
 fn hline_style() -> ShapeStyle {
     BLACK.mix(0.8).stroke_width(u(2) as u32)
@@ -165,7 +189,7 @@ fn min_max(v: impl Iterator<Item = f64>) -> (f64, f64) {
 
 impl Figure for HistoryFigure<'_> {
     fn size(&self) -> (u32, u32) {
-        let band = if self.cases.is_empty() { 0 } else { CASE_BAND };
+        let band = CASE_BAND * self.case_rows().len() as u32;
         let h = (PANEL_PX * self.panels.len() as u32 + 100).max(MIN_HEIGHT) + band;
         (WIDTH, h)
     }
@@ -180,9 +204,10 @@ impl Figure for HistoryFigure<'_> {
         let mut body = root
             .margin(u(8), 0, 0, 0)
             .titled(&self.h.title, tx(TITLE_PX))?;
-        if !self.cases.is_empty() {
-            let (band, rest) = body.split_vertically(u(CASE_BAND as i32));
-            self.draw_case_legend(&band)?;
+        let rows = self.case_rows();
+        if !rows.is_empty() {
+            let (band, rest) = body.split_vertically(u(CASE_BAND as i32 * rows.len() as i32));
+            self.draw_case_legend(&band, &rows)?;
             body = rest;
         }
         let n = self.panels.len();
@@ -201,7 +226,16 @@ impl<'a> HistoryFigure<'a> {
         area: &DrawingArea<DB, Shift>,
         last: bool,
     ) -> Result<(), FigureError> {
-        let (t0, t1) = self.t_range;
+        // Marked samples sit at the first and last t: air on both sides, so
+        // that no marker is cut at the panel's edge.
+        let (t0, t1) = match self.h.markers {
+            true => {
+                let air = 0.03 * (self.t_range.1 - self.t_range.0);
+                (self.t_range.0 - air, self.t_range.1 + air)
+            }
+            false => self.t_range,
+        };
+        let rings = self.is_rings(p);
         let ys = p
             .series
             .iter()
@@ -212,7 +246,13 @@ impl<'a> HistoryFigure<'a> {
             let c = if y0.is_finite() { y0 } else { 0.0 };
             (y0, y1) = (c - 1.0, c + 1.0);
         }
-        let pad = 0.06 * (y1 - y0);
+        // Rings grow with each series (see `ring_radius`): room for the
+        // largest above and below, of a panel about 190 units tall.
+        let ring_room = match rings {
+            true => (ring_radius(p.series.len()) + 2) as f64 / (190.0 * K as f64),
+            false => 0.0,
+        };
+        let pad = (0.06 + ring_room) * (y1 - y0);
         let (y0, y1) = (y0 - pad, y1 + pad);
         let (tt, yt) = (Ticked::nice(t0, t1, 8), Ticked::nice(y0, y1, 7));
         let (td, yd) = (tt.decimals(), yt.decimals());
@@ -247,6 +287,7 @@ impl<'a> HistoryFigure<'a> {
         }
         mesh.draw()?;
 
+        let mut ringed = 0;
         for (i, &(_, s)) in p.series.iter().enumerate() {
             let c = self.colour(s, i);
             let pts: Vec<(f64, f64)> = self
@@ -256,8 +297,23 @@ impl<'a> HistoryFigure<'a> {
                 .zip(s.values.iter().copied())
                 .filter(|(t, v)| t.is_finite() && v.is_finite())
                 .collect();
-            let drawn = if self.h.points_only.iter().any(|a| a == p.axis) {
-                let r = u(4 + 3 * i as i32);
+            let drawn = if self.is_dashed(s) {
+                // Named just past its end, in the air beyond the last
+                // sample (its legend name up to the comma: "S").
+                if let (Some(&end), Some(name)) = (pts.last(), s.case.as_deref()) {
+                    let short = name.split(',').next().unwrap_or(name).to_owned();
+                    let style = tx(TICK_PX)
+                        .color(&c)
+                        .pos(Pos::new(HPos::Left, VPos::Center));
+                    chart
+                        .plotting_area()
+                        .draw(&(EmptyElement::at(end) + Text::new(short, (u(5), 0), style)))?;
+                }
+                let line = c.stroke_width(u(2) as u32);
+                chart.draw_series(DashedLineSeries::new(pts, u(10) as u32, u(6) as u32, line))?
+            } else if rings {
+                let r = ring_radius(ringed + 1);
+                ringed += 1;
                 let ring = c.stroke_width(u(2) as u32);
                 chart.draw_series(pts.iter().map(|&p| Circle::new(p, r, ring)))?
             } else {
@@ -305,60 +361,100 @@ impl<'a> HistoryFigure<'a> {
         Ok(())
     }
 
-    /// One row under the title: a line sample and the name of every case,
-    /// then the reference lines.
-    fn draw_case_legend<DB: DrawingBackend>(
-        &self,
-        band: &DrawingArea<DB, Shift>,
-    ) -> Result<(), FigureError> {
-        let style = tx(TICK_PX).pos(Pos::new(HPos::Left, VPos::Center));
-        let mut entries: Vec<(String, Option<RGBColor>)> = self
+    /// The cases' legend: every case (a line sample in its colour, dashed
+    /// for a reference), then the reference lines, in rows that fit the
+    /// figure's width (a long key's names did not fit in one: "door.").
+    fn case_rows(&self) -> Vec<Vec<LegendEntry>> {
+        if self.cases.is_empty() {
+            return Vec::new();
+        }
+        let mut entries: Vec<LegendEntry> = self
             .cases
             .iter()
             .enumerate()
-            .map(|(k, c)| (c.to_string(), Some(PALETTE[k % PALETTE.len()])))
+            .map(|(k, c)| LegendEntry {
+                name: c.to_string(),
+                colour: Some(PALETTE[k % PALETTE.len()]),
+                dashed: self.h.dashed.iter().any(|d| d == c),
+            })
             .collect();
-        let mut seen = Vec::new();
         for l in &self.h.hlines {
-            if !seen.contains(&&l.label) {
-                seen.push(&l.label);
-                entries.push((l.label.clone(), None));
+            if !entries
+                .iter()
+                .any(|e| e.colour.is_none() && e.name == l.label)
+            {
+                entries.push(LegendEntry {
+                    name: l.label.clone(),
+                    colour: None,
+                    dashed: true,
+                });
             }
         }
-        let (sample, gap) = (u(28), u(28));
-        let widths: Vec<i32> = entries
-            .iter()
-            .map(|(name, _)| sample + u(8) + measure(name, TICK_PX * K as f64).0)
-            .collect();
-        let total: i32 = widths.iter().sum::<i32>() + gap * (entries.len() as i32 - 1);
-        let (w, h) = band.dim_in_pixel();
-        let y = h as i32 / 2;
-        let mut x = ((w as i32 - total) / 2).max(u(8));
-        for ((name, colour), width) in entries.iter().zip(&widths) {
-            match colour {
-                Some(c) => {
-                    band.draw(&PathElement::new(
-                        vec![(x, y), (x + sample, y)],
-                        c.stroke_width(u(3) as u32),
-                    ))?;
+        let room = u(WIDTH as i32) - 2 * u(8);
+        let mut rows: Vec<Vec<LegendEntry>> = Vec::new();
+        let mut used = 0;
+        for e in entries {
+            let w = e.width();
+            match rows.last_mut() {
+                Some(row) if used + LEGEND_GAP + w <= room => {
+                    used += LEGEND_GAP + w;
+                    row.push(e);
                 }
-                None => {
-                    for (a, b) in [(0, u(11)), (u(17), sample)] {
-                        band.draw(&PathElement::new(
-                            vec![(x + a, y), (x + b, y)],
-                            hline_style(),
-                        ))?;
-                    }
+                _ => {
+                    used = w;
+                    rows.push(vec![e]);
                 }
             }
-            band.draw(&Text::new(
-                name.clone(),
-                (x + sample + u(8), y),
-                style.clone(),
-            ))?;
-            x += width + gap;
+        }
+        rows
+    }
+
+    /// The cases' legend under the title, each row centred.
+    fn draw_case_legend<DB: DrawingBackend>(
+        &self,
+        band: &DrawingArea<DB, Shift>,
+        rows: &[Vec<LegendEntry>],
+    ) -> Result<(), FigureError> {
+        let style = tx(TICK_PX).pos(Pos::new(HPos::Left, VPos::Center));
+        let (w, _) = band.dim_in_pixel();
+        for (r, row) in rows.iter().enumerate() {
+            let total: i32 = row.iter().map(LegendEntry::width).sum::<i32>()
+                + LEGEND_GAP * (row.len() as i32 - 1);
+            let y = u(CASE_BAND as i32) * r as i32 + u(CASE_BAND as i32) / 2;
+            let mut x = ((w as i32 - total) / 2).max(u(8));
+            for e in row {
+                let stroke = match e.colour {
+                    Some(c) => c.stroke_width(u(3) as u32),
+                    None => hline_style(),
+                };
+                let strokes = match e.dashed {
+                    true => vec![(0, u(11)), (u(17), LEGEND_SAMPLE)],
+                    false => vec![(0, LEGEND_SAMPLE)],
+                };
+                for (a, b) in strokes {
+                    band.draw(&PathElement::new(vec![(x + a, y), (x + b, y)], stroke))?;
+                }
+                band.draw(&Text::new(
+                    e.name.clone(),
+                    (x + LEGEND_SAMPLE + u(8), y),
+                    style.clone(),
+                ))?;
+                x += e.width() + LEGEND_GAP;
+            }
         }
         Ok(())
+    }
+
+    /// Whether the panel's series are drawn as rings (a sweep's best base).
+    fn is_rings(&self, p: &Panel<'a>) -> bool {
+        self.h.points_only.iter().any(|a| a == p.axis)
+    }
+
+    /// Whether `s` is a reference case, drawn dashed.
+    fn is_dashed(&self, s: &Series) -> bool {
+        s.case
+            .as_deref()
+            .is_some_and(|c| self.h.dashed.iter().any(|d| d == c))
     }
 
     /// The legend corner that hides the fewest stretches of curve.

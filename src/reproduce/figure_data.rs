@@ -203,6 +203,7 @@ fn by_case(title: &str, cases: &[Case<'_>], quantities: &[Quantity]) -> TimeHist
         x_label: None,
         markers: false,
         points_only: Vec::new(),
+        dashed: Vec::new(),
     }
 }
 
@@ -234,6 +235,7 @@ pub fn torques(title: &str, h: &[Instant]) -> TimeHistory {
         x_label: None,
         markers: false,
         points_only: Vec::new(),
+        dashed: Vec::new(),
     }
 }
 
@@ -250,7 +252,8 @@ pub fn torques_limited(title: &str, cases: &[Case<'_>], max: [f64; 2]) -> TimeHi
     for (k, axis) in ["τ₁", "τ₂"].iter().enumerate() {
         for sign in [1.0, -1.0] {
             h.hlines.push(HLine {
-                label: format!("±{} N·m", max[k]),
+                // Named by joint: the two limits share the dashed style.
+                label: format!("|{axis}| ≤ {} N·m", crate::text::num(max[k])),
                 value: sign * max[k],
                 axis: (*axis).to_owned(),
             });
@@ -311,6 +314,7 @@ pub fn real_doors_sweep(title: &str, doors: &[super::RealDoor]) -> Option<TimeHi
         x_label: Some("closing moment of the closer [N·m]".to_owned()),
         markers: true,
         points_only: Vec::new(),
+        dashed: Vec::new(),
     })
 }
 

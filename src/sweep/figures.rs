@@ -9,10 +9,13 @@ use super::robust::Robust;
 use super::run::ScenarioGrid;
 use super::vary::{Scenario, Vary};
 
+/// The legend's name of the singular location's dashed line.
+const S: &str = "S, the singular location";
+
 /// The best base's x, y and J* against the first varied key; with two
 /// keys, one curve per value of the second (a case each: with a handful
-/// of values, curves read better than a map of a few cells). S is drawn
-/// where the scenario has one. None for more than two keys or no best.
+/// of values, curves read better than a map of a few cells). S is a dashed
+/// line where the scenarios have one. None for more than two keys or no best.
 pub fn sweep_figure(
     title: &str,
     varies: &[Vary],
@@ -104,7 +107,7 @@ pub fn sweep_figure(
         }
     }
     for (axis, tv) in s_series {
-        add(&mut series, "S", axis, "m", tv, Some("S".to_owned()));
+        add(&mut series, "S", axis, "m", tv, Some(S.to_owned()));
     }
     Some(TimeHistory {
         title: title.to_owned(),
@@ -114,6 +117,7 @@ pub fn sweep_figure(
         x_label: Some(super::vary::key_label(&varies[0].key)),
         markers: true,
         points_only: vec!["x_b".to_owned(), "y_b".to_owned()],
+        dashed: vec![S.to_owned()],
     })
 }
 

@@ -124,6 +124,7 @@ pub(crate) fn histories() -> Vec<(String, TimeHistory)> {
         x_label: None,
         markers: false,
         points_only: Vec::new(),
+        dashed: Vec::new(),
     };
     let torque = TimeHistory {
         title: "Joint torques at the optimum".into(),
@@ -141,6 +142,7 @@ pub(crate) fn histories() -> Vec<(String, TimeHistory)> {
         x_label: None,
         markers: false,
         points_only: Vec::new(),
+        dashed: Vec::new(),
     };
     let mut limited = series(
         "‖F‖, F_max = 20 N",
@@ -175,6 +177,7 @@ pub(crate) fn histories() -> Vec<(String, TimeHistory)> {
         x_label: None,
         markers: false,
         points_only: Vec::new(),
+        dashed: Vec::new(),
     };
     vec![
         ("fig4_door_angle".into(), door),
@@ -492,4 +495,116 @@ fn a_motion_with_a_body_draws_its_solid_shapes() {
     assert_eq!(count(&b, "143CAA"), 8, "one footprint per panel");
     assert!(count(&b, "7D4E24") >= 8, "the leaf in every panel");
     assert!(b.len() > a.len());
+}
+
+/// The width of `text` set at `size` in the bundled font (DejaVu Sans),
+/// from its glyphs' advances.
+fn text_width(text: &str, size: f64) -> f64 {
+    let font =
+        std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/fonts/DejaVuSans.ttf"))
+            .unwrap();
+    let face = ttf_parser::Face::parse(&font, 0).unwrap();
+    let advance: f64 = text
+        .chars()
+        .filter_map(|c| face.glyph_index(c))
+        .filter_map(|g| face.glyph_hor_advance(g))
+        .map(f64::from)
+        .sum();
+    advance * size / f64::from(face.units_per_em())
+}
+
+/// A sweep's legend of many long case names wraps into rows inside the
+/// figure (it ran off the right edge: "door."), the reference S is named,
+/// and no marker sits on the panel's edge.
+#[test]
+fn a_long_case_legend_wraps_inside_the_figure() {
+    let keys = [0.0, 0.3, 1.0, 2.0, 5.0];
+    let mass = vec![15.0, 32.1];
+    let mut series = Vec::new();
+    let case = |v: f64| format!("door.friction_coulomb = {v} N·m");
+    for (k, &v) in keys.iter().enumerate() {
+        for (axis, values) in [
+            ("J*", vec![7.0 + k as f64, 10.0 + k as f64]),
+            ("x_b", vec![-0.9, -0.9]),
+        ] {
+            series.push(Series {
+                name: axis.into(),
+                axis: axis.into(),
+                unit: "m".into(),
+                values,
+                t: Some(mass.clone()),
+                case: Some(case(v)),
+            });
+        }
+    }
+    let s = "S, the singular location";
+    series.push(Series {
+        name: "S".into(),
+        axis: "x_b".into(),
+        unit: "m".into(),
+        values: vec![-0.9114, -0.9114],
+        t: Some(mass.clone()),
+        case: Some(s.into()),
+    });
+    let h = TimeHistory {
+        title: "Best base and J* against door.mass and door.friction_coulomb".into(),
+        t: mass,
+        series,
+        hlines: vec![],
+        x_label: Some("door.mass [kg]".into()),
+        markers: true,
+        points_only: vec!["x_b".into()],
+        dashed: vec![s.into()],
+    };
+    let dir = crate::support::scratch("legend-wraps");
+    door::figures::draw_time_history(&h, &dir, "sweep").unwrap();
+    let svg = std::fs::read_to_string(dir.join("sweep.svg")).unwrap();
+    let width: f64 = svg
+        .split("viewBox=\"0 0 ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|w| w.parse().ok())
+        .unwrap();
+    // Each legend name: where its text starts, and its size.
+    let texts: Vec<(f64, f64, String)> = svg
+        .split("<text ")
+        .skip(1)
+        .filter_map(|t| {
+            let attr = |name: &str| -> Option<f64> {
+                t.split(&format!("{name}=\""))
+                    .nth(1)?
+                    .split('"')
+                    .next()?
+                    .parse()
+                    .ok()
+            };
+            let body = t
+                .split_once('>')?
+                .1
+                .split("</text>")
+                .next()?
+                .trim()
+                .to_owned();
+            Some((attr("x")?, attr("font-size")?, body))
+        })
+        .collect();
+    let names: Vec<String> = keys
+        .iter()
+        .map(|&v| case(v))
+        .chain([s.to_owned()])
+        .collect();
+    for name in &names {
+        let (x, size, _) = texts
+            .iter()
+            .find(|(_, _, b)| b == name)
+            .unwrap_or_else(|| panic!("no legend entry {name:?}"));
+        let end = x + text_width(name, *size);
+        assert!(end <= width, "{name:?} runs to {end:.0} of {width}");
+    }
+    // S is named at its line too, not only in the legend.
+    assert!(
+        texts.iter().any(|(_, _, b)| b == "S"),
+        "S is not named on its line"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -353,6 +353,7 @@ fn a_case_keeps_one_colour_in_every_panel() {
         x_label: None,
         markers: false,
         points_only: Vec::new(),
+        dashed: Vec::new(),
     };
     let dir = out_dir("cases_history");
     draw_time_history(&h, &dir, "cases").unwrap();
