@@ -228,7 +228,8 @@ fn links_of(list: &[schema::Link]) -> Result<Vec<Link>, Fault> {
     }
     let mut out = Vec::with_capacity(list.len());
     for (k, l) in list.iter().enumerate() {
-        let f = |key: &str| format!("arm.link[{k}].{key}");
+        // Links count from 1, as `--set arm.link.K.key` does.
+        let f = |key: &str| format!("arm.link.{}.{key}", k + 1);
         let length = in_range_as(&f("length"), "arm.l1", l.length)?;
         let mass = in_range_as(&f("mass"), "arm.m1", l.mass)?;
         let com = in_range_as(&f("com"), "arm.c1", l.com)?;
@@ -281,7 +282,7 @@ pub(crate) fn joint_list(
             }
             if let Some(missing) = l.links.iter().position(Option::is_none) {
                 return Err(Fault::value(
-                    &format!("arm.link[{missing}].{short}"),
+                    &format!("arm.link.{}.{short}", missing + 1),
                     "absent",
                     format!(
                         "{given} of the {} links give `{short}`: give it for every link or for \
@@ -296,7 +297,7 @@ pub(crate) fn joint_list(
     for (k, v) in values.iter().enumerate() {
         let field = match &l.arm {
             Some(_) => format!("{key}[{k}]"),
-            None => format!("arm.link[{k}].{short}"),
+            None => format!("arm.link.{}.{short}", k + 1),
         };
         in_range_as(&field, key, *v)?;
     }
@@ -469,7 +470,7 @@ mod tests {
             (with_arm(&link(0.5, "")), "at least 2"),
             (
                 with_arm(&format!("{}{}", link(0.5, ""), link(-0.5, ""))),
-                "`arm.link[1].length` = -0.5",
+                "`arm.link.2.length` = -0.5",
             ),
             (
                 with_arm(&format!(
@@ -477,7 +478,7 @@ mod tests {
                     link(0.5, "torque_max = 3.0"),
                     link(0.5, "")
                 )),
-                "`arm.link[1].torque_max`",
+                "`arm.link.2.torque_max`",
             ),
             (
                 with_arm(&format!(
@@ -485,7 +486,7 @@ mod tests {
                     link(0.5, "joint_min = 1.0\njoint_max = 0.5"),
                     link(0.5, "joint_min = 1.0\njoint_max = 2.0")
                 )),
-                "`arm.link[0].joint_max` = 0.5",
+                "`arm.link.1.joint_max` = 0.5",
             ),
             (
                 with_arm(&format!("{}{}", link(0.5, "colour = 1.0"), link(0.5, ""))),

@@ -126,7 +126,7 @@ pub(crate) fn validate(raw: Raw) -> Result<ParamsFile, Fault> {
     let limits = arm_limits(&raw.lists, arm.n(), t.base_heading)?;
     // The hand is part of the last link.
     let n = arm.n();
-    let last_name = format!("arm.link[{}].length", n - 1);
+    let last_name = format!("arm.link.{n}.length");
     let last = if arm_form && n != 2 {
         (arm.links[n - 1].length, last_name.as_str())
     } else {
@@ -278,7 +278,7 @@ fn arm_limits(
     }
     // Named as the file gives them: per link, or as `[arm]` lists.
     let field = |key: &str, k: usize| match lists.get(key) {
-        Some(g) if g.arm.is_none() => format!("arm.link[{k}].{}", &key[4..]),
+        Some(g) if g.arm.is_none() => format!("arm.link.{}.{}", k + 1, &key[4..]),
         _ => format!("{key}[{k}]"),
     };
     for k in 0..n {

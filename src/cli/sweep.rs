@@ -11,16 +11,17 @@ use door::base::{BaseResult, BaseSolver, PointStatus};
 use door::dynamics::arm::ArmModel;
 use door::dynamics::Base;
 use door::figures::FigureSet;
-use door::search::{GridSpec, GridSummary, Refined, LARGE_GRID};
+use door::search::{GridSpec, GridSummary, Refined, Watch, LARGE_GRID};
 use door::sweep::figures::{robust_map, sweep_figure};
 use door::sweep::{
-    load_scenarios, nominal_index, optimize_continued, refine_each, refine_robust_from, sweep_grid,
-    Robust, RobustKind, Scenario, ScenarioGrid, ScenarioJson, SweepJson, Vary,
+    load_scenarios, nominal_index, optimize_continued, refine_each, refine_robust_from,
+    sweep_grid_watched, Robust, RobustKind, Scenario, ScenarioGrid, ScenarioJson, SweepJson, Vary,
 };
 
 use super::args::{Common, GridArgs, OptimizeArgs, SolveArgs, VaryArgs};
 use super::common::{check_output_dir, num, parse_sets, runtime, usage, CmdResult, Failure, Setup};
-use super::progress::{estimate_seconds, progress_bar, LONG_RUN_S};
+use super::interrupt::{stopped, CtrlC};
+use super::progress::{estimate_seconds, human, progress_bar, LONG_RUN_S};
 
 /// The nominal run, and every scenario with its own run.
 struct Sweep {
@@ -136,25 +137,38 @@ pub fn grid(c: &Common, a: &GridArgs, spec: GridSpec, n: usize) -> CmdResult {
     door::with_evaluators!(sw.setups.iter().map(|s| &s.evaluator), models => {
         let solvers = solvers(&models, &sw.setups);
         if !a.yes {
-            let est = estimate_seconds(&solvers[0], &spec, total);
+            // The probes go round the scenarios: a closer's cost many times a free door's.
+            let est = estimate_seconds(&spec, count, solvers[0].reachability(), |k, b| {
+                solvers[k % count].solve_at(b, None);
+            });
             if total > LARGE_GRID || est > LONG_RUN_S {
                 return Err(usage(anyhow!(
                     "this sweep solves {n} points in each of {count} scenarios ({total} solves) and \
-                     would take about {:.0} s on this machine; use a coarser --step, fewer \
+                     would take about {} on this machine; use a coarser --step, fewer \
                      --vary values, or pass --yes to run it anyway",
-                    est
+                    human(est)
                 )));
             }
         }
         let bar = progress_bar(total as u64);
         let tick = || bar.inc(1);
         let start = Instant::now();
-        let grids = sweep_grid(&solvers, &sw.scenarios, &spec, Some(&tick)).map_err(usage)?;
+        let ctrl_c = CtrlC::install();
+        let watch = Watch { tick: Some(&tick), stop: Some(ctrl_c.flag()) };
+        let (grids, interrupted) =
+            sweep_grid_watched(&solvers, &sw.scenarios, &spec, watch).map_err(usage)?;
+        // A Ctrl-C from here on (the refinements, the figures) ends the run.
+        drop(ctrl_c);
+        if interrupted {
+            bar.abandon();
+        }
         bar.finish_and_clear();
+        // Once interrupted: the scenarios that finished, as they are.
+        let refine = a.refine && !interrupted;
         let bests: Vec<Option<&BaseResult>> =
-            grids.iter().map(|g| g.grid.best().filter(|_| a.refine)).collect();
+            grids.iter().map(|g| g.grid.best().filter(|_| refine)).collect();
         let refined = refine_each(&solvers, &bests);
-        let rob = robust.map(|k| Robust::new(k, &grids));
+        let rob = robust.filter(|_| !interrupted).map(|k| Robust::new(k, &grids));
         let rob_refined = match (&rob, a.refine) {
             (Some(r), true) => r.best.and_then(|k| {
                 let at: Vec<&BaseResult> = grids.iter().map(|g| &g.grid.points[k]).collect();
@@ -165,13 +179,32 @@ pub fn grid(c: &Common, a: &GridArgs, spec: GridSpec, n: usize) -> CmdResult {
         let elapsed = start.elapsed().as_secs_f64();
         let out = Outcome { sw: &sw, grids: &grids, refined: &refined, robust: rob.as_ref(),
                             robust_refined: rob_refined.as_ref(), spec, n, elapsed };
-        if let Some(dir) = &a.plot {
+        if let Some(dir) = a.plot.as_ref().filter(|_| !interrupted) {
             out.plot(dir)?;
         }
         if a.json {
-            println!("{}", out.json(a.points));
+            let mut v = out.json(a.points);
+            if interrupted {
+                v["interrupted"] = json!(true);
+                v["scenarios_finished"] = json!(grids.len());
+            }
+            println!("{v}");
         } else {
             print!("{}", out.text());
+        }
+        if interrupted {
+            return Err(stopped(format!(
+                "{} of {count} scenarios finished in {elapsed:.1} s{}; {}",
+                grids.len(),
+                match a.robust.is_some() {
+                    true => " (no robust base: that needs every scenario)",
+                    false => "",
+                },
+                match a.json {
+                    true => "the JSON holds them (\"interrupted\": true)",
+                    false => "the report above is theirs",
+                }
+            )));
         }
         out.exit_status()
     })

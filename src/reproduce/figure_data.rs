@@ -204,6 +204,7 @@ fn by_case(title: &str, cases: &[Case<'_>], quantities: &[Quantity]) -> TimeHist
         x_label: None,
         markers: false,
         points_only: Vec::new(),
+        dashed: Vec::new(),
     }
 }
 
@@ -235,6 +236,7 @@ pub fn torques(title: &str, h: &[Instant<2>]) -> TimeHistory {
         x_label: None,
         markers: false,
         points_only: Vec::new(),
+        dashed: Vec::new(),
     }
 }
 
@@ -251,7 +253,8 @@ pub fn torques_limited(title: &str, cases: &[Case<'_>], max: [f64; 2]) -> TimeHi
     for (k, axis) in ["τ₁", "τ₂"].iter().enumerate() {
         for sign in [1.0, -1.0] {
             h.hlines.push(HLine {
-                label: format!("±{} N·m", max[k]),
+                // Named by joint: the two limits share the dashed style.
+                label: format!("|{axis}| ≤ {} N·m", crate::text::num(max[k])),
                 value: sign * max[k],
                 axis: (*axis).to_owned(),
             });

@@ -223,5 +223,6 @@ pub fn real_doors_sweep(title: &str, doors: &[RealDoor]) -> Option<TimeHistory> 
         x_label: Some("closing moment of the closer [N·m]".to_owned()),
         markers: true,
         points_only: Vec::new(),
+        dashed: Vec::new(),
     })
 }

@@ -102,11 +102,14 @@ fn kernel_partials(p: &paper::Params, theta: [f64; 2], s: [f64; 3]) -> Result<()
         state.d_force[0],
         state.d_force[1],
     ];
+    // The kernel's higher derivatives grow as the elbow straightens (like
+    // 1/sin θ2), so the step shrinks with sin θ2 to keep the same accuracy.
+    let h = 1e-4 * theta[1].sin().abs().min(1.0);
     for i in 0..4 {
         let row = &rows[i];
         let scale = row.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         for j in 0..5 {
-            let fd = central(|x| flat(&paper::kernel(p, x)), &x, j, 1e-4)[6 + i];
+            let fd = central(|x| flat(&paper::kernel(p, x)), &x, j, h)[6 + i];
             assert_close(&format!("∂out{i}/∂x{j}"), row[j], fd, scale);
             if j < 3 {
                 prop_assert_eq!(state_rows[i][j], row[j]);
