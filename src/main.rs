@@ -7,7 +7,8 @@ use std::process::ExitCode;
 use clap::Parser;
 
 use cli::args::{Cli, Command};
-use cli::common::{check_output_tree, refuse_options};
+use cli::common::refuse_options;
+use cli::outputs::check_output_tree;
 
 fn main() -> ExitCode {
     quiet_on_closed_pipe();

@@ -10,7 +10,7 @@ mod error;
 mod ranges;
 mod record;
 mod schema;
-mod suggest;
+pub mod suggest;
 mod table;
 mod validate;
 

@@ -22,7 +22,7 @@ pub(crate) fn expected_names(message: &str) -> Vec<&str> {
 }
 
 /// Levenshtein distance over chars (a transposition counts 2).
-fn distance(a: &str, b: &str) -> usize {
+pub fn distance(a: &str, b: &str) -> usize {
     let b: Vec<char> = b.chars().collect();
     let mut row: Vec<usize> = (0..=b.len()).collect();
     for (i, ca) in a.chars().enumerate() {

@@ -18,8 +18,9 @@ use door::search::{
 };
 
 use super::args::{parse_number, parse_range, Common, GridArgs};
-use super::common::{check_output_dir, num, runtime, usage, CmdResult, Failure, Setup};
+use super::common::{num, runtime, usage, CmdResult, Failure, Setup};
 use super::interrupt::{stopped, CtrlC};
+use super::outputs::check_output_dir;
 use super::progress::{estimate_seconds, human, progress_bar, LONG_RUN_S};
 
 pub fn run(c: &Common, a: &GridArgs) -> CmdResult {

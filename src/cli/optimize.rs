@@ -7,7 +7,8 @@ use door::base::history::to_csv;
 use door::base::{merge_json as merge, BaseSolver, PointStatus, SolvedMotion};
 
 use super::args::{parse_point, Common, OptimizeArgs};
-use super::common::{check_csv, num, phi_text, runtime, usage, CmdResult, Setup};
+use super::common::{num, phi_text, runtime, usage, CmdResult, Setup};
+use super::outputs::check_csv;
 
 /// `writeln!` into a String, whose write cannot fail.
 macro_rules! say {

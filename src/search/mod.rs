@@ -10,11 +10,13 @@ pub mod grid;
 mod in_order;
 pub mod json;
 pub mod refine;
+pub mod summary;
 
 pub use coarse_to_fine::{best_on_edge, coarse_to_fine, fine_around, fine_spec, FOLLOW_MOVES};
 pub use grid::{
-    solve_grid, solve_grid_continued, solve_row_range, solve_rows, solve_rows_watched, GridBest,
-    GridError, GridOptions, GridResult, GridSpec, GridSummary, Watch, LARGE_GRID,
+    solve_grid, solve_grid_continued, solve_row_range, solve_rows, solve_rows_watched, GridError,
+    GridOptions, GridResult, GridSpec, Watch, LARGE_GRID,
 };
 pub use json::grid_json;
 pub use refine::{refine, RefineOptions, RefineStop, Refined};
+pub use summary::{GridBest, GridSummary};
