@@ -107,7 +107,7 @@ impl<K: ArmModel<N>, const N: usize> Cost<'_, K, N> {
     /// solver keeps the motion feasible by its barrier and restores strict
     /// feasibility at the end, so this only keeps the cost continuous for
     /// the line search between.
-    #[inline]
+    #[inline(always)]
     fn for_each_block(
         &self,
         y: &[f64],

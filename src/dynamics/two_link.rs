@@ -163,7 +163,7 @@ impl<D: Dynamics> ArmModel<2> for D {
     fn torque_states(&self, s: &[DoorState; LANES], base: &Base) -> [[f64; 2]; LANES] {
         self.torque_force_states(s, base).map(|k| k.tau)
     }
-    #[inline]
+    #[inline(always)]
     fn torque_grad_lanes(&self, s: &[Lanes; 3], base: &Base) -> TorqueGradLanes<2> {
         let g = super::Kernel::torque_grad_lanes(self, s, base);
         TorqueGradLanes {
