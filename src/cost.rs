@@ -159,7 +159,7 @@ impl<K: ArmModel<N>, const N: usize> Cost<'_, K, N> {
         let (w, t) = (self.maps.block_weights(b), &g.tau);
         for l in 0..self.maps.block_len(b) {
             let mut sq = t[0].0[l] * t[0].0[l];
-            for ti in &t[1..] {
+            for ti in &t[1..N] {
                 sq += ti.0[l] * ti.0[l];
             }
             *j += w.0[l] * sq;
@@ -170,6 +170,9 @@ impl<K: ArmModel<N>, const N: usize> Cost<'_, K, N> {
     ///
     /// Per block, c = 2w τᵀ∂τ/∂(φ, φ̇, φ̈) lane-wise, then the pull-back
     /// ∂J/∂y += Lᵀc node by node.
+    // Indexed, not zip().skip(1): that iterator kept the sum over joints a
+    // loop and cost 16 % of the gradient (criterion cost_grad/generated).
+    #[allow(clippy::needless_range_loop)]
     pub fn value_grad(&self, y: &[f64], grad: &mut [f64]) -> Option<f64> {
         let mut acc = vec![0.0; self.maps.stride()];
         let mut j = 0.0;
@@ -177,10 +180,10 @@ impl<K: ArmModel<N>, const N: usize> Cost<'_, K, N> {
             self.add_block_cost(b, g, &mut j);
             let (w, t) = (self.maps.block_weights(b), &g.tau);
             let w2 = Lanes::splat(2.0) * w;
-            let c = [0, 1, 2].map(|r| {
+            let c: [Lanes; 3] = std::array::from_fn(|r| {
                 let mut dot = t[0] * g.d_tau[0][r];
-                for (ti, di) in t.iter().zip(&g.d_tau).skip(1) {
-                    dot = dot + *ti * di[r];
+                for i in 1..N {
+                    dot = dot + t[i] * g.d_tau[i][r];
                 }
                 w2 * dot
             });
@@ -245,8 +248,8 @@ impl<K: ArmModel<N>, const N: usize> Cost<'_, K, N> {
                 let ja: [f64; N] = std::array::from_fn(|i| jt[i * d + a]);
                 for (b, hb) in h[a * d..(a + 1) * d].iter_mut().enumerate() {
                     let mut s = ja[0] * jt[b];
-                    for (i, jai) in ja.iter().enumerate().skip(1) {
-                        s += jai * jt[i * d + b];
+                    for i in 1..N {
+                        s += ja[i] * jt[i * d + b];
                     }
                     *hb += w2 * s;
                 }
